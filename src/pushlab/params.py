@@ -1,0 +1,144 @@
+"""The six uncertain physical parameters of thesis 3.2.3 and their priors (Table 4.2).
+
+Reading of tau_ROTATING: Table 4.2 gives it in [0, 1] without a unit, while a
+0.2 kg box has a maximum frictional torque of a few hundredths of N m. We read
+it as a fraction of mu_s * m * g * R, R the largest distance (m) from the centre
+of friction to the outline of the support: all support at the rim (four corner
+feet) gives 1, uniform pressure on a 0.10 x 0.15 m box about 0.54. That is the
+only reading under which both ends of the published range are physical, and
+the MuJoCo world's measured spin torque checks it (tests/world).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields, replace
+
+import numpy as np
+from scipy.stats import truncnorm
+
+from pushlab.errors import PushlabError
+
+GRAVITY = 9.81  # m/s^2
+
+PARAM_NAMES = ("mu_s", "mu_p", "tau", "mass", "cof_x", "cof_y")
+
+
+@dataclass(frozen=True)
+class PhysicalParams:
+    """Physical parameters; each field a float or an array of shape (B,).
+
+    mu_s: box-table friction coefficient (mu_SLIDING); mu_p: pusher-box friction
+    coefficient (mu_SLIPPING); tau: maximum frictional torque as a fraction of
+    mu_s m g R (see the module docstring); mass: kg; cof_x, cof_y: centre of
+    friction in the object frame (m).
+    """
+
+    mu_s: float | np.ndarray
+    mu_p: float | np.ndarray
+    tau: float | np.ndarray
+    mass: float | np.ndarray
+    cof_x: float | np.ndarray
+    cof_y: float | np.ndarray
+
+    def __post_init__(self):
+        for name, low in (("mu_s", 0.0), ("mu_p", 0.0), ("tau", 0.0), ("mass", 0.0)):
+            value = np.asarray(getattr(self, name), float)
+            if not np.all(np.isfinite(value)) or np.any(value < low) or (name == "mass" and np.any(value <= 0)):
+                allowed = "> 0 kg" if name == "mass" else ">= 0"
+                raise PushlabError(f"{name} must be finite and {allowed}, got {value.tolist()}")
+        for name in ("cof_x", "cof_y"):
+            if not np.all(np.isfinite(np.asarray(getattr(self, name), float))):
+                raise PushlabError(f"{name} must be finite")
+
+    def as_arrays(self, size: int) -> PhysicalParams:
+        """The same parameters broadcast to arrays of shape (size,)."""
+        return PhysicalParams(**{f.name: np.broadcast_to(np.asarray(getattr(self, f.name), float), (size,)).copy()
+                                 for f in fields(self)})
+
+    def take(self, index) -> PhysicalParams:
+        return PhysicalParams(**{f.name: np.asarray(getattr(self, f.name))[index] for f in fields(self)})
+
+    def __len__(self) -> int:
+        return int(np.size(self.mu_s))
+
+    def to_dict(self) -> dict:
+        return {f.name: np.asarray(getattr(self, f.name)).tolist() for f in fields(self)}
+
+    def with_values(self, **values) -> PhysicalParams:
+        unknown = set(values) - set(PARAM_NAMES)
+        if unknown:
+            raise PushlabError(f"unknown parameter {sorted(unknown)[0]!r}: allowed {', '.join(PARAM_NAMES)}")
+        return replace(self, **values)
+
+    @staticmethod
+    def tile(params: PhysicalParams, repeats: int) -> PhysicalParams:
+        """Tile a batch of N parameter sets `repeats` times: shape (repeats * N,)."""
+        return PhysicalParams(**{f.name: np.tile(np.atleast_1d(getattr(params, f.name)), repeats)
+                                 for f in fields(params)})
+
+
+@dataclass(frozen=True)
+class ParamPrior:
+    """Independent priors on each parameter: uniform on [low, high] or a normal truncated to it.
+
+    `kind` is "uniform" (Table 4.2) or "truncnorm" (mean at the centre of the bounds,
+    standard deviation `spread` times the half-width).
+    """
+
+    low: PhysicalParams
+    high: PhysicalParams
+    kind: str = "uniform"
+    spread: float = 0.5
+
+    def __post_init__(self):
+        if self.kind not in ("uniform", "truncnorm"):
+            raise PushlabError(f"unknown prior kind {self.kind!r}: allowed uniform, truncnorm")
+        for name in PARAM_NAMES:
+            if getattr(self.low, name) > getattr(self.high, name):
+                raise PushlabError(f"prior bounds of {name} are reversed")
+
+    @classmethod
+    def table_4_2(cls, box_width: float, kind: str = "uniform") -> ParamPrior:
+        """Bounds of Table 4.2; centre of friction within +-REC_W/20 (m) of the centre."""
+        c = box_width / 20.0
+        return cls(PhysicalParams(0.2, 0.4, 0.0, 0.1, -c, -c), PhysicalParams(0.5, 0.8, 1.0, 0.5, c, c), kind)
+
+    def mean(self) -> PhysicalParams:
+        """The prior's mean (the thesis's "mean" method)."""
+        return PhysicalParams(**{n: 0.5 * (getattr(self.low, n) + getattr(self.high, n)) for n in PARAM_NAMES})
+
+    def sample(self, rng: np.random.Generator, n: int, fixed: tuple[str, ...] = ()) -> PhysicalParams:
+        """Draw n parameter sets (arrays of shape (n,)); names in `fixed` stay at the mean."""
+        mean = self.mean()
+        out = {}
+        for name in PARAM_NAMES:
+            lo, hi = float(getattr(self.low, name)), float(getattr(self.high, name))
+            if name in fixed or hi == lo:
+                out[name] = np.full(n, float(getattr(mean, name)))
+            elif self.kind == "uniform":
+                out[name] = rng.uniform(lo, hi, n)
+            else:
+                centre, sd = 0.5 * (lo + hi), self.spread * 0.5 * (hi - lo)
+                out[name] = truncnorm.rvs((lo - centre) / sd, (hi - centre) / sd, loc=centre, scale=sd,
+                                          size=n, random_state=rng)
+        return PhysicalParams(**out)
+
+
+def parse_params(text: str, prior: ParamPrior) -> PhysicalParams:
+    """`mean`, or `mu_s=..,mu_p=..,tau=..,mass=..,cof_x=..,cof_y=..` (any subset; the rest at the mean)."""
+    base = prior.mean()
+    if text.strip() == "mean":
+        return base
+    values = {}
+    for item in text.split(","):
+        name, sep, value = item.partition("=")
+        name = name.strip()
+        if not sep:
+            raise PushlabError(f"malformed parameter {item!r}: expected name=value or 'mean'")
+        if name not in PARAM_NAMES:
+            raise PushlabError(f"unknown parameter {name!r}: allowed {', '.join(PARAM_NAMES)}")
+        try:
+            values[name] = float(value)
+        except ValueError:
+            raise PushlabError(f"malformed number {value!r} for {name}") from None
+    return base.with_values(**values)

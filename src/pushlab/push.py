@@ -1,0 +1,59 @@
+"""One straight push of the pusher tip, and the thesis's planned push mapped onto it."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from pushlab.errors import PushlabError
+
+# The tip starts this far clear of the contact (m), as the thesis's planned push does.
+APPROACH_CLEARANCE = 0.01
+DEFAULT_TIP_RADIUS = 0.005
+
+
+@dataclass(frozen=True)
+class Push:
+    """The tip centre starts at `start` (world, m), moves along `direction` (rad) for `distance` (m)."""
+
+    start: tuple[float, float]
+    direction: float
+    distance: float
+
+    def __post_init__(self):
+        if not (self.distance >= 0 and math.isfinite(self.distance)):
+            raise PushlabError(f"push distance must be a finite number >= 0 m, got {self.distance}")
+        if not (math.isfinite(self.direction) and all(math.isfinite(v) for v in self.start)):
+            raise PushlabError(f"push start and direction must be finite, got {self.start}, {self.direction}")
+
+    @property
+    def unit(self) -> np.ndarray:
+        return np.array([math.cos(self.direction), math.sin(self.direction)])
+
+    @property
+    def end(self) -> np.ndarray:
+        return np.asarray(self.start, float) + self.distance * self.unit
+
+    @classmethod
+    def from_points(cls, start, end) -> Push:
+        start, end = np.asarray(start, float), np.asarray(end, float)
+        delta = end - start
+        return cls((float(start[0]), float(start[1])), math.atan2(delta[1], delta[0]), float(np.hypot(*delta)))
+
+    @classmethod
+    def planned(cls, contact, direction: float, push_distance: float, tip_radius: float = DEFAULT_TIP_RADIUS) -> Push:
+        """The thesis's (pushPos, pushDir, pushDist): start 1 cm clear, push `push_distance` after contact."""
+        back = tip_radius + APPROACH_CLEARANCE
+        c = np.asarray(contact, float)
+        start = c - back * np.array([math.cos(direction), math.sin(direction)])
+        return cls((float(start[0]), float(start[1])), float(direction), float(push_distance + back))
+
+    def to_dict(self) -> dict:
+        return {"start": [float(self.start[0]), float(self.start[1])], "direction": float(self.direction),
+                "distance": float(self.distance)}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> Push:
+        return cls(tuple(d["start"]), float(d["direction"]), float(d["distance"]))
