@@ -1,0 +1,1 @@
+"""The MuJoCo world: scene builder, materials, pushers, laser scanner, tracker, `World`."""
