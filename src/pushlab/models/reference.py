@@ -1,0 +1,229 @@
+"""The thesis model (Chapter 2) for one push, in plain scalar Python: the oracle.
+
+It follows Algorithm 2.1 and the kinematics of 2.1.2 line by line, with the
+readings documented in `pushlab.models.thesis` (which is the same model,
+batched with numpy). Tests check the batched model against this one to 1e-9;
+the benchmark uses it as the yardstick.
+"""
+
+from __future__ import annotations
+
+import math
+
+from pushlab.models.base import (
+    NO_CONTACT,
+    RESTING,
+    ROTATION_ONLY,
+    TRANSLATION_AND_ROTATION,
+    TRANSLATION_ONLY,
+)
+from pushlab.models.thesis import CONTACT_TOL, DEFAULT_STEP, PENETRATION_COUNT_TOL
+from pushlab.params import GRAVITY
+
+
+def _sub(a, b):
+    return (a[0] - b[0], a[1] - b[1])
+
+
+def _add(a, b):
+    return (a[0] + b[0], a[1] + b[1])
+
+
+def _scale(a, k):
+    return (a[0] * k, a[1] * k)
+
+
+def _dot(a, b):
+    return a[0] * b[0] + a[1] * b[1]
+
+
+def _cross(a, b):
+    return a[0] * b[1] - a[1] * b[0]
+
+
+def _norm(a):
+    return math.hypot(a[0], a[1])
+
+
+def _rot(a, angle):
+    c, s = math.cos(angle), math.sin(angle)
+    return (c * a[0] - s * a[1], s * a[0] + c * a[1])
+
+
+def _sign(x):
+    return 1.0 if x > 0 else (-1.0 if x < 0 else 0.0)
+
+
+def _wrap(a):
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def nearest_boundary(vertices, p):
+    """Closest boundary point, signed distance and outward normal of point p (object frame)."""
+    n_v = len(vertices)
+    best = None
+    inside = True
+    for i in range(n_v):
+        a, b = vertices[i], vertices[(i + 1) % n_v]
+        ab = _sub(b, a)
+        edge_n = (ab[1] / _norm(ab), -ab[0] / _norm(ab))
+        if _dot(_sub(p, a), edge_n) > 0.0:
+            inside = False
+        t = min(max(_dot(_sub(p, a), ab) / _dot(ab, ab), 0.0), 1.0)
+        q = _add(a, _scale(ab, t))
+        d = _norm(_sub(p, q))
+        if best is None or d < best[1]:
+            best = (q, d, edge_n, t)
+    q, d, edge_n, t = best
+    if inside or 0.0 < t < 1.0 or d <= 1e-12:
+        normal = edge_n
+    else:
+        normal = _scale(_sub(p, q), 1.0 / d)
+    return q, (-d if inside else d), normal
+
+
+def first_contact_distance(vertices, s, d, max_dist, r):
+    """Travel of the tip centre from s along unit d until the disc touches; inf if beyond max_dist."""
+    if nearest_boundary(vertices, s)[1] <= r + 1e-12:
+        return 0.0
+    best = math.inf
+    n_v = len(vertices)
+    for i in range(n_v):
+        a, b = vertices[i], vertices[(i + 1) % n_v]
+        ab = _sub(b, a)
+        n = (ab[1] / _norm(ab), -ab[0] / _norm(ab))
+        dn = _dot(d, n)
+        if dn < -1e-15:  # an offset edge, met from outside
+            a_off = _add(a, _scale(n, r))
+            t = _dot(_sub(a_off, s), n) / dn
+            u = _dot(_sub(_add(s, _scale(d, t)), a_off), ab) / _dot(ab, ab)
+            if t >= 0.0 and 0.0 <= u <= 1.0:
+                best = min(best, t)
+        rel = _sub(s, a)  # the arc of radius r around vertex a
+        bb = _dot(rel, d)
+        disc = bb * bb - (_dot(rel, rel) - r * r)
+        if disc >= 0.0:
+            root = -bb - math.sqrt(disc)
+            if root >= 0.0:
+                best = min(best, root)
+    return best if best <= max_dist else math.inf
+
+
+def _cone_edge_force(f_max, edges, cc):
+    """Alg 2.1 "get friction cone edge based on f_MAX": the smaller consistent edge force, or None."""
+    m = _norm(f_max)
+    best = None
+    for e in edges:
+        if _dot(e, cc) <= 0.0:  # the pusher can only push within +-90 deg of its motion
+            continue
+        c = -_dot(e, f_max) / m
+        if c <= 1e-12:
+            continue
+        if best is None or m / c < best[0]:
+            best = (m / c, e)
+    return None if best is None else _scale(best[1], best[0])
+
+
+def contact_force_state(f_sliding, f_rotating, cc, n_in, mu_p):
+    """Algorithm 2.1: the motion state for contact step cc with inward normal n_in."""
+    f0 = _scale(_add(f_sliding, f_rotating), -1.0)
+    half = math.atan(mu_p)
+    if _dot(f0, n_in) >= _norm(f0) * math.cos(half):
+        return TRANSLATION_AND_ROTATION
+    edges = (_rot(n_in, half), _rot(n_in, -half))
+    if _norm(f_rotating) == 0.0:  # no torque to oppose: turning costs nothing
+        return ROTATION_ONLY
+    f = _cone_edge_force(f_rotating, edges, cc)
+    if f is not None:
+        f_par = _add(f, f_rotating)
+        if _norm(f_par) < _norm(f_sliding):
+            return ROTATION_ONLY
+    f = _cone_edge_force(f_sliding, edges, cc)
+    if f is not None:
+        f_perp = _add(f, f_sliding)
+        if _norm(f_perp) < _norm(f_rotating):
+            return TRANSLATION_ONLY
+    return RESTING
+
+
+def rollout_one(vertices, pose, start, direction, distance, mu_s, mu_p, tau, mass, cof_x, cof_y,
+                tip_radius, step=DEFAULT_STEP):
+    """One push: returns (final pose (x, y, theta), mode codes per step, slip-rule steps)."""
+    vertices = [tuple(map(float, v)) for v in vertices]
+    x, y, th = (float(v) for v in pose)
+    p = (float(start[0]), float(start[1]))
+    u = (math.cos(direction), math.sin(direction))
+    r = tip_radius
+    remaining = float(distance)
+    cof = (cof_x, cof_y)
+    r_max = max(_norm(_sub(v, cof)) for v in vertices)
+    weight = mu_s * mass * GRAVITY
+    modes, slips = [], 0
+    while remaining > 1e-12:
+        pl = _rot(_sub(p, (x, y)), -th)
+        _, sd, nl = nearest_boundary(vertices, pl)
+        if sd > r + CONTACT_TOL:  # free motion, to the exact moment of contact
+            travel = min(first_contact_distance(vertices, pl, _rot(u, -th), remaining, r), remaining)
+            p = _add(p, _scale(u, travel))
+            remaining -= travel
+            modes.append(NO_CONTACT)
+            continue
+        h = min(step, remaining)
+        cc = _scale(u, h)
+        n = _rot(nl, th)
+        n_in = _scale(n, -1.0)
+        if _dot(u, n_in) <= 0.0:  # the tip slides off or leaves: the box stays
+            p = _add(p, cc)
+            remaining -= h
+            modes.append(NO_CONTACT)
+            continue
+        g = _add((x, y), _rot(cof, th))
+        cs = _sub(p, _scale(n, r))  # the contact point on the box
+        gc = _sub(cs, g)
+        l_gc = _norm(gc)
+        g_hat = _scale(gc, 1.0 / l_gc) if l_gc > 1e-12 else n
+        l_gc = max(l_gc, 1e-12)
+        f_sliding_p = _scale(g_hat, weight)
+        f_sliding = f_sliding_p if _dot(f_sliding_p, cc) <= 0.0 else _scale(f_sliding_p, -1.0)
+        f_rotating_p = _scale((g_hat[1], -g_hat[0]), tau * weight * r_max / l_gc)
+        # The frictional torque opposes the turn the push drives (see thesis.py).
+        turn = _cross(gc, f_rotating_p) * _cross(gc, cc)
+        f_rotating = _scale(f_rotating_p, -_sign(turn))
+        state = contact_force_state(f_sliding, f_rotating, cc, n_in, mu_p)
+        half = math.atan(mu_p)
+        vote = _sign(_sign(_cross(gc, cc)) + _sign(_cross(gc, _rot(n_in, half)))
+                     + _sign(_cross(gc, _rot(n_in, -half))))
+        if state == TRANSLATION_AND_ROTATION:
+            cg = _sub(g, p)
+            l_cg = _norm(cg)
+            cos_a = _dot(cg, cc) / (l_cg * h)
+            sin_a = _cross(cg, cc) / (l_cg * h)
+            l_cg_new = h * cos_a + math.sqrt(max(l_cg * l_cg - (h * sin_a) ** 2, 0.0))
+            g_new = _add(p, _scale(cg, l_cg_new / l_cg))
+            v1, v2 = _sub(p, g_new), _sub(_add(p, cc), g_new)
+            ang = vote * math.acos(min(max(_dot(v1, v2) / (_norm(v1) * _norm(v2)), -1.0), 1.0))
+        elif state == ROTATION_ONLY:
+            g_new = g
+            h_line = _dot(_sub(p, g), n)
+            s0 = 1.0 if _cross(n, _sub(p, g)) >= 0.0 else -1.0
+            q = _sub(_add(p, cc), g)
+            phi = math.atan2(_cross(n, q), _dot(n, q))
+            ang = vote * abs(_wrap(phi - s0 * math.acos(min(h_line / _norm(q), 1.0))))
+        elif state == TRANSLATION_ONLY:
+            g_new, ang = _add(g, cc), 0.0
+        else:
+            g_new, ang = g, 0.0
+        origin = _add(g_new, _rot(_sub((x, y), g), ang))
+        x, y, th = origin[0], origin[1], th + ang
+        p = _add(p, cc)
+        remaining -= h
+        modes.append(state)
+        # No-penetration rule: where the state would let the tip into the box, the box gives way
+        # along the contact normal by the depth (the tip slips along the edge).
+        _, sd, nl = nearest_boundary(vertices, _rot(_sub(p, (x, y)), -th))
+        if sd < r:
+            push_out = _rot(nl, th)
+            x, y = x - (r - sd) * push_out[0], y - (r - sd) * push_out[1]
+            if r - sd > PENETRATION_COUNT_TOL:
+                slips += 1
+    return (x, y, _wrap(th)), modes, slips

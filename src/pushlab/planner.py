@@ -1,0 +1,185 @@
+"""The push planner of thesis 3.2 (Alg 3.2-3.4) and the baseline method of 4.1.4.
+
+Candidates (Alg 3.3, as 4.1.4 describes): the ray from the object's centre
+pointing away from the goal leaves the object through the far edge; contact
+points are evenly spread over the middle 80% of that edge, directions evenly
+spread within +-36 degrees of its inward normal, distances from a list. The
+last best push (Alg 3.4) is kept in the object frame (edge, place along it,
+angle to the normal, distance) and joins the candidates; the first push has none.
+Each candidate is simulated with every parameter sample in one batched call, and
+the one with the lowest expected cost wins.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from pushlab.costs import get_cost
+from pushlab.errors import PushlabError
+from pushlab.geometry import Polygon, Pose, wrap_angle
+from pushlab.models import PushModel, get_model
+from pushlab.params import ParamPrior, PhysicalParams
+from pushlab.push import DEFAULT_TIP_RADIUS, Push
+
+METHODS = ("sampling", "mean")
+
+
+@dataclass(frozen=True)
+class EdgePush:
+    """A push in the object frame: edge index, place along it (0..1), angle to the inward normal (rad), m."""
+
+    edge: int
+    place: float
+    angle: float
+    distance: float
+
+    def to_world(self, shape: Polygon, pose: Pose, tip_radius: float) -> Push:
+        a, b = shape.edge_starts[self.edge], shape.edge_ends[self.edge]
+        contact = pose.to_world(a + self.place * (b - a))
+        n = shape.normals[self.edge]
+        inward = math.atan2(-n[1], -n[0]) + pose.theta
+        return Push.planned(contact, inward + self.angle, self.distance, tip_radius)
+
+
+@dataclass
+class PlannerConfig:
+    """Settings of the planner; defaults are those of thesis 4.1.3."""
+
+    num_locations: int = 10
+    num_angles: int = 10
+    max_angle_deg: float = 36.0
+    push_distances: tuple[float, ...] = (0.04,)
+    samples: int = 100
+    method: str = "sampling"
+    cost: str = "distance"
+    model: str = "thesis"
+    tip_radius: float = DEFAULT_TIP_RADIUS
+    reuse_last: bool = True
+
+    def __post_init__(self):
+        if self.method not in METHODS:
+            raise PushlabError(f"unknown method {self.method!r}: allowed {', '.join(METHODS)}")
+        get_cost(self.cost)
+        if self.num_locations < 1 or self.num_angles < 1 or self.samples < 1:
+            raise PushlabError("num_locations, num_angles and samples must be at least 1")
+        if not self.push_distances or any(d <= 0 for d in self.push_distances):
+            raise PushlabError(f"push distances must be positive (m), got {list(self.push_distances)}")
+
+
+@dataclass
+class Plan:
+    """The chosen push, its expected cost, and the predicted pose (mean over the samples, 4.2)."""
+
+    push: Push
+    edge_push: EdgePush
+    expected_cost: float
+    predicted: Pose
+    candidates: int = 0
+    costs: np.ndarray = field(default=None, repr=False)
+
+
+def far_edge(shape: Polygon, pose: Pose, goal: Pose) -> int:
+    """The edge the ray from the object's centre, pointing away from the goal, leaves by (object frame)."""
+    away = np.array([pose.x - goal.x, pose.y - goal.y])
+    if np.hypot(*away) < 1e-12:
+        away = -np.array([math.cos(pose.theta), math.sin(pose.theta)])
+    local = away @ pose.rotation()
+    return shape.ray_exit(shape.centroid, local)[1]
+
+
+def mean_pose(poses: np.ndarray) -> np.ndarray:
+    """Mean of poses (N, 3), angles averaged on the circle."""
+    theta = np.arctan2(np.mean(np.sin(poses[:, 2])), np.mean(np.cos(poses[:, 2])))
+    return np.array([poses[:, 0].mean(), poses[:, 1].mean(), theta])
+
+
+class Planner:
+    """Picks the push with the lowest expected cost over parameter samples (Alg 3.2 with 3.4's reuse)."""
+
+    def __init__(self, shape: Polygon, prior: ParamPrior, config: PlannerConfig | None = None,
+                 rng: np.random.Generator | None = None, model: PushModel | None = None,
+                 candidate_filter: Callable[[Pose, Push], bool] | None = None):
+        """`candidate_filter(pose, push)` may reject candidates (for example arm motions that would touch
+        the box elsewhere, 5.1.3); the last best push is always kept as a fallback."""
+        self.shape = shape
+        self.prior = prior
+        self.config = config or PlannerConfig()
+        self.rng = rng if rng is not None else np.random.default_rng(0)
+        self.model = model or get_model(self.config.model)
+        self.cost = get_cost(self.config.cost)
+        self.candidate_filter = candidate_filter
+        self.last_best: EdgePush | None = None
+
+    def parameter_samples(self) -> PhysicalParams:
+        if self.config.method == "mean":
+            return self.prior.mean().as_arrays(1)
+        return self.prior.sample(self.rng, self.config.samples)
+
+    def candidates(self, pose: Pose, goal: Pose) -> list[EdgePush]:
+        cfg = self.config
+        edge = far_edge(self.shape, pose, goal)
+        places = np.linspace(0.1, 0.9, cfg.num_locations) if cfg.num_locations > 1 else np.array([0.5])
+        limit = math.radians(cfg.max_angle_deg)
+        angles = np.linspace(-limit, limit, cfg.num_angles) if cfg.num_angles > 1 else np.array([0.0])
+        out = [EdgePush(edge, float(p), float(a), float(d)) for d in cfg.push_distances for p in places for a in angles]
+        if self.candidate_filter is not None:
+            out = [c for c in out if self.candidate_filter(pose, c.to_world(self.shape, pose, cfg.tip_radius))]
+        if cfg.reuse_last and self.last_best is not None:
+            out.append(self.last_best)
+        if not out:
+            raise PushlabError("every candidate push was rejected by the candidate filter")
+        return out
+
+    def plan(self, pose: Pose, goal: Pose) -> Plan:
+        cands = self.candidates(pose, goal)
+        pushes = [c.to_world(self.shape, pose, self.config.tip_radius) for c in cands]
+        samples = self.parameter_samples()
+        n_c, n_s = len(pushes), len(samples)
+        starts = np.repeat(np.array([p.start for p in pushes]), n_s, axis=0)
+        dirs = np.repeat(np.array([p.direction for p in pushes]), n_s)
+        dists = np.repeat(np.array([p.distance for p in pushes]), n_s)
+        out = self.model.rollout(self.shape, np.tile(pose.as_array(), (n_c * n_s, 1)), starts, dirs, dists,
+                                 PhysicalParams.tile(samples, n_c), self.config.tip_radius)
+        finals = out.poses.reshape(n_c, n_s, 3)
+        costs = self.cost(finals, goal.as_array()).mean(axis=1)
+        best = int(np.argmin(costs))
+        self.last_best = cands[best]
+        return Plan(pushes[best], cands[best], float(costs[best]), Pose.from_array(mean_pose(finals[best])),
+                    candidates=n_c, costs=costs)
+
+    def reset(self) -> None:
+        """Forget the last best push (a new experiment)."""
+        self.last_best = None
+
+
+class BaselinePlanner:
+    """The baseline of 4.1.4: middle of the far edge, along start to goal, the whole distance.
+
+    Its prediction is the object translated by the push distance along the push (Table 4.18).
+    """
+
+    def __init__(self, shape: Polygon, tip_radius: float = DEFAULT_TIP_RADIUS, cost: str = "distance"):
+        self.shape = shape
+        self.tip_radius = tip_radius
+        self.cost = get_cost(cost)
+
+    def plan(self, pose: Pose, goal: Pose) -> Plan:
+        edge = far_edge(self.shape, pose, goal)
+        a, b = self.shape.edge_starts[edge], self.shape.edge_ends[edge]
+        contact = pose.to_world(0.5 * (a + b))
+        to_goal = np.array([goal.x - pose.x, goal.y - pose.y])
+        distance = float(np.hypot(*to_goal))
+        direction = math.atan2(to_goal[1], to_goal[0])
+        push = Push.planned(contact, direction, distance, self.tip_radius)
+        predicted = Pose(pose.x + to_goal[0], pose.y + to_goal[1], pose.theta)
+        n = self.shape.normals[edge]
+        angle = float(wrap_angle(direction - (math.atan2(-n[1], -n[0]) + pose.theta)))
+        return Plan(push, EdgePush(edge, 0.5, angle, distance), float(self.cost(predicted.as_array(),
+                                                                                   goal.as_array())), predicted, 1)
+
+    def reset(self) -> None:
+        """The baseline keeps no state between pushes."""
