@@ -125,7 +125,7 @@ class ThesisModel:
             if len(idx) == 0:
                 break
             codes = np.full(n, -1, dtype=np.int8)
-            x, y, th = pose[idx, 0], pose[idx, 1], pose[idx, 2]
+            th = pose[idx, 2]
             p, u, rem = tip[idx], u_all[idx], remaining[idx]
             pl = _rot(p - pose[idx, :2], -th)
             _, sd, nl, _ = nearest_boundary(verts, pl)
