@@ -1,0 +1,34 @@
+# Set-up on a fresh machine: `make demo` and `make test` create .venv and install into it when needed.
+VENV := .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.installed-stamp
+SHARED_MENAGERIE := $(abspath ../shared/menagerie)
+
+# The Panda model: the shared copy when it is there (no internet needed), else the package downloads it.
+ifneq ($(wildcard $(SHARED_MENAGERIE)),)
+export MENAGERIE_ROOT ?= $(SHARED_MENAGERIE)
+endif
+export MUJOCO_GL ?= egl
+
+.PHONY: demo test lint bench clean
+
+$(STAMP): pyproject.toml
+	python3 -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e '.[test]'
+	touch $(STAMP)
+
+demo: $(STAMP)
+	$(VENV)/bin/pushlab demo --out pushlab-demo
+
+lint: $(STAMP)
+	$(VENV)/bin/ruff check src tests benchmarks
+
+test: lint
+	$(PY) -m pytest -q
+
+bench: $(STAMP)
+	$(VENV)/bin/pushlab bench
+
+clean:
+	rm -rf $(VENV) pushlab-demo
