@@ -31,6 +31,9 @@ PUSH_SITE = f"{PREFIX}push_point"
 STYLUS_GEOM = f"{PREFIX}stylus"
 HAND_BODY = f"{PREFIX}hand"
 
+# Collision bits of the arm's geoms: the scene's table (1) and box/pusher (2) bits.
+ARM_BITS = 1 | 2
+
 # Hand frame: the fingertips end 0.1115 m below the hand origin along the hand's z.
 _FINGERTIP_Z = 0.1115
 
@@ -95,8 +98,12 @@ def add_panda(spec: mujoco.MjSpec, mount: PandaMount | None = None) -> mujoco.Mj
     arm = load_panda_spec()
     for key in list(arm.keys):
         arm.delete(key)
+    arm.option.integrator = spec.option.integrator  # the scene's choice wins, without a warning
     for body in arm.bodies:
         body.gravcomp = 1.0
+    for geom in arm.geoms:  # every collision geom of the arm meets the table and the box
+        if geom.contype or geom.conaffinity:
+            geom.contype = geom.conaffinity = ARM_BITS
     hand = arm.body("hand")
     tip_z = _FINGERTIP_Z + mount.stylus_length
     # The stylus runs from inside the closed fingertips down to the push point (hand frame).
@@ -109,6 +116,9 @@ def add_panda(spec: mujoco.MjSpec, mount: PandaMount | None = None) -> mujoco.Mj
         rgba=[0.9, 0.3, 0.1, 1.0],
         mass=0.01,
     )
+    stylus = arm.geom("stylus")
+    stylus.contype = stylus.conaffinity = ARM_BITS
+    stylus.condim = 3
     # Site frame = hand frame turned by pi about x: x forward (push direction), z up.
     hand.add_site(name="push_point", pos=[0.0, 0.0, tip_z], quat=[0.0, 1.0, 0.0, 0.0], size=[0.004, 0, 0])
     frame = spec.worldbody.add_frame(pos=list(mount.base_pos), quat=_yaw_quat(mount.base_yaw))
