@@ -1,0 +1,261 @@
+"""Replay real pushes (MIT push dataset) through the push models and measure their error.
+
+Each push: the object's measured initial pose, the tip's straight path from
+`init_tip_pt` to `final_tip_pt`, tip radius 4.75 mm. Errors are against the measured
+final pose: position error (mm) of the object frame's origin and absolute angle error
+(deg, every difference wrapped to [-pi, pi)). Means are over pushes.
+
+Physics defaults: pusher friction the files' mu (0.25); centre of friction at the
+area centroid of the true outline (uniform steel objects; for tri1-3 the pose frame is
+not the centroid); torque from uniform pressure over the true outline, passed to both
+models as tau = c / R (see `pushlab.params`; R the largest COF-to-vertex distance).
+mu_s and mass are irrelevant quasi-statically (they scale every force alike).
+
+`fit`: per (surface, shape, speed), a seeded random half of the pushes is the training
+split; pusher friction and tau are grid-searched on it (minimising mean mm + mean deg)
+and every predictor, baselines included, is reported on the other half.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+from tqdm import tqdm
+
+from pushlab.data import PushGroup, load_eval_dir, read_shapes
+from pushlab.data.shapes import outline_centroid, outline_signed_distance, shape_polygon
+from pushlab.errors import PushlabError
+from pushlab.geometry import Polygon, wrap_angle
+from pushlab.models import MODEL_NAMES, get_model
+from pushlab.models.contact import first_contact_distance, nearest_boundary
+from pushlab.models.limit_surface import LimitSurfaceModel, torque_ratio
+from pushlab.params import PhysicalParams
+
+MIT_TIP_RADIUS = 0.00475  # m, the dataset's steel pusher
+DEFAULT_MU_S = 0.3  # box-table friction; drops out of quasi-static models
+DEFAULT_MASS = 1.0  # kg; drops out of quasi-static models
+TRAIN_FRACTION = 0.5
+MU_GRID = np.linspace(0.05, 0.8, 10)
+TAU_SCALE_GRID = np.linspace(0.6, 1.5, 10)  # times the uniform-pressure tau
+FIT_MAX_TRAIN = 200  # pushes per group used for the grid search (keeps --fit fast)
+BASELINES = ("file-baseline-quadratic", "file-baseline-poly4", "no-motion")
+
+
+@dataclass(frozen=True)
+class Replay:
+    """One push group made ready for the models (all world frame, m, rad)."""
+
+    group: PushGroup
+    shape: Polygon
+    cof: np.ndarray  # (2,) object frame
+    tau: float  # uniform-pressure tau
+    starts: np.ndarray  # (N, 2), moved out of the outline where needed
+    directions: np.ndarray  # (N,)
+    distances: np.ndarray  # (N,)
+    moved_out: np.ndarray  # (N,) bool: the tip started overlapping the outline and was moved out
+    backed: np.ndarray  # (N,) bool: the tip started in a concavity and was moved back along its path
+
+
+def prepare(group: PushGroup, outline: np.ndarray) -> Replay:
+    """Shape, centre of friction, default tau and the tip paths of one push group."""
+    shape = shape_polygon(group.shape, outline, quiet=True)
+    cof = outline_centroid(outline)
+    c = float(torque_ratio(outline, cof[None])[0])
+    tau = c / shape.max_radius(about=cof)
+    delta = group.final_tip - group.init_tip
+    directions = np.arctan2(delta[:, 1], delta[:, 0])
+    distances = np.hypot(delta[:, 0], delta[:, 1])
+    starts, distances, moved, backed = _move_tips_out(shape, outline, group.init_pose, group.init_tip, directions,
+                                                      distances, MIT_TIP_RADIUS)
+    return Replay(group, shape, cof, tau, starts, directions, distances, moved, backed)
+
+
+def _move_tips_out(shape: Polygon, outline: np.ndarray, poses, tips, directions, distances, radius: float):
+    """Tip starts the models can take: (starts (N, 2), distances (N,), moved (N,), backed (N,)).
+
+    A disc overlapping the true outline (measurement error, up to ~2 mm) is moved out along
+    the boundary normal (`moved`). A disc in a concavity of a non-convex outline (outside the
+    outline, inside its hull) is moved back along its own path until it touches the hull
+    (`backed`): the line of pushing is kept, and the tip then pushes the hull as far as it
+    pushes the real outline after reaching it (the disc travels free in the concavity first).
+    """
+    c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+    rel = tips - poses[:, :2]
+    local = np.stack([c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]], axis=1)
+    moved = outline_signed_distance(outline, local) < radius - 1e-9
+    for _ in range(3):  # near a corner one move can bring the disc close to the next edge
+        closest, sdist, normal, _ = nearest_boundary(shape.vertices, local)
+        step_out = moved & (sdist < radius - 1e-9)
+        if not np.any(step_out):
+            break
+        local = np.where(step_out[:, None], closest + (radius + 1e-7) * normal, local)
+    _, sdist, _, _ = nearest_boundary(shape.vertices, local)
+    backed = (sdist < radius - 1e-9) & ~moved
+    back = np.zeros(len(tips))
+    if np.any(backed):
+        d_local = np.stack([c * np.cos(directions) + s * np.sin(directions),
+                            -s * np.cos(directions) + c * np.sin(directions)], axis=1)
+        # Where the reversed path leaves the hull's offset: the first contact of the reversed ray
+        # from far behind, found as (far - hit distance of a ray coming back).
+        far = 2.0 * shape.max_radius() + 2.0 * radius
+        origin = local[backed] - far * d_local[backed]
+        hit = first_contact_distance(shape.vertices, origin, d_local[backed], np.full(int(backed.sum()), far),
+                                     radius)
+        back[backed] = far - np.where(np.isfinite(hit), hit, far)
+        # The real contact is further along the path: push only as far as the tip really pushes.
+        ccw = outline if _signed_area(outline) > 0 else outline[::-1]
+        real = first_contact_distance(ccw, local[backed], d_local[backed], distances[backed], radius)
+        distances = distances.copy()
+        distances[backed] = np.where(np.isfinite(real), distances[backed] - real, 0.0)
+        local = np.where(backed[:, None], local - back[:, None] * d_local, local)
+    world = poses[:, :2] + np.stack([c * local[:, 0] - s * local[:, 1], s * local[:, 0] + c * local[:, 1]], 1)
+    return world, distances, moved, backed
+
+
+def _signed_area(outline: np.ndarray) -> float:
+    v, w = outline, np.roll(outline, -1, axis=0)
+    return 0.5 * float(np.sum(v[:, 0] * w[:, 1] - v[:, 1] * w[:, 0]))
+
+
+def errors(pred: np.ndarray, truth: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per-push position error (mm) and absolute wrapped angle error (deg)."""
+    pos = 1000.0 * np.hypot(pred[:, 0] - truth[:, 0], pred[:, 1] - truth[:, 1])
+    ang = np.degrees(np.abs(wrap_angle(pred[:, 2] - truth[:, 2])))
+    return pos, ang
+
+
+def _model(name: str):
+    model = get_model(name)
+    if isinstance(model, LimitSurfaceModel):
+        # Read the torque ratio from tau so both models share the same torque parameter.
+        model = dataclasses.replace(model, torque_from="tau")
+    return model
+
+
+def predict(model, replay: Replay, mu_p, tau, index=None) -> np.ndarray:
+    """Final poses (len(index) * K, 3) for K parameter pairs mu_p, tau (arrays (K,) or floats),
+    parameter-major: row k * len(index) + j is push index[j] under parameters k."""
+    g = replay.group
+    idx = np.arange(len(g)) if index is None else np.asarray(index)
+    mu_p, tau = np.atleast_1d(mu_p).astype(float), np.atleast_1d(tau).astype(float)
+    k, n = len(mu_p), len(idx)
+    params = PhysicalParams(mu_s=DEFAULT_MU_S, mu_p=np.repeat(mu_p, n), tau=np.repeat(tau, n),
+                            mass=DEFAULT_MASS, cof_x=replay.cof[0], cof_y=replay.cof[1]).as_arrays(k * n)
+    out = model.rollout(replay.shape, np.tile(g.init_pose[idx], (k, 1)), np.tile(replay.starts[idx], (k, 1)),
+                        np.tile(replay.directions[idx], k), np.tile(replay.distances[idx], k), params,
+                        MIT_TIP_RADIUS)
+    return out.poses
+
+
+def fit(model, replay: Replay, train: np.ndarray) -> tuple[float, float]:
+    """Grid search of (mu_p, tau) minimising mean mm + mean deg on the training pushes."""
+    truth = replay.group.final_pose[train]
+    best = (np.inf, float(replay.group.mu), replay.tau)
+    mu_grid, tau_grid = MU_GRID, TAU_SCALE_GRID * replay.tau
+    for _ in range(2):  # a coarse grid, then a finer one around its best point
+        mus, taus = (a.ravel() for a in np.meshgrid(mu_grid, tau_grid, indexing="ij"))
+        poses = predict(model, replay, mus, taus, train).reshape(len(mus), len(train), 3)
+        for k in range(len(mus)):
+            pos, ang = errors(poses[k], truth)
+            score = float(pos.mean() + ang.mean())
+            if score < best[0]:
+                best = (score, float(mus[k]), float(taus[k]))
+        dmu, dtau = np.diff(mu_grid[:2])[0], np.diff(tau_grid[:2])[0]
+        mu_grid = np.clip(np.linspace(best[1] - dmu, best[1] + dmu, 5), 0.0, None)
+        tau_grid = np.clip(np.linspace(best[2] - dtau, best[2] + dtau, 5), 1e-3, None)
+    return best[1], best[2]
+
+
+def split(n: int, seed: int, key: str) -> tuple[np.ndarray, np.ndarray]:
+    """Seeded train/test split of n pushes; `key` names the group so each group has its own stream."""
+    rng = np.random.default_rng([seed, *key.encode()])
+    perm = rng.permutation(n)
+    cut = int(round(TRAIN_FRACTION * n))
+    return np.sort(perm[:cut]), np.sort(perm[cut:])
+
+
+def _row(model, group: PushGroup, shape: str, pos, ang) -> dict:
+    return {"model": model, "surface": group.surface, "shape": shape, "vel": int(group.vel),
+            "pushes": int(len(pos)), "pos_mm": float(np.mean(pos)), "angle_deg": float(np.mean(ang))}
+
+
+def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, progress: bool | None = None) -> dict:
+    """Replay every push in `data_dir` (the dataset root or its eval folder).
+
+    Returns {"rows": [...], "moved_out": n, "fits": [...]} (rows as the CLI prints them).
+    """
+    for name in models:
+        if name not in MODEL_NAMES:
+            raise PushlabError(f"unknown model {name!r}: allowed {', '.join(MODEL_NAMES)} or all")
+    from pathlib import Path
+
+    root = Path(data_dir)
+    groups = load_eval_dir(root)
+    shapes_path = root / "shapes.json" if (root / "shapes.json").is_file() else root.parent / "shapes.json"
+    outlines = read_shapes(shapes_path)
+    built = {name: _model(name) for name in models}
+    per_push: dict[tuple, tuple] = {}  # (predictor, surface, vel) -> list of (shape, pos, ang)
+    rows, fits, moved, backed = [], [], 0, 0
+    bar = tqdm(total=len(groups) * (len(models) + 1), desc="evaluate", unit="group", disable=progress is False
+               if progress is not None else None, leave=False)
+    for group in groups:
+        if group.shape not in outlines:
+            raise PushlabError(f"shape {group.shape!r} of the eval files is not in {shapes_path}")
+        replay = prepare(group, outlines[group.shape])
+        moved += int(np.sum(replay.moved_out))
+        backed += int(np.sum(replay.backed))
+        train, test = split(len(group), seed, f"{group.surface}/{group.shape}/{group.vel}") if do_fit else (
+            np.array([], int), np.arange(len(group)))
+        truth = group.final_pose[test]
+        predictions = {f"file-baseline-{ls}": group.baselines[ls][test] for ls in ("quadratic", "poly4")
+                       if ls in group.baselines}
+        predictions["no-motion"] = group.init_pose[test]
+        bar.update(1)
+        for name, model in built.items():
+            mu_p, tau = float(group.mu), replay.tau
+            if do_fit:
+                mu_p, tau = fit(model, replay, train[:FIT_MAX_TRAIN])
+                fits.append({"model": name, "surface": group.surface, "shape": group.shape, "vel": int(group.vel),
+                             "mu_p": mu_p, "tau": tau, "tau_uniform": replay.tau, "train": int(len(train))})
+            predictions[name] = predict(model, replay, mu_p, tau, test)
+            bar.update(1)
+        for name, pred in predictions.items():
+            pos, ang = errors(pred, truth)
+            rows.append(_row(name, group, group.shape, pos, ang))
+            per_push.setdefault((name, group.surface, group.vel), [group, [], []])
+            per_push[(name, group.surface, group.vel)][1].append(pos)
+            per_push[(name, group.surface, group.vel)][2].append(ang)
+    bar.close()
+    for (name, _, _), (group, pos, ang) in per_push.items():
+        rows.append(_row(name, group, "all", np.concatenate(pos), np.concatenate(ang)))
+    return {"rows": rows, "moved_out": moved, "concavity_starts": backed, "fits": fits,
+            "split": "test half" if do_fit else "all pushes"}
+
+
+def format_table(result: dict) -> str:
+    """A readable text table: one line per (surface, speed, shape), pos mm / angle deg per predictor."""
+    rows = result["rows"]
+    names = list(dict.fromkeys(r["model"] for r in rows))
+    width = 16
+    lines = []
+    for surface, vel in dict.fromkeys((r["surface"], r["vel"]) for r in rows):
+        lines.append(f"surface {surface}, {vel} mm/s ({result['split']}): mean position error mm / angle error deg")
+        lines.append(f"{'shape':8} {'pushes':>6}  " + " ".join(f"{n[:width]:>{width}}" for n in names))
+        shapes = list(dict.fromkeys(r["shape"] for r in rows if (r["surface"], r["vel"]) == (surface, vel)))
+        for shape in shapes:
+            cells = {r["model"]: r for r in rows if (r["surface"], r["vel"], r["shape"]) == (surface, vel, shape)}
+            n = next(iter(cells.values()))["pushes"]
+            lines.append(f"{shape:8} {n:>6}  " + " ".join(
+                f"{cells[m]['pos_mm']:>7.2f} /{cells[m]['angle_deg']:>6.2f}" if m in cells else " " * width
+                for m in names))
+        lines.append("")
+    lines.append(f"pushes whose tip started overlapping the outline, moved out along the normal first: "
+                 f"{result['moved_out']}")
+    lines.append(f"pushes whose tip started in a concavity (inside the hull), moved back along the path: "
+                 f"{result['concavity_starts']}")
+    for f in result["fits"]:
+        lines.append(f"fit {f['model']} {f['surface']} {f['shape']} v{f['vel']}: mu_p {f['mu_p']:.3f}, "
+                     f"tau {f['tau']:.3f} (uniform {f['tau_uniform']:.3f}), on {f['train']} training pushes")
+    return "\n".join(lines)
