@@ -18,10 +18,12 @@ to the returned spec before `compile_scene` compiles it. Collision bits:
 Support patterns (thesis 4.3.1): ``grid`` puts n x n small spheres at the centres
 of equal cells of the footprint (uniform pressure; flat paper/acrylic/cotton
 bottoms); ``feet`` puts four spheres at the corners, inset by their radius (the
-rubber feet). The centre of friction (5.2.1) is moved by moving the box's centre
-of mass by ``cof_offset`` (object frame, m) -- as a weight placed off-centre in a
-real box would: at rest the pressure centre lies under the centre of mass, and
-with one friction coefficient the centre of friction is the pressure centre.
+rubber feet). The box moves on planar joints (x, y, z slides, yaw hinge; no
+tilt), so the solver shares its weight equally among the support contacts. The
+centre of friction (5.2.1) is moved to ``cof_offset`` (object frame, m) by giving
+the supports friction weights: mu_i = mu_s (1 + a . r_i), a chosen so that the
+friction-weighted centroid sum(mu_i r_i) / sum(mu_i) is the offset while the mean
+of mu_i stays mu_s (a rougher patch on one side of the bottom).
 """
 
 from __future__ import annotations
@@ -86,6 +88,22 @@ class SceneConfig:
         return np.stack([gx.ravel(), gy.ravel()], axis=1)
 
 
+    def support_friction(self) -> np.ndarray:
+        """Friction coefficient of each support contact, shape (n,): mean mu_s, centroid at cof_offset."""
+        pts = self.support_points()
+        second = pts.T @ pts  # sum of r r^T (m^2); the points are centred on the origin
+        a = len(pts) * np.linalg.solve(second, np.asarray(self.cof_offset, float))
+        weights = 1.0 + pts @ a
+        if np.any(weights <= 0.05):
+            raise PushlabError(f"cof_offset {self.cof_offset} needs a negative friction on some support")
+        return self.material.mu_s * weights
+
+    def centre_of_friction(self) -> np.ndarray:
+        """The friction-weighted centroid of the support (object frame, m), equal to cof_offset."""
+        mu = self.support_friction()
+        return mu @ self.support_points() / mu.sum()
+
+
 def build_scene(config: SceneConfig) -> mujoco.MjSpec:
     """The table and the box as an uncompiled MjSpec; pushers attach to it, then `compile_scene`."""
     spec = mujoco.MjSpec()
@@ -109,11 +127,17 @@ def build_scene(config: SceneConfig) -> mujoco.MjSpec:
     w, l, h = config.box_size
     mat = config.material
     box = world.add_body(name="box", pos=[0, 0, 0])
-    box.add_freejoint(name="box_free")
-    # Explicit inertia: a solid box of the material's mass, centre of mass shifted by cof_offset.
+    # Planar joints (x, y, z slides and a yaw hinge), no tilt: with a free joint the box
+    # rocks on its stiff support contacts while spinning and its weight gathers on a few
+    # spheres, which is not the uniform pressure the support is meant to model. The z
+    # slide keeps the weight on the contacts, so friction still follows the normal force.
+    for axis, name in (((1, 0, 0), "box_x"), ((0, 1, 0), "box_y"), ((0, 0, 1), "box_z")):
+        box.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=list(axis))
+    box.add_joint(name="box_yaw", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
+    # Explicit inertia: a solid box of the material's mass.
     box.explicitinertial = True
     box.mass = mat.mass
-    box.ipos = [config.cof_offset[0], config.cof_offset[1], h / 2]
+    box.ipos = [0.0, 0.0, h / 2]
     box.inertia = [mat.mass / 12 * (l * l + h * h), mat.mass / 12 * (w * w + h * h), mat.mass / 12 * (w * w + l * l)]
     hull = box.add_geom(name="box_hull", type=mujoco.mjtGeom.mjGEOM_BOX, size=[w / 2, l / 2, h / 2],
                         pos=[0, 0, h / 2], rgba=[0.85, 0.75, 0.55, 1], mass=0)
@@ -122,11 +146,11 @@ def build_scene(config: SceneConfig) -> mujoco.MjSpec:
     hull.condim = 3
     hull.priority = 2
     radius = FOOT_RADIUS if config.support == "feet" else SUPPORT_RADIUS
-    for i, (x, y) in enumerate(config.support_points()):
+    for i, ((x, y), mu) in enumerate(zip(config.support_points(), config.support_friction(), strict=True)):
         s = box.add_geom(name=f"support{i}", type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[radius, 0, 0],
                          pos=[x, y, radius], rgba=[0.2, 0.2, 0.2, 1], mass=0, group=3)
         s.contype, s.conaffinity = TABLE_BITS, 0
-        s.friction = [mat.mu_s, 0.0, 0.0]
+        s.friction = [float(mu), 0.0, 0.0]
         s.condim = 3
         s.priority = 1  # the support's friction, not the table's, sets mu_s
     # A visible mark on the laser scanner's mount (see scanner.py); no collisions.

@@ -7,7 +7,6 @@ frame hook (for video) every few steps.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 
 import mujoco
@@ -23,9 +22,9 @@ class Sim:
         self.model, self.data = model, data
         self.box_body = model.body("box").id
         self.box_hull = model.geom("box_hull").id
-        joint = model.joint("box_free")
-        self.box_qpos = joint.qposadr[0]
-        self.box_dof = joint.dofadr[0]
+        # The box's planar joints x, y, z (slides) and yaw (hinge) are consecutive.
+        self.box_qpos = model.joint("box_x").qposadr[0]
+        self.box_dof = model.joint("box_x").dofadr[0]
         self.box_geoms = {g for g in range(model.ngeom) if model.geom_bodyid[g] == self.box_body}
         self.frame_hook: Callable[[Sim], None] | None = None
         self.frame_every = 20  # steps between video frames (25 fps at 2 ms)
@@ -50,33 +49,25 @@ class Sim:
 
     def box_pose(self) -> Pose:
         """The box's planar pose in the world frame (its footprint centre on the table)."""
-        q = self.data.qpos[self.box_qpos:self.box_qpos + 7]
-        w, x, y, z = q[3:7]
-        theta = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-        return Pose(float(q[0]), float(q[1]), theta)
+        q = self.data.qpos[self.box_qpos:self.box_qpos + 4]
+        return Pose(float(q[0]), float(q[1]), float(q[3]))
 
     def box_height(self) -> float:
         """Height (m) of the box frame's origin above the table (0 when resting)."""
         return float(self.data.qpos[self.box_qpos + 2])
 
-    def box_tilt(self) -> float:
-        """Angle (rad) between the box's z axis and the world's z axis."""
-        zaxis = self.data.xmat[self.box_body].reshape(3, 3)[:, 2]
-        return float(math.acos(min(1.0, max(-1.0, zaxis[2]))))
-
     def set_box_pose(self, pose: Pose) -> None:
         """Put the box at rest at `pose`, resting on the table (support just touching)."""
         q = self.data.qpos
         a = self.box_qpos
-        q[a:a + 3] = [pose.x, pose.y, 0.0]
-        q[a + 3:a + 7] = [math.cos(pose.theta / 2), 0.0, 0.0, math.sin(pose.theta / 2)]
-        self.data.qvel[self.box_dof:self.box_dof + 6] = 0.0
+        q[a:a + 4] = [pose.x, pose.y, 0.0, pose.theta]
+        self.data.qvel[self.box_dof:self.box_dof + 4] = 0.0
         mujoco.mj_forward(self.model, self.data)
 
     def box_speed(self) -> tuple[float, float]:
         """Linear (m/s) and angular (rad/s) speed of the box."""
-        v = self.data.qvel[self.box_dof:self.box_dof + 6]
-        return float(np.linalg.norm(v[:3])), float(np.linalg.norm(v[3:]))
+        v = self.data.qvel[self.box_dof:self.box_dof + 4]
+        return float(np.linalg.norm(v[:3])), float(abs(v[3]))
 
     def contacts_with_box(self, geoms) -> list[int]:
         """Indices of active contacts between any geom in `geoms` and the box hull."""
