@@ -1,0 +1,150 @@
+"""`World`: the MuJoCo truth the feedback loop acts on (observe, execute, true_pose).
+
+Deterministic for a seed: every random draw (actuation noise, scan phase and range
+noise) comes from one `numpy.random.Generator` seeded by `seed`.
+
+Actuation noise (on by default as in the experiments, off in tests): the push
+start gets Gaussian noise of `START_NOISE` m per axis and the direction
+`DIRECTION_NOISE` rad -- the order of a PR2 arm's repeatability under Cartesian
+control of the gripper knuckle.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+
+from pushlab.errors import PushlabError
+from pushlab.geometry import Polygon, Pose
+from pushlab.push import DEFAULT_TIP_RADIUS, Push
+from pushlab.world.pusher import Pusher, TipPusher
+from pushlab.world.scanner import DEFAULT_RANGE_NOISE, LaserScanner
+from pushlab.world.scene import DEFAULT_BOX_SIZE, SceneConfig, build_scene, compile_scene
+from pushlab.world.sim import Sim
+from pushlab.world.tracker import TopFaceTracker
+
+START_NOISE = 0.002  # m, standard deviation per axis of the push start
+DIRECTION_NOISE = math.radians(1.0)  # rad, standard deviation of the push direction
+SCANS_PER_OBSERVATION = 5  # thesis 4.2 averages five perceived poses
+PERCEPTIONS = ("laser", "perfect")
+ORIGIN = Pose(0.0, 0.0, 0.0)
+
+
+def video_available() -> tuple[bool, str]:
+    """Whether offscreen rendering works here: (True, "") or (False, one-line reason)."""
+    if os.environ.get("MUJOCO_GL", "") not in ("egl", "osmesa", "glfw"):
+        return False, "no GL backend: set MUJOCO_GL=egl (or osmesa) to record video"
+    try:
+        import mujoco
+
+        model = mujoco.MjModel.from_xml_string("<mujoco><worldbody><geom size='0.1'/></worldbody></mujoco>")
+        with mujoco.Renderer(model, 16, 16) as r:
+            r.update_scene(mujoco.MjData(model))
+            r.render()
+    except Exception as exc:  # any backend failure means no video, reported in one line
+        first = str(exc).splitlines()[0] if str(exc) else ""
+        return False, f"offscreen rendering failed ({type(exc).__name__}: {first})"
+    return True, ""
+
+
+class World:
+    """The table, the box and a pusher in MuJoCo; the loop's world interface.
+
+    material: paper | acrylic | cotton | rubber; seed: int; start_pose: world frame
+    (m, rad); perception: "laser" (scanner + tracker, 5 scans averaged) or
+    "perfect" (the true pose); actuation_noise: bool; tip_radius (m); box_size
+    (width, length, height) in m; support: "grid" | "feet" | None (feet for rubber);
+    cof_offset: centre of friction in the object frame (m); pusher: "tip" or a
+    `Pusher` object; video: record frames for `save_gif`.
+    """
+
+    def __init__(self, material: str = "paper", seed: int = 0, start_pose: Pose = ORIGIN,
+                 perception: str = "laser", actuation_noise: bool = True, tip_radius: float = DEFAULT_TIP_RADIUS,
+                 box_size=DEFAULT_BOX_SIZE, support: str | None = None, cof_offset=(0.0, 0.0),
+                 pusher: str | Pusher = "tip", video: bool = False, range_noise: float = DEFAULT_RANGE_NOISE,
+                 grid_n: int = 6):
+        if perception not in PERCEPTIONS:
+            raise PushlabError(f"unknown perception {perception!r}: allowed {', '.join(PERCEPTIONS)}")
+        self.config = SceneConfig.make(material, box_size, support, grid_n, cof_offset)
+        if pusher == "tip":
+            pusher = TipPusher(tip_radius)
+        elif not isinstance(pusher, Pusher):
+            raise PushlabError(f"unknown pusher {pusher!r}: allowed 'tip' or a pushlab.world.pusher.Pusher")
+        self.pusher = pusher
+        self.rng = np.random.default_rng(seed)
+        self.perception, self.actuation_noise = perception, bool(actuation_noise)
+        w, l, h = self.config.box_size
+        self.shape = Polygon.box(w, l)
+        self.spec = build_scene(self.config)
+        self.pusher.attach(self.spec, self.config)
+        model, data = compile_scene(self.spec)
+        self.sim = Sim(model, data)
+        self.pusher.bind(self.sim)
+        self.scanner = LaserScanner(range_noise)
+        self.tracker = TopFaceTracker(w, l, h)
+        self.frames: list[np.ndarray] = []
+        self._renderer = None
+        if video:
+            ok, reason = video_available()
+            if not ok:
+                raise RuntimeError(reason)
+            import mujoco
+
+            self._renderer = mujoco.Renderer(model, 240, 320)
+            self.sim.frame_hook = self._grab
+        self.reset(start_pose)
+
+    def reset(self, pose: Pose) -> None:
+        """Put the box at rest at `pose` (world, m, rad), pusher parked; the tracker starts from `pose`."""
+        self.pusher.park(self.sim)
+        self.sim.set_box_pose(pose)
+        self.sim.settle(max_time=0.3)
+        self._estimate = pose
+
+    def true_pose(self) -> Pose:
+        """The box's true planar pose (world frame, m, rad)."""
+        return self.sim.box_pose()
+
+    def observe(self) -> Pose:
+        """The perceived pose (world frame): 5 tracker fits averaged, or the true pose when perfect."""
+        if self.perception == "perfect":
+            return self.true_pose()
+        m, d = self.sim.model, self.sim.data
+        fits = [self.tracker.fit(self.scanner.scan(m, d, self.rng), self._estimate)
+                for _ in range(SCANS_PER_OBSERVATION)]
+        self._estimate = self.tracker.average([f for f in fits if f is not None], self._estimate)
+        return self._estimate
+
+    def noisy(self, push: Push) -> Push:
+        """The push the pusher really makes: start and direction perturbed when actuation noise is on."""
+        if not self.actuation_noise:
+            return push
+        dx, dy = self.rng.normal(0.0, START_NOISE, 2)
+        ddir = self.rng.normal(0.0, DIRECTION_NOISE)
+        return Push((push.start[0] + dx, push.start[1] + dy), push.direction + ddir, push.distance)
+
+    def execute(self, push: Push) -> str | None:
+        """Run one push, retract, let the box settle; a fault text or None."""
+        fault = self.pusher.execute(self.sim, self.noisy(push))
+        self.sim.settle()
+        return fault
+
+    def rollout(self, pose: Pose, push: Push) -> Pose:
+        """Reset the box to `pose`, run `push` (with the world's actuation noise setting), return the settled pose."""
+        self.reset(pose)
+        self.execute(push)
+        return self.true_pose()
+
+    def _grab(self, sim: Sim) -> None:
+        self._renderer.update_scene(sim.data, camera="overview")
+        self.frames.append(self._renderer.render().copy())
+
+    def save_gif(self, path, fps: int = 25) -> None:
+        """Write the recorded frames (World(video=True)) as a GIF at `path`."""
+        if not self.frames:
+            raise PushlabError("no video frames recorded: create the World with video=True and run a push")
+        import imageio.v2 as imageio
+
+        imageio.mimsave(path, self.frames, duration=1.0 / fps, loop=0)
