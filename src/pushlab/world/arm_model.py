@@ -115,6 +115,7 @@ def add_panda(spec: mujoco.MjSpec, mount: PandaMount | None = None) -> mujoco.Mj
         pos=[0.0, 0.0, tip_z - half],
         rgba=[0.9, 0.3, 0.1, 1.0],
         mass=0.01,
+        group=2,  # drawn like the arm's visual meshes; the laser scanner sees group 0 only
     )
     stylus = arm.geom("stylus")
     stylus.contype = stylus.conaffinity = ARM_BITS
@@ -185,4 +186,4 @@ def _descends(model: mujoco.MjModel, body: int, root: int) -> bool:
 
 
 # A folded pose, arm drawn back over its base: out of the scanner's view (rad, joint1..7).
-RETRACT_Q = np.array([0.0, -1.2, 0.0, -2.8, 0.0, 1.75, 0.785])
+RETRACT_Q = np.array([0.0, -1.76, 0.0, -2.6, 0.0, 1.2, 0.785])
