@@ -25,7 +25,7 @@ thesis's robot planned against its perceived box.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import mujoco
 import numpy as np
@@ -92,12 +92,18 @@ class PandaSettings:
 
 
 class PandaPusher:
-    """The world's Pusher (see pusher.py) made of the menagerie's Panda; `seed` fixes OMPL's draws."""
+    """The world's Pusher (see pusher.py) made of the menagerie's Panda.
+
+    settings: PandaSettings; seed: for the numpy Generator handed to the planners;
+    tip_radius (m): when given, the stylus radius (else the mount's).
+    """
 
     name = "panda"
 
-    def __init__(self, settings: PandaSettings | None = None, seed: int = 0):
+    def __init__(self, settings: PandaSettings | None = None, seed: int = 0, tip_radius: float | None = None):
         self.settings = settings or PandaSettings()
+        if tip_radius is not None:
+            self.settings = replace(self.settings, mount=replace(self.settings.mount, stylus_radius=float(tip_radius)))
         self.rng = np.random.default_rng(seed)
         self.box_height = 0.07
         self.log: list[dict] = []  # one record per executed push
