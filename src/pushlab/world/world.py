@@ -70,8 +70,12 @@ class World:
         self.config = SceneConfig.make(material, box_size, support, grid_n, cof_offset)
         if pusher == "tip":
             pusher = TipPusher(tip_radius)
+        elif pusher == "panda":  # the Franka Panda arm (pushlab.world.panda), issue 5
+            from pushlab.world.panda import PandaPusher
+
+            pusher = PandaPusher(seed=seed, tip_radius=tip_radius)
         elif not isinstance(pusher, Pusher):
-            raise PushlabError(f"unknown pusher {pusher!r}: allowed 'tip' or a pushlab.world.pusher.Pusher")
+            raise PushlabError(f"unknown pusher {pusher!r}: allowed 'tip', 'panda' or a pushlab.world.pusher.Pusher")
         self.pusher = pusher
         self.rng = np.random.default_rng(seed)
         self.perception, self.actuation_noise = perception, bool(actuation_noise)
