@@ -54,6 +54,15 @@ def _sign(x):
     return 1.0 if x > 0 else (-1.0 if x < 0 else 0.0)
 
 
+def _steps_left(remaining, step):
+    """The number of steps of at most `step` (m) that cover `remaining` (m), as the push loop counts them."""
+    k = 0
+    while remaining > 1e-12:
+        remaining -= min(step, remaining)
+        k += 1
+    return k
+
+
 def _wrap(a):
     return (a + math.pi) % (2.0 * math.pi) - math.pi
 
@@ -193,6 +202,7 @@ def rollout_one(vertices, pose, start, direction, distance, mu_s, mu_p, tau, mas
         half = math.atan(mu_p)
         vote = _sign(_sign(_cross(gc, cc)) + _sign(_cross(gc, _rot(n_in, half)))
                      + _sign(_cross(gc, _rot(n_in, -half))))
+        n_steps = 1
         if state == TRANSLATION_AND_ROTATION:
             cg = _sub(g, p)
             l_cg = _norm(cg)
@@ -210,6 +220,11 @@ def rollout_one(vertices, pose, start, direction, distance, mu_s, mu_p, tau, mas
             phi = math.atan2(_cross(n, q), _dot(n, q))
             ang = vote * abs(_wrap(phi - s0 * math.acos(min(h_line / _norm(q), 1.0))))
         elif state == TRANSLATION_ONLY:
+            # The tip-box geometry stays as it is, so every later step would decide the same:
+            # the rest of the push is one segment, recorded as one TRANSLATION_ONLY per step.
+            n_steps = _steps_left(remaining, step)
+            h = remaining
+            cc = _scale(u, h)
             g_new, ang = _add(g, cc), 0.0
         else:
             g_new, ang = g, 0.0
@@ -217,7 +232,7 @@ def rollout_one(vertices, pose, start, direction, distance, mu_s, mu_p, tau, mas
         x, y, th = origin[0], origin[1], th + ang
         p = _add(p, cc)
         remaining -= h
-        modes.append(state)
+        modes.extend([state] * n_steps)
         # No-penetration rule: where the state would let the tip into the box, the box gives way
         # along the contact normal by the depth (the tip slips along the edge).
         _, sd, nl = nearest_boundary(vertices, _rot(_sub(p, (x, y)), -th))

@@ -1,0 +1,293 @@
+"""Compiled (numba) kernel of the thesis model: one loop over the batch, scalar code inside.
+
+The model is the one documented in `pushlab.models.thesis` and written out
+line by line in `pushlab.models.reference`; this is the same arithmetic,
+rearranged for speed:
+- all vectors are pairs of float locals (no arrays inside the loop);
+- the polygon's edge vectors, unit normals and 1/|edge|^2 are computed once;
+- per push, atan(mu_p), its cosine and sine, R and mu_s m g are computed once;
+- the object's cos/sin(theta) are carried and updated by the turn of each step
+  (cos and sin of the turn come from the step's own geometry, no trig call);
+- the boundary query made after a step (no-penetration rule) is carried into
+  the next step, where it is the same query of the same configuration;
+- a TRANSLATION_ONLY step leaves the tip-object geometry unchanged, so the state
+  would be re-decided the same way at every later step: the rest of the push is
+  one exact segment (the reference does the same, recording one mode per step).
+
+Frames: the object's vertices are in the object frame (m); poses, tip positions
+and directions are in the world frame (m, rad). Single-threaded and
+deterministic; compiled once and cached on disk (`cache=True`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from pushlab.models.base import (
+    NO_CONTACT,
+    RESTING,
+    ROTATION_ONLY,
+    TRANSLATION_AND_ROTATION,
+    TRANSLATION_ONLY,
+)
+
+
+@njit(cache=True)
+def count_steps(remaining, step):
+    """The number of steps of at most `step` (m) the push loop makes over `remaining` (m)."""
+    k = 0
+    while remaining > 1e-12:
+        remaining -= min(step, remaining)
+        k += 1
+    return k
+
+
+@njit(cache=True)
+def _nearest(vx, vy, ex, ey, enx, eny, inv_ll, px, py):
+    """Signed distance (m, negative inside) and outward unit normal of object-frame point (px, py)."""
+    best_d2 = np.inf
+    best_i = 0
+    best_t = 0.0
+    bdx = 0.0
+    bdy = 0.0
+    inside = True
+    for i in range(vx.shape[0]):
+        rx = px - vx[i]
+        ry = py - vy[i]
+        if rx * enx[i] + ry * eny[i] > 0.0:
+            inside = False
+        t = (rx * ex[i] + ry * ey[i]) * inv_ll[i]
+        t = min(max(t, 0.0), 1.0)
+        dx = rx - t * ex[i]
+        dy = ry - t * ey[i]
+        d2 = dx * dx + dy * dy
+        if d2 < best_d2:
+            best_d2, best_i, best_t, bdx, bdy = d2, i, t, dx, dy
+    d = math.sqrt(best_d2)
+    if inside or (0.0 < best_t < 1.0) or d <= 1e-12:
+        nx, ny = enx[best_i], eny[best_i]
+    else:
+        nx, ny = bdx / d, bdy / d
+    return (-d if inside else d), nx, ny
+
+
+@njit(cache=True)
+def _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, sx, sy, dx, dy, r):
+    """Travel (m) of the tip centre from (sx, sy) along unit (dx, dy), object frame, until the disc of
+    radius r touches the polygon (an offset edge or a vertex arc); inf if never. The start is clear."""
+    best = np.inf
+    for i in range(vx.shape[0]):
+        dn = dx * enx[i] + dy * eny[i]
+        if dn < -1e-15:
+            ax = vx[i] + r * enx[i]
+            ay = vy[i] + r * eny[i]
+            t = ((ax - sx) * enx[i] + (ay - sy) * eny[i]) / dn
+            u = ((sx + dx * t - ax) * ex[i] + (sy + dy * t - ay) * ey[i]) * inv_ll[i]
+            if t >= 0.0 and 0.0 <= u <= 1.0 and t < best:
+                best = t
+        rx = sx - vx[i]
+        ry = sy - vy[i]
+        b = rx * dx + ry * dy
+        disc = b * b - (rx * rx + ry * ry - r * r)
+        if disc >= 0.0:
+            root = -b - math.sqrt(disc)
+            if 0.0 <= root < best:
+                best = root
+    return best
+
+
+@njit(cache=True)
+def _sign(v):
+    return 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
+
+
+@njit(cache=True)
+def _edge_force(fx, fy, e1x, e1y, e2x, e2y, ok1, ok2):
+    """Alg 2.1's cone-edge force opposing (fx, fy): the smaller of the two admissible edge forces
+    (e1 on a tie). ok1/ok2: the edge points within 90 deg of the tip's motion. Returns (exists, gx, gy)."""
+    m = math.sqrt(fx * fx + fy * fy)
+    sm = m if m > 0.0 else 1.0
+    c1 = -(e1x * fx + e1y * fy) / sm
+    c2 = -(e2x * fx + e2y * fy) / sm
+    ok1 = ok1 and c1 > 1e-12
+    ok2 = ok2 and c2 > 1e-12
+    if ok1 and (not ok2 or m / c1 <= m / c2):
+        return True, e1x * (m / c1), e1y * (m / c1)
+    if ok2:
+        return True, e2x * (m / c2), e2y * (m / c2)
+    return False, 0.0, 0.0
+
+
+@njit(cache=True)
+def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, mass, cof_x, cof_y, r, step,
+                  contact_tol, count_tol, gravity, out_poses, out_slips, modes, n_modes, record):
+    """Push every object of the batch; fills out_poses (B, 3), out_slips (B,) and, if record, modes (B, S)
+    and n_modes (B,) (modes pre-filled with -1; steps beyond its S are counted in n_modes, not written)."""
+    nv = verts.shape[0]
+    vx = verts[:, 0].copy()
+    vy = verts[:, 1].copy()
+    ex = np.empty(nv)
+    ey = np.empty(nv)
+    enx = np.empty(nv)
+    eny = np.empty(nv)
+    inv_ll = np.empty(nv)
+    for i in range(nv):
+        j = (i + 1) % nv
+        ex[i] = vx[j] - vx[i]
+        ey[i] = vy[j] - vy[i]
+        ln = math.hypot(ex[i], ey[i])
+        enx[i] = ey[i] / ln
+        eny[i] = -ex[i] / ln
+        inv_ll[i] = 1.0 / (ex[i] * ex[i] + ey[i] * ey[i])
+    r_contact = r + contact_tol
+    cap = modes.shape[1]
+
+    for b in range(poses.shape[0]):
+        x, y, th = poses[b, 0], poses[b, 1], poses[b, 2]
+        c, s = math.cos(th), math.sin(th)
+        px, py = starts[b, 0], starts[b, 1]
+        ux, uy = math.cos(directions[b]), math.sin(directions[b])
+        rem = distances[b]
+        cfx, cfy = cof_x[b], cof_y[b]
+        r_max = 0.0
+        for i in range(nv):
+            r_max = max(r_max, math.hypot(vx[i] - cfx, vy[i] - cfy))
+        weight = mu_s[b] * mass[b] * gravity
+        torque = tau[b] * weight * r_max
+        half = math.atan(mu_p[b])
+        ch, sh = math.cos(half), math.sin(half)
+        slips = 0
+        k = 0
+        known = False  # the boundary query (sd, nl, pl) of the current configuration is at hand
+        sd = nlx = nly = plx = ply = 0.0
+        while rem > 1e-12:
+            if not known:
+                wx, wy = px - x, py - y
+                plx, ply = c * wx + s * wy, -s * wx + c * wy
+                sd, nlx, nly = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, plx, ply)
+            known = False
+            if sd > r_contact:  # free motion, to the exact moment of contact
+                travel = _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, plx, ply, c * ux + s * uy,
+                                      -s * ux + c * uy, r)
+                travel = min(travel, rem)
+                px += ux * travel
+                py += uy * travel
+                rem -= travel
+                if record and k < cap:
+                    modes[b, k] = NO_CONTACT
+                k += 1
+                continue
+            h = min(step, rem)
+            nx, ny = c * nlx - s * nly, s * nlx + c * nly  # outward normal, world
+            if ux * nx + uy * ny >= 0.0:  # the tip slides off or leaves: the box stays
+                px += ux * h
+                py += uy * h
+                rem -= h
+                if record and k < cap:
+                    modes[b, k] = NO_CONTACT
+                k += 1
+                continue
+            ccx, ccy = ux * h, uy * h
+            gx, gy = x + c * cfx - s * cfy, y + s * cfx + c * cfy  # centre of friction, world
+            gcx, gcy = px - r * nx - gx, py - r * ny - gy  # G to the contact point on the box
+            l_gc = math.hypot(gcx, gcy)
+            if l_gc > 1e-12:
+                ghx, ghy = gcx / l_gc, gcy / l_gc
+            else:
+                ghx, ghy, l_gc = nx, ny, 1e-12
+            fsx, fsy = ghx * weight, ghy * weight
+            if fsx * ccx + fsy * ccy > 0.0:
+                fsx, fsy = -fsx, -fsy
+            fm = torque / l_gc
+            frx, fry = ghy * fm, -ghx * fm
+            turn = (gcx * fry - gcy * frx) * (gcx * ccy - gcy * ccx)
+            sg = -_sign(turn)
+            frx, fry = frx * sg, fry * sg
+            # Algorithm 2.1: the state.
+            nix, niy = -nx, -ny
+            f0x, f0y = -(fsx + frx), -(fsy + fry)
+            e1x, e1y = ch * nix - sh * niy, sh * nix + ch * niy
+            e2x, e2y = ch * nix + sh * niy, -sh * nix + ch * niy
+            ok1 = e1x * ccx + e1y * ccy > 0.0
+            ok2 = e2x * ccx + e2y * ccy > 0.0
+            if f0x * nix + f0y * niy >= math.hypot(f0x, f0y) * ch:
+                state = TRANSLATION_AND_ROTATION
+            else:
+                state = RESTING
+                fr_norm = math.hypot(frx, fry)
+                fs_norm = math.hypot(fsx, fsy)
+                if fr_norm == 0.0:
+                    state = ROTATION_ONLY
+                else:
+                    ok, fx, fy = _edge_force(frx, fry, e1x, e1y, e2x, e2y, ok1, ok2)
+                    if ok and math.hypot(fx + frx, fy + fry) < fs_norm:
+                        state = ROTATION_ONLY
+                if state == RESTING:
+                    ok, fx, fy = _edge_force(fsx, fsy, e1x, e1y, e2x, e2y, ok1, ok2)
+                    if ok and math.hypot(fx + fsx, fy + fsy) < fr_norm:
+                        state = TRANSLATION_ONLY
+            n_rec = 1
+            if state == TRANSLATION_ONLY:  # geometry unchanged: the rest of the push in one segment
+                n_rec = count_steps(rem, step)
+                h = rem
+                x += ux * h
+                y += uy * h
+            elif state == TRANSLATION_AND_ROTATION or state == ROTATION_ONLY:
+                vote = _sign(_sign(gcx * ccy - gcy * ccx) + _sign(gcx * e1y - gcy * e1x)
+                             + _sign(gcx * e2y - gcy * e2x))
+                if state == TRANSLATION_AND_ROTATION:  # Fig 2-9: G moves along CG, turns about it
+                    cgx, cgy = gx - px, gy - py
+                    l_cg = math.hypot(cgx, cgy)
+                    cos_a = (cgx * ccx + cgy * ccy) / (l_cg * h)
+                    sin_a = (cgx * ccy - cgy * ccx) / (l_cg * h)
+                    l_new = h * cos_a + math.sqrt(max(l_cg * l_cg - (h * sin_a) ** 2, 0.0))
+                    gnx, gny = px + cgx * (l_new / l_cg), py + cgy * (l_new / l_cg)
+                    v1x, v1y = px - gnx, py - gny
+                    v2x, v2y = v1x + ccx, v1y + ccy
+                    den = math.hypot(v1x, v1y) * math.hypot(v2x, v2y)
+                    ca = min(max((v1x * v2x + v1y * v2y) / den, -1.0), 1.0)
+                    ang = vote * math.acos(ca)
+                    sa = vote * abs(v1x * v2y - v1y * v2x) / den if ca < 1.0 else 0.0
+                else:  # Fig 2-6: turn about G keeping the tip on the edge's offset line
+                    gnx, gny = gx, gy
+                    h_line = (px - gx) * nx + (py - gy) * ny
+                    s0 = 1.0 if nx * (py - gy) - ny * (px - gx) >= 0.0 else -1.0
+                    qx, qy = px + ccx - gx, py + ccy - gy
+                    phi = math.atan2(nx * qy - ny * qx, nx * qx + ny * qy)
+                    a = phi - s0 * math.acos(min(h_line / math.hypot(qx, qy), 1.0))
+                    a = (a + math.pi) % (2.0 * math.pi) - math.pi
+                    ang = vote * abs(a)
+                    ca, sa = math.cos(ang), math.sin(ang)
+                ox, oy = x - gx, y - gy
+                x, y = gnx + ca * ox - sa * oy, gny + sa * ox + ca * oy
+                th += ang
+                c, s = c * ca - s * sa, s * ca + c * sa
+            px += ux * h
+            py += uy * h
+            rem -= h
+            if record:
+                for j in range(k, min(k + n_rec, cap)):
+                    modes[b, j] = state
+            k += n_rec
+            # No-penetration rule: the box gives way along the contact normal by the depth.
+            wx, wy = px - x, py - y
+            plx, ply = c * wx + s * wy, -s * wx + c * wy
+            sd, nlx, nly = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, plx, ply)
+            if sd < r:
+                depth = r - sd
+                x -= (c * nlx - s * nly) * depth
+                y -= (s * nlx + c * nly) * depth
+                plx += nlx * depth
+                ply += nly * depth
+                sd = r
+                if depth > count_tol:
+                    slips += 1
+            known = True
+        out_poses[b, 0] = x
+        out_poses[b, 1] = y
+        out_poses[b, 2] = (th + math.pi) % (2.0 * math.pi) - math.pi
+        out_slips[b] = slips
+        n_modes[b] = k
