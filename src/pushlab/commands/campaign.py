@@ -1,0 +1,92 @@
+"""`pushlab campaign`: run the Chapter 4 grid of experiments into an SQLite result store."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+
+from pushlab.errors import PushlabError
+from pushlab.experiments.config import (
+    COSTS,
+    MATERIALS,
+    METHODS,
+    PUSHERS,
+    CampaignConfig,
+    parse_cof_offset,
+    parse_names,
+    parse_push_distances,
+)
+from pushlab.experiments.runner import run_campaign
+from pushlab.experiments.store import ResultStore
+
+HELP = "Run the thesis Chapter 4 campaign (methods x costs x materials, plus the baseline) into SQLite."
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--out", required=True, help="result store (SQLite); refused if it exists, unless --resume")
+    parser.add_argument("--trials", default="10", help="trials per cell (default 10)")
+    parser.add_argument("--workers", default=None, help="local worker processes (default: the number of cores)")
+    parser.add_argument("--dask", default=None, metavar="ADDRESS", help="run on this Dask scheduler instead")
+    parser.add_argument("--resume", action="store_true", help="continue an existing store, skipping finished trials")
+    parser.add_argument("--seed", default="0", help="campaign seed (default 0)")
+    parser.add_argument("--materials", default=",".join(MATERIALS), help=f"subset of {','.join(MATERIALS)}")
+    parser.add_argument("--methods", default=",".join(METHODS), help=f"subset of {','.join(METHODS)}")
+    parser.add_argument("--costs", default=",".join(COSTS), help=f"subset of {','.join(COSTS)}")
+    parser.add_argument("--pusher", default="tip", help=f"one of {', '.join(PUSHERS)} (default tip)")
+    parser.add_argument("--cof-offset", action="append", default=None, metavar="DX,DY",
+                        help="true centre-of-friction offset in m, box frame (5.2.1); repeat for a grid dimension")
+    parser.add_argument("--push-distances", default="0.04", metavar="D[,D...]",
+                        help="push distances in m (5.2.2): one cell per item; '+' joins a candidate list")
+    # Hidden: test and quick-run settings (they are part of the configuration hash).
+    parser.add_argument("--world", default="mujoco", help=argparse.SUPPRESS)
+    parser.add_argument("--perception", default="laser", help=argparse.SUPPRESS)
+    parser.add_argument("--samples", default="100", help=argparse.SUPPRESS)
+    parser.add_argument("--max-pushes", default="15", help=argparse.SUPPRESS)
+    parser.add_argument("--no-progress", action="store_true", help=argparse.SUPPRESS)
+
+
+def _int(text: str, what: str, low: int) -> int:
+    try:
+        value = int(text)
+    except (TypeError, ValueError):
+        raise PushlabError(f"malformed integer {text!r} for {what}") from None
+    if value < low:
+        raise PushlabError(f"{what} must be at least {low}, got {value}")
+    return value
+
+
+def config_from_args(args) -> CampaignConfig:
+    """The campaign configuration named by the arguments; bad input raises PushlabError naming it."""
+    offsets = tuple(dict.fromkeys(parse_cof_offset(t) for t in (args.cof_offset or ["0,0"])))
+    return CampaignConfig(
+        materials=parse_names(args.materials, "material", MATERIALS),
+        methods=parse_names(args.methods, "method", METHODS),
+        costs=parse_names(args.costs, "cost", COSTS),
+        trials=_int(args.trials, "--trials", 1),
+        seed=_int(args.seed, "--seed", 0),
+        pusher=args.pusher,
+        cof_offsets=offsets,
+        push_distance_sets=parse_push_distances(args.push_distances),
+        world=args.world,
+        perception=args.perception,
+        samples=_int(args.samples, "--samples", 1),
+        max_pushes=_int(args.max_pushes, "--max-pushes", 1),
+    )
+
+
+def run(args) -> int:
+    config = config_from_args(args)
+    workers = _int(args.workers, "--workers", 1) if args.workers is not None else (os.cpu_count() or 1)
+    store = ResultStore.create(args.out, resume=args.resume)
+    try:
+        store.set_meta("campaign", {**config.__dict__, "argv": sys.argv[1:]})
+        t0 = time.perf_counter()
+        counts = run_campaign(config, store, workers=workers, dask_address=args.dask, progress=not args.no_progress)
+        wall = time.perf_counter() - t0
+    finally:
+        store.close()
+    print(json.dumps({**counts, "wall_s": round(wall, 1), "out": str(args.out)}))
+    return 0

@@ -1,0 +1,1 @@
+"""Chapter 4 reproduced: campaign configuration, trials, result store, runner, tables, figures, report."""

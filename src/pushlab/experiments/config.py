@@ -1,0 +1,203 @@
+"""The campaign of thesis Chapter 4: its configuration, its grid of cells, and each trial's seed.
+
+A *cell* is one combination of the grid (material x method x cost x centre-of-
+friction offset x push-distance set); the baseline (4.1.4) is one cell per
+material and offset, with no cost and no push distance. A trial is (cell,
+trial index); its seed is `SeedSequence([seed, cell code, trial index])`, the
+cell code a stable hash of the cell's grid values, so filtering the grid never
+changes any other cell's numbers. Worker and cluster settings are not part of
+the configuration and never enter a hash.
+
+Push distances (5.2.2): `--push-distances 0.02,0.04,0.08` is a grid dimension,
+one cell per comma-separated item, so the report can compare lengths and
+success by push distance; an item may itself be a `+`-joined candidate list
+(`0.04,0.02+0.04+0.08`), in which case the planner chooses among those
+distances each push (the "more freedom" 5.2.2 speaks of).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from pushlab.errors import PushlabError
+
+MATERIALS = ("paper", "acrylic", "cotton", "rubber")
+METHODS = ("sampling", "mean", "baseline")
+COSTS = ("distance", "safety")
+PUSHERS = ("tip", "panda")
+WORLDS = ("mujoco", "model")
+PERCEPTIONS = ("laser", "perfect")
+DEFAULT_PUSH_DISTANCES = ((0.04,),)  # 4.1.3: one fixed 4 cm push
+
+
+@dataclass(frozen=True)
+class Cell:
+    """One cell of the grid plus the campaign-wide settings a trial needs (all hashed).
+
+    cof_offset: true centre of friction offset in the box frame (m); push_distances: the
+    planner's candidate push distances (m), empty for the baseline; samples: parameter
+    samples per candidate for the sampling method.
+    """
+
+    material: str
+    method: str
+    cost: str | None
+    cof_offset: tuple[float, float] = (0.0, 0.0)
+    push_distances: tuple[float, ...] = (0.04,)
+    pusher: str = "tip"
+    world: str = "mujoco"
+    perception: str = "laser"
+    samples: int = 100
+    max_pushes: int = 15
+    seed: int = 0
+
+    def grid_values(self) -> dict:
+        """The values that name the cell within a campaign (no seed, no campaign-wide settings)."""
+        return {"material": self.material, "method": self.method, "cost": self.cost,
+                "cof_offset": list(self.cof_offset), "push_distances": list(self.push_distances)}
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["cof_offset"] = list(self.cof_offset)
+        d["push_distances"] = list(self.push_distances)
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict) -> Cell:
+        d = dict(d)
+        d["cof_offset"] = tuple(float(v) for v in d["cof_offset"])
+        d["push_distances"] = tuple(float(v) for v in d["push_distances"])
+        return cls(**d)
+
+    @property
+    def hash(self) -> str:
+        """The configuration hash: sha256 (hex, 16 chars) of every field, seed included."""
+        return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:16]
+
+    @property
+    def code(self) -> int:
+        """A stable 32-bit code of the grid values, the cell's part of every trial seed."""
+        digest = hashlib.sha256(json.dumps(self.grid_values(), sort_keys=True).encode()).digest()
+        return int.from_bytes(digest[:4], "little")
+
+    def label(self) -> str:
+        parts = [self.material, self.method]
+        if self.cost:
+            parts.append(self.cost)
+        if self.cof_offset != (0.0, 0.0):
+            parts.append(f"cof{self.cof_offset[0]:+.3f},{self.cof_offset[1]:+.3f}")
+        if self.push_distances and self.push_distances != (0.04,):
+            parts.append("d" + "+".join(f"{d:g}" for d in self.push_distances))
+        return "/".join(parts)
+
+    def trial_seed(self, index: int) -> np.random.SeedSequence:
+        """The seed of trial `index` of this cell: SeedSequence([seed, cell code, index])."""
+        return np.random.SeedSequence([self.seed, self.code, int(index)])
+
+
+@dataclass(frozen=True)
+class CampaignConfig:
+    """The whole campaign; `trials` is per cell (thesis: 152 physics-based and 40 baseline)."""
+
+    materials: tuple[str, ...] = MATERIALS
+    methods: tuple[str, ...] = METHODS
+    costs: tuple[str, ...] = COSTS
+    trials: int = 10
+    seed: int = 0
+    pusher: str = "tip"
+    cof_offsets: tuple[tuple[float, float], ...] = ((0.0, 0.0),)
+    push_distance_sets: tuple[tuple[float, ...], ...] = DEFAULT_PUSH_DISTANCES
+    world: str = "mujoco"
+    perception: str = "laser"
+    samples: int = 100
+    max_pushes: int = 15
+
+    def __post_init__(self):
+        _check_names("material", self.materials, MATERIALS)
+        _check_names("method", self.methods, METHODS)
+        _check_names("cost", self.costs, COSTS)
+        _check_names("pusher", (self.pusher,), PUSHERS)
+        _check_names("world", (self.world,), WORLDS)
+        _check_names("perception", (self.perception,), PERCEPTIONS)
+        if self.trials < 1:
+            raise PushlabError(f"--trials must be at least 1, got {self.trials}")
+        if self.samples < 1 or self.max_pushes < 1:
+            raise PushlabError("samples and max pushes must be at least 1")
+        for off in self.cof_offsets:
+            if any(abs(v) > 0.05 for v in off):
+                raise PushlabError(f"--cof-offset {off} is outside the box: allowed |dx|, |dy| <= 0.05 m")
+        for ds in self.push_distance_sets:
+            if not ds or any(not (0.0 < d <= 0.3) for d in ds):
+                raise PushlabError(f"push distances must be in (0, 0.3] m, got {list(ds)}")
+
+    def cells(self) -> list[Cell]:
+        """Every cell of the grid, physics-based cells first, then the baseline."""
+        common = {"pusher": self.pusher, "world": self.world, "perception": self.perception,
+                  "samples": self.samples, "max_pushes": self.max_pushes, "seed": self.seed}
+        out = []
+        for off in self.cof_offsets:
+            for material in self.materials:
+                for method in self.methods:
+                    if method == "baseline":
+                        continue
+                    for cost in self.costs:
+                        for ds in self.push_distance_sets:
+                            out.append(Cell(material, method, cost, off, ds, **common))
+        if "baseline" in self.methods:
+            for off in self.cof_offsets:
+                for material in self.materials:
+                    out.append(Cell(material, "baseline", None, off, (), **common))
+        return out
+
+    def trials_list(self) -> list[tuple[Cell, int]]:
+        """Every (cell, trial index), interleaved over cells so partial results span the grid."""
+        cells = self.cells()
+        return [(c, i) for i in range(self.trials) for c in cells]
+
+
+def _check_names(what: str, given, allowed) -> None:
+    if not given:
+        raise PushlabError(f"no {what} given: allowed {', '.join(allowed)}")
+    for name in given:
+        if name not in allowed:
+            raise PushlabError(f"unknown {what} {name!r}: allowed {', '.join(allowed)}")
+
+
+def parse_names(text: str, what: str, allowed) -> tuple[str, ...]:
+    """A comma-separated list of names, each checked against `allowed`; duplicates dropped."""
+    names = tuple(dict.fromkeys(s.strip() for s in text.split(",") if s.strip()))
+    _check_names(what, names, allowed)
+    return names
+
+
+def parse_float(text: str, what: str) -> float:
+    try:
+        value = float(text)
+    except (TypeError, ValueError):
+        raise PushlabError(f"malformed number {text!r} in {what}") from None
+    if not math.isfinite(value):
+        raise PushlabError(f"{what} must be finite, got {text!r}")
+    return value
+
+
+def parse_cof_offset(text: str) -> tuple[float, float]:
+    """`DX,DY` in m (box frame), for example `0.005,0`."""
+    parts = text.split(",")
+    if len(parts) != 2:
+        raise PushlabError(f"malformed --cof-offset {text!r}: expected DX,DY in m")
+    return (parse_float(parts[0], "--cof-offset"), parse_float(parts[1], "--cof-offset"))
+
+
+def parse_push_distances(text: str) -> tuple[tuple[float, ...], ...]:
+    """`0.02,0.04,0.08` (one cell each) or with `+`-joined candidate lists, `0.04,0.02+0.08` (m)."""
+    sets = []
+    for item in text.split(","):
+        if not item.strip():
+            raise PushlabError(f"malformed --push-distances {text!r}: empty item")
+        sets.append(tuple(parse_float(d, "--push-distances") for d in item.split("+")))
+    return tuple(dict.fromkeys(sets))

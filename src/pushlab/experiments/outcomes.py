@@ -1,0 +1,75 @@
+"""What one stored trial says: its final poses, success, length, per-push errors and costs.
+
+Frames and units: poses [x, y, theta] in the world frame (m, rad); errors are
+observed minus predicted, x and y in cm and theta in degrees (wrapped). As in
+thesis 4.1.2, a push that ended in a fault (manual termination) is left out of
+the accuracy figures and the final pose is the one before it.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from pushlab.costs import SAFE_BAND_HALF_WIDTH, safety_cost
+from pushlab.geometry import pose_distance, wrap_angle
+
+SUCCESS_TOLERANCES = (0.03, 0.05)  # pose distance (4.3.2) of Tables 4.7-4.10 and 4.19
+
+
+def final_poses(record: dict) -> tuple[list, list]:
+    """(perceived, true) final poses; before the faulted push when the trial was manually terminated."""
+    pushes = record["pushes"]
+    if not pushes:
+        return record["start_true"], record["start_true"]
+    last = pushes[-1]
+    if last.get("fault"):
+        return last["before"], last["true_before"]
+    return last["perceived"], last["true"]
+
+
+def final_distances(record: dict) -> tuple[float, float]:
+    """(perceived, true) pose distance (4.3.2) of the final poses to the goal."""
+    perceived, true = final_poses(record)
+    return float(pose_distance(np.array(perceived), np.array(record["goal"]))), \
+        float(pose_distance(np.array(true), np.array(record["goal"])))
+
+
+def termination(record: dict) -> str:
+    """"machine" (perceived distance < 0.03), "manual" (a fault), or "limit" (max pushes reached)."""
+    if record.get("fault"):
+        return "manual"
+    return "machine" if record["reached"] else "limit"
+
+
+def counted_pushes(record: dict) -> list[dict]:
+    """The pushes that count for accuracy and cost: all but a faulted one."""
+    return [p for p in record["pushes"] if not p.get("fault")]
+
+
+def push_errors(record: dict, against: str = "perceived") -> np.ndarray:
+    """(N, 3) errors of the counted pushes: observed ("perceived" or "true") minus predicted; cm, cm, deg."""
+    rows = []
+    for p in counted_pushes(record):
+        obs, pred = np.asarray(p[against], float), np.asarray(p["predicted"], float)
+        d = obs - pred
+        rows.append([100.0 * d[0], 100.0 * d[1], math.degrees(float(wrap_angle(d[2])))])
+    return np.asarray(rows, float).reshape(-1, 3)
+
+
+def push_costs(record: dict) -> np.ndarray:
+    """Safety cost (4.3.2) of the perceived pose after each counted push."""
+    pushes = counted_pushes(record)
+    if not pushes:
+        return np.zeros(0)
+    return safety_cost(np.array([p["perceived"] for p in pushes]), np.array(record["goal"]))
+
+
+def observations_outside(record: dict) -> int:
+    """How many perceived poses (before the first push and after each counted push) lie outside |y| <= 0.02 m."""
+    pushes = record["pushes"]
+    if not pushes:
+        return 0
+    ys = [pushes[0]["before"][1]] + [p["perceived"][1] for p in counted_pushes(record)]
+    return int(sum(abs(y) > SAFE_BAND_HALF_WIDTH for y in ys))

@@ -1,0 +1,99 @@
+"""Run a campaign's pending trials in-process, on a local process pool, or on a Dask cluster.
+
+Every trial is `run_trial(cell_dict, index)`, a pure function, so where it runs
+never changes its numbers. Results come back to this process, which alone
+writes them to the store, one transaction per trial, as they finish.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import sys
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor, as_completed
+
+from tqdm import tqdm
+
+from pushlab.errors import PushlabError
+from pushlab.experiments.config import CampaignConfig
+from pushlab.experiments.outcomes import final_distances
+from pushlab.experiments.store import ResultStore
+from pushlab.experiments.trial import run_trial
+
+# One BLAS/OpenMP thread per worker: the pool is the parallelism (the machine is shared).
+_THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS")
+
+
+def _single_threaded() -> None:
+    for name in _THREAD_VARS:
+        os.environ.setdefault(name, "1")
+
+
+def run_campaign(config: CampaignConfig, store: ResultStore, workers: int = 1, dask_address: str | None = None,
+                 progress: bool = True, on_result: Callable[[dict], None] | None = None) -> dict:
+    """Run every trial of `config` not yet in `store`; returns counts {"total", "skipped", "ran"}."""
+    if workers < 1:
+        raise PushlabError(f"--workers must be at least 1, got {workers}")
+    cells = config.cells()
+    store.add_cells(cells)
+    done = store.done_keys()
+    everything = config.trials_list()
+    pending = [(c.to_dict(), i) for c, i in everything if (c.hash, i) not in done]
+    bar = tqdm(total=len(everything), initial=len(everything) - len(pending), file=sys.stderr, unit="trial",
+               disable=not progress, dynamic_ncols=True, desc="campaign")
+    ok = [0, 0]  # successes (true pose <= 0.05), trials finished in this run
+
+    def finish(result: dict) -> None:
+        store.write_trial(result)
+        _, true_d = final_distances(result["record"])
+        ok[0] += int(true_d <= 0.05)
+        ok[1] += 1
+        bar.update(1)
+        bar.set_postfix_str(f"success(true<=0.05) {ok[0]}/{ok[1]}")
+        if on_result is not None:
+            on_result(result)
+
+    try:
+        if dask_address:
+            _run_dask(pending, dask_address, finish)
+        elif workers == 1 or len(pending) <= 1:
+            for cell_dict, index in pending:
+                finish(run_trial(cell_dict, index))
+        else:
+            _run_pool(pending, workers, finish)
+    finally:
+        bar.close()
+    return {"total": len(everything), "skipped": len(everything) - len(pending), "ran": ok[1]}
+
+
+def _run_pool(pending, workers: int, finish) -> None:
+    _single_threaded()
+    ctx = multiprocessing.get_context("spawn")  # no forked MuJoCo or thread state
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+        futures = [pool.submit(run_trial, cell_dict, index) for cell_dict, index in pending]
+        try:
+            for fut in as_completed(futures):
+                finish(fut.result())
+        except BaseException:
+            for fut in futures:
+                fut.cancel()
+            raise
+
+
+def _run_dask(pending, address: str, finish) -> None:
+    try:
+        from distributed import Client
+        from distributed import as_completed as dask_completed
+    except ImportError:  # pragma: no cover - distributed is a dependency
+        raise PushlabError("--dask needs the 'distributed' package") from None
+    try:
+        client = Client(address, timeout=30)
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise PushlabError(f"cannot reach the Dask scheduler at {address!r}: {exc}") from None
+    try:
+        futures = [client.submit(run_trial, cell_dict, index, pure=False) for cell_dict, index in pending]
+        for fut in dask_completed(futures):
+            finish(fut.result())
+    finally:
+        client.close()

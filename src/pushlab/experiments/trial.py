@@ -1,0 +1,66 @@
+"""One trial of the campaign: a pure function of (cell configuration, trial index).
+
+Protocol (thesis 4.1): the box starts at x ~ U(-1, 1) cm, y ~ U(-2, 2) cm,
+theta 0 (world frame); the goal is (0.20 m, 0, 0); the loop stops by machine
+termination (perceived distance < 0.03), by a fault (manual termination: an
+unwanted contact or a failed motion plan, the faulted push then being left out
+of the accuracy figures), or after `max_pushes`. The trial's SeedSequence is
+spawned into three streams: the start pose, the planner's parameter samples,
+and the world's own noise.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from pushlab.experiments.config import Cell
+from pushlab.experiments.worlds import make_world
+from pushlab.geometry import Pose
+from pushlab.loop import GOAL, GOAL_TOLERANCE, run_experiment
+from pushlab.params import ParamPrior
+from pushlab.planner import BaselinePlanner, Planner, PlannerConfig
+
+START_HALF_RANGE = (0.01, 0.02)  # m: 4.1.1, x within +-1 cm and y within +-2 cm of the origin
+
+
+def start_pose(rng: np.random.Generator) -> Pose:
+    """The starting pose of 4.1.1 (world frame, m, rad)."""
+    return Pose(float(rng.uniform(-START_HALF_RANGE[0], START_HALF_RANGE[0])),
+                float(rng.uniform(-START_HALF_RANGE[1], START_HALF_RANGE[1])), 0.0)
+
+
+def make_planner(cell: Cell, shape, prior: ParamPrior, rng: np.random.Generator):
+    if cell.method == "baseline":
+        return BaselinePlanner(shape)
+    config = PlannerConfig(method=cell.method, cost=cell.cost, push_distances=tuple(cell.push_distances),
+                           samples=cell.samples)
+    return Planner(shape, prior, config, rng)
+
+
+def run_trial(cell_dict: dict, index: int) -> dict:
+    """Run trial `index` of the cell given as `Cell.to_dict()`; returns a JSON-ready result.
+
+    The result holds the cell hash, the trial index, the seed's entropy, the box outline
+    (object frame, m), the ExperimentRecord as a dict, and the wall time (s, not part of
+    the outcome).
+    """
+    t0 = time.perf_counter()
+    cell = Cell.from_dict(cell_dict)
+    seq = cell.trial_seed(index)
+    start_seq, planner_seq, world_seq = seq.spawn(3)
+    start = start_pose(np.random.default_rng(start_seq))
+    world, shape = make_world(cell, start, int(world_seq.generate_state(1)[0]))
+    prior = ParamPrior.table_4_2(shape.width)
+    planner = make_planner(cell, shape, prior, np.random.default_rng(planner_seq))
+    record = run_experiment(world, planner, GOAL, mean_params=prior.mean(), max_pushes=cell.max_pushes,
+                            tolerance=GOAL_TOLERANCE)
+    return {
+        "cell_hash": cell.hash,
+        "trial_index": int(index),
+        "seed": [int(v) for v in seq.entropy],
+        "shape": shape.vertices.tolist(),
+        "record": record.to_dict(),
+        "wall_s": time.perf_counter() - t0,
+    }

@@ -1,0 +1,46 @@
+"""Which world a trial runs in: the MuJoCo world (the truth) or, for tests and quick runs, a ModelWorld.
+
+`make_world(cell, start, seed)` returns (world, shape). The ModelWorld's hidden
+truth is the thesis model itself with the material's friction and mass
+(pushlab.world.materials), tau 0.54 for a flat bottom and 1.0 for corner feet
+(the reading of params.py), the centre of friction at the cell's offset (m,
+box frame), and Gaussian perception noise of 5 mm and 2 deg ("laser") or none
+("perfect").
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from pushlab.experiments.config import Cell
+from pushlab.geometry import Polygon, Pose
+
+MODEL_WORLD_BOX = (0.10, 0.15)  # m: footprint along the push (object x) and across (object y)
+MODEL_WORLD_NOISE = (0.005, math.radians(2.0))  # m, rad: perception noise of the "laser" ModelWorld
+TAU_BY_SUPPORT = {"grid": 0.54, "feet": 1.0}
+
+
+def make_world(cell: Cell, start: Pose, seed: int):
+    """The world of `cell` with the box at `start` (world frame); `seed` an int for its randomness."""
+    if cell.world == "model":
+        return _model_world(cell, start, seed)
+    from pushlab.world import World  # imported late: MuJoCo is only needed here
+
+    world = World(material=cell.material, seed=seed, start_pose=start, perception=cell.perception,
+                  actuation_noise=True, pusher=cell.pusher, cof_offset=tuple(cell.cof_offset))
+    return world, world.shape
+
+
+def _model_world(cell: Cell, start: Pose, seed: int):
+    from pushlab.loop import ModelWorld
+    from pushlab.params import PhysicalParams
+    from pushlab.world.materials import get_material
+
+    m = get_material(cell.material)
+    shape = Polygon.box(*MODEL_WORLD_BOX)
+    truth = PhysicalParams(m.mu_s, m.mu_p, TAU_BY_SUPPORT[m.support], m.mass, cell.cof_offset[0], cell.cof_offset[1])
+    sigma_xy, sigma_theta = MODEL_WORLD_NOISE if cell.perception == "laser" else (0.0, 0.0)
+    world = ModelWorld(shape, start, truth, np.random.default_rng(seed), sigma_xy=sigma_xy, sigma_theta=sigma_theta)
+    return world, shape
