@@ -12,7 +12,7 @@ several scans (5 in thesis 4.2); with too few points it keeps the last estimate.
 Measured error (tests/world/test_tracker.py, 100 random box poses in x in
 [-0.05, 0.30], y in [-0.10, 0.10] m, any heading, scanner defaults, 5 scans
 averaged, range noise 0.03 m, the Hokuyo UTM-30LX data-sheet accuracy):
-mean translation error 1.65 cm (max 2.4 cm), mean rotation error 3.2 deg (max 12 deg);
+mean translation error 1.54 cm (max 2.4 cm), mean rotation error 2.6 deg (max 10 deg);
 noise-free 0.5 cm and 0.8 deg, 0.06 m noise 2.1 cm and 8 deg. Thesis 3.1: 1-2 cm, 1-5 deg.
 """
 
@@ -25,7 +25,7 @@ import numpy as np
 from pushlab.geometry import Pose, wrap_angle
 
 # Filled in from a run of tests/world/test_tracker.py::test_tracker_error_in_thesis_range.
-MEASURED = "mean translation error 0.0165 m (max 0.024), mean rotation error 3.2 deg (max 12), seed 1"
+MEASURED = "mean translation error 0.0154 m (max 0.024), mean rotation error 2.6 deg (max 10), seed 1"
 
 
 class TopFaceTracker:
@@ -37,12 +37,24 @@ class TopFaceTracker:
         self.band, self.gate, self.trim = float(band), float(gate), float(trim)
         self.offsets = np.arange(-search, search + step / 2, step)
 
-    def fit(self, points: np.ndarray, last: Pose) -> Pose | None:
-        """Fit one scan's points (N, 3; world, m) starting from `last`; None when too few points."""
+    def fit(self, points: np.ndarray, last: Pose, rounds: int = 3) -> Pose | None:
+        """Fit one scan's points (N, 3; world, m) starting from `last`; None when too few points.
+
+        After the first round the gate shrinks to just outside the rectangle around the new
+        fit, so stray points (table hits whose noise lifted them to the top's height) drop out.
+        """
         pts = np.asarray(points, float)
-        near = np.abs(pts[:, 2] - self.height) < self.band
-        xy = pts[near, :2]
-        xy = xy[np.hypot(xy[:, 0] - last.x, xy[:, 1] - last.y) < self.gate]
+        xy = pts[np.abs(pts[:, 2] - self.height) < self.band, :2]
+        pose, gate = last, self.gate
+        for _ in range(rounds):
+            new = self._fit_once(xy, pose, gate)
+            if new is None:
+                return None
+            pose, gate = new, 0.6 * math.hypot(self.width, self.length)
+        return pose
+
+    def _fit_once(self, xy: np.ndarray, last: Pose, gate: float) -> Pose | None:
+        xy = xy[np.hypot(xy[:, 0] - last.x, xy[:, 1] - last.y) < gate]
         if len(xy) < 20:
             return None
         rel = xy - [last.x, last.y]

@@ -1,0 +1,76 @@
+"""World interface: materials, refusal of bad input, determinism, tracker error."""
+
+import math
+
+import numpy as np
+import pytest
+
+from pushlab.errors import PushlabError
+from pushlab.geometry import Pose, wrap_angle
+from pushlab.push import Push
+from pushlab.world import World, get_material
+from pushlab.world.materials import MATERIALS
+
+
+def test_materials_table_4_1_and_order():
+    assert {n: m.mass for n, m in MATERIALS.items()} == {"paper": 0.220, "acrylic": 0.350, "cotton": 0.190,
+                                                          "rubber": 0.195}
+    mus = {n: m.mu_s for n, m in MATERIALS.items()}
+    assert min(mus, key=mus.get) == "acrylic" and max(mus, key=mus.get) == "rubber"
+    assert all(0.4 <= m.mu_p <= 0.8 for m in MATERIALS.values())
+    assert all(0.2 <= m.mu_s <= 0.5 for m in MATERIALS.values())
+
+
+def test_unknown_material_refused_with_list():
+    with pytest.raises(PushlabError, match=r"'wood'.*paper, acrylic, cotton, rubber"):
+        get_material("wood")
+    with pytest.raises(PushlabError, match="'steel'"):
+        World("steel")
+
+
+def test_bad_perception_refused():
+    with pytest.raises(PushlabError, match="'camera'"):
+        World(perception="camera")
+
+
+def test_same_seed_same_numbers():
+    def run(seed):
+        w = World("paper", seed=seed, actuation_noise=True)
+        w.execute(Push.planned((-0.05, 0.01), 0.0, 0.04))
+        return np.concatenate([w.true_pose().as_array(), w.observe().as_array()])
+
+    a, b, c = run(5), run(5), run(6)
+    assert np.array_equal(a, b)
+    assert not np.array_equal(a, c)
+
+
+def test_centre_of_friction_moves_with_offset():
+    w = World("paper", seed=0, cof_offset=(0.005, -0.004), perception="perfect")
+    assert np.allclose(w.config.centre_of_friction(), [0.005, -0.004])
+
+
+def test_tracker_error_in_thesis_range():
+    # 100 random box poses, tracker started 1 cm / 3 deg off, 5 scans averaged (thesis 3.1: 1-2 cm, 1-5 deg).
+    world = World("paper", seed=1, actuation_noise=False)
+    rng = np.random.default_rng(1)
+    trans, rot = [], []
+    for _ in range(100):
+        true = Pose(rng.uniform(-0.05, 0.3), rng.uniform(-0.1, 0.1), rng.uniform(-math.pi, math.pi))
+        world.sim.set_box_pose(true)
+        world._estimate = Pose(true.x + rng.normal(0, 0.01), true.y + rng.normal(0, 0.01),
+                               true.theta + rng.normal(0, 0.05))
+        est = world.observe()
+        trans.append(math.hypot(est.x - true.x, est.y - true.y))
+        rot.append(abs(float(wrap_angle(est.theta - true.theta))))
+    assert 0.01 <= np.mean(trans) <= 0.02
+    assert 1.0 <= math.degrees(np.mean(rot)) <= 5.0
+
+
+def test_perfect_perception_is_true_pose():
+    w = World("acrylic", seed=2, perception="perfect", start_pose=Pose(0.01, -0.02, 0.0))
+    assert w.observe() == w.true_pose()
+
+
+def test_unwanted_contact_reported():
+    w = World("paper", seed=0, actuation_noise=False)
+    assert "unwanted contact" in w.execute(Push((0.0, 0.0), 0.0, 0.04))
