@@ -1,0 +1,86 @@
+import math
+
+import numpy as np
+import pytest
+
+from pushlab.costs import distance_cost, get_cost, safety_cost
+from pushlab.errors import PushlabError
+from pushlab.geometry import Polygon, Pose
+from pushlab.loop import GOAL
+from pushlab.params import ParamPrior
+from pushlab.planner import BaselinePlanner, Planner, PlannerConfig, far_edge
+
+BOX = Polygon.box(0.10, 0.15)
+PRIOR = ParamPrior.table_4_2(0.10)
+
+
+def test_far_edge_faces_away_from_the_goal():
+    assert np.allclose(BOX.normals[far_edge(BOX, Pose(0, 0, 0), GOAL)], [-1, 0])
+    # Rotated by 90 degrees, the object's +y edge faces the world's -x.
+    assert np.allclose(BOX.normals[far_edge(BOX, Pose(0, 0, math.pi / 2), GOAL)], [0, 1])
+
+
+def test_candidates_follow_alg_3_3_and_the_last_best_joins():
+    planner = Planner(BOX, PRIOR, PlannerConfig(samples=5), rng=np.random.default_rng(0))
+    pose = Pose(0.01, -0.01, 0.1)
+    first = planner.candidates(pose, GOAL)
+    assert len(first) == 100
+    places = sorted({c.place for c in first})
+    assert places[0] == pytest.approx(0.1) and places[-1] == pytest.approx(0.9)
+    assert max(abs(c.angle) for c in first) == pytest.approx(math.radians(36))
+    plan = planner.plan(pose, GOAL)
+    second = planner.candidates(pose, GOAL)
+    assert len(second) == 101 and second[-1] == plan.edge_push
+
+
+def test_planned_push_starts_one_centimetre_clear_and_pushes_the_distance_after_contact():
+    planner = Planner(BOX, PRIOR, PlannerConfig(samples=5), rng=np.random.default_rng(0))
+    pose = Pose(0.0, 0.0, 0.0)
+    for cand in planner.candidates(pose, GOAL):
+        push = cand.to_world(BOX, pose, 0.005)
+        gap = float(BOX.signed_distance(pose.to_object(push.start)))
+        # Along the push direction the tip is 1.5 cm (r + 1 cm) from the contact point.
+        contact = np.asarray(push.start) + 0.015 * push.unit
+        assert abs(float(BOX.signed_distance(contact))) < 1e-12
+        assert gap >= 0.005
+        assert push.distance == pytest.approx(0.04 + 0.015)
+
+
+def test_plan_is_the_argmin_of_the_expected_cost():
+    planner = Planner(BOX, PRIOR, PlannerConfig(samples=20), rng=np.random.default_rng(3))
+    plan = planner.plan(Pose(0.0, 0.01, 0.0), GOAL)
+    assert plan.expected_cost == pytest.approx(plan.costs.min())
+    assert plan.candidates == 100
+    # The best push moves the box toward the goal: the predicted pose is closer than the start.
+    assert distance_cost(plan.predicted.as_array(), GOAL.as_array()) < 0.2
+
+
+def test_mean_method_uses_one_sample_and_is_deterministic():
+    a = Planner(BOX, PRIOR, PlannerConfig(method="mean"), rng=np.random.default_rng(1)).plan(Pose(0, 0, 0), GOAL)
+    b = Planner(BOX, PRIOR, PlannerConfig(method="mean"), rng=np.random.default_rng(2)).plan(Pose(0, 0, 0), GOAL)
+    assert a.push == b.push
+
+
+def test_same_seed_same_plan():
+    plans = [Planner(BOX, PRIOR, rng=np.random.default_rng(7)).plan(Pose(0.005, 0.01, 0.02), GOAL) for _ in range(2)]
+    assert plans[0].push == plans[1].push and plans[0].expected_cost == plans[1].expected_cost
+
+
+def test_baseline_pushes_the_middle_of_the_far_edge_toward_the_goal():
+    plan = BaselinePlanner(BOX).plan(Pose(0.0, 0.02, 0.0), GOAL)
+    contact = np.asarray(plan.push.start) + 0.015 * plan.push.unit
+    assert contact == pytest.approx([-0.05, 0.02])
+    assert plan.push.direction == pytest.approx(math.atan2(-0.02, 0.2))
+    assert plan.push.distance == pytest.approx(math.hypot(0.2, 0.02) + 0.015)
+    assert plan.predicted.as_array() == pytest.approx([0.2, 0.0, 0.0])
+
+
+def test_costs():
+    goal = np.zeros(3)
+    inside, outside = np.array([0.03, 0.019, 0.0]), np.array([0.03, 0.021, 0.0])
+    assert safety_cost(inside, goal) == pytest.approx(distance_cost(inside, goal))
+    assert safety_cost(outside, goal) == pytest.approx(math.sqrt(0.03**2 + 0.021**2 + 1.0))
+    with pytest.raises(PushlabError):
+        get_cost("speed")
+    with pytest.raises(PushlabError):
+        PlannerConfig(method="guess")
