@@ -1,0 +1,27 @@
+"""World(pusher="panda") end to end: observe, execute, faults."""
+
+from __future__ import annotations
+
+import pytest
+
+from pushlab.geometry import Pose, pose_distance
+from pushlab.push import Push
+from pushlab.world.panda import PandaPusher
+from pushlab.world.world import World
+
+pytestmark = pytest.mark.timeout(300)
+
+
+def test_world_with_the_panda_pushes_the_box():
+    world = World(pusher="panda", seed=1, start_pose=Pose(0.0, 0.0, 0.0), actuation_noise=False)
+    assert isinstance(world.pusher, PandaPusher)
+    seen = world.observe()
+    assert pose_distance(seen, world.true_pose()) < 0.05
+    assert world.execute(Push.planned([-0.05, 0.0], 0.0, 0.04)) is None
+    after = world.true_pose()
+    assert 0.03 < after.x < 0.055 and abs(after.y) < 0.01
+    assert pose_distance(world.observe(), after) < 0.05
+    # A push the arm cannot reach is a planning fault, and the world goes on.
+    fault = world.execute(Push((1.2, 1.0), 0.0, 0.05))
+    assert fault is not None and fault.startswith("planning failure")
+    assert pose_distance(world.true_pose(), after) < 1e-3
