@@ -100,6 +100,12 @@ def _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, sx, sy, dx, dy, r):
 
 
 @njit(cache=True)
+def _len(a, b):
+    """|(a, b)|: sqrt(a^2 + b^2) (libm's hypot guards against overflow, at several times the cost)."""
+    return math.sqrt(a * a + b * b)
+
+
+@njit(cache=True)
 def _sign(v):
     return 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
 
@@ -138,7 +144,7 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
         j = (i + 1) % nv
         ex[i] = vx[j] - vx[i]
         ey[i] = vy[j] - vy[i]
-        ln = math.hypot(ex[i], ey[i])
+        ln = _len(ex[i], ey[i])
         enx[i] = ey[i] / ln
         eny[i] = -ex[i] / ln
         inv_ll[i] = 1.0 / (ex[i] * ex[i] + ey[i] * ey[i])
@@ -154,7 +160,7 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
         cfx, cfy = cof_x[b], cof_y[b]
         r_max = 0.0
         for i in range(nv):
-            r_max = max(r_max, math.hypot(vx[i] - cfx, vy[i] - cfy))
+            r_max = max(r_max, _len(vx[i] - cfx, vy[i] - cfy))
         weight = mu_s[b] * mass[b] * gravity
         torque = tau[b] * weight * r_max
         half = math.atan(mu_p[b])
@@ -193,7 +199,7 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
             ccx, ccy = ux * h, uy * h
             gx, gy = x + c * cfx - s * cfy, y + s * cfx + c * cfy  # centre of friction, world
             gcx, gcy = px - r * nx - gx, py - r * ny - gy  # G to the contact point on the box
-            l_gc = math.hypot(gcx, gcy)
+            l_gc = _len(gcx, gcy)
             if l_gc > 1e-12:
                 ghx, ghy = gcx / l_gc, gcy / l_gc
             else:
@@ -213,23 +219,24 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
             e2x, e2y = ch * nix + sh * niy, -sh * nix + ch * niy
             ok1 = e1x * ccx + e1y * ccy > 0.0
             ok2 = e2x * ccx + e2y * ccy > 0.0
-            if f0x * nix + f0y * niy >= math.hypot(f0x, f0y) * ch:
+            if f0x * nix + f0y * niy >= _len(f0x, f0y) * ch:
                 state = TRANSLATION_AND_ROTATION
             else:
                 state = RESTING
-                fr_norm = math.hypot(frx, fry)
-                fs_norm = math.hypot(fsx, fsy)
+                fr_norm = _len(frx, fry)
+                fs_norm = _len(fsx, fsy)
                 if fr_norm == 0.0:
                     state = ROTATION_ONLY
                 else:
                     ok, fx, fy = _edge_force(frx, fry, e1x, e1y, e2x, e2y, ok1, ok2)
-                    if ok and math.hypot(fx + frx, fy + fry) < fs_norm:
+                    if ok and _len(fx + frx, fy + fry) < fs_norm:
                         state = ROTATION_ONLY
                 if state == RESTING:
                     ok, fx, fy = _edge_force(fsx, fsy, e1x, e1y, e2x, e2y, ok1, ok2)
-                    if ok and math.hypot(fx + fsx, fy + fsy) < fr_norm:
+                    if ok and _len(fx + fsx, fy + fsy) < fr_norm:
                         state = TRANSLATION_ONLY
             n_rec = 1
+            rigid = False
             if state == TRANSLATION_ONLY:  # geometry unchanged: the rest of the push in one segment
                 n_rec = count_steps(rem, step)
                 h = rem
@@ -240,27 +247,31 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                              + _sign(gcx * e2y - gcy * e2x))
                 if state == TRANSLATION_AND_ROTATION:  # Fig 2-9: G moves along CG, turns about it
                     cgx, cgy = gx - px, gy - py
-                    l_cg = math.hypot(cgx, cgy)
+                    l_cg = _len(cgx, cgy)
                     cos_a = (cgx * ccx + cgy * ccy) / (l_cg * h)
                     sin_a = (cgx * ccy - cgy * ccx) / (l_cg * h)
                     l_new = h * cos_a + math.sqrt(max(l_cg * l_cg - (h * sin_a) ** 2, 0.0))
                     gnx, gny = px + cgx * (l_new / l_cg), py + cgy * (l_new / l_cg)
                     v1x, v1y = px - gnx, py - gny
                     v2x, v2y = v1x + ccx, v1y + ccy
-                    den = math.hypot(v1x, v1y) * math.hypot(v2x, v2y)
+                    den = _len(v1x, v1y) * _len(v2x, v2y)
                     ca = min(max((v1x * v2x + v1y * v2y) / den, -1.0), 1.0)
                     ang = vote * math.acos(ca)
-                    sa = vote * abs(v1x * v2y - v1y * v2x) / den if ca < 1.0 else 0.0
+                    cross = v1x * v2y - v1y * v2x
+                    sa = vote * abs(cross) / den if ca < 1.0 else 0.0
+                    # Turning the way the geometry turns, the tip keeps its place on the box.
+                    rigid = ca < 1.0 and vote * cross > 0.0
                 else:  # Fig 2-6: turn about G keeping the tip on the edge's offset line
                     gnx, gny = gx, gy
                     h_line = (px - gx) * nx + (py - gy) * ny
                     s0 = 1.0 if nx * (py - gy) - ny * (px - gx) >= 0.0 else -1.0
                     qx, qy = px + ccx - gx, py + ccy - gy
                     phi = math.atan2(nx * qy - ny * qx, nx * qx + ny * qy)
-                    a = phi - s0 * math.acos(min(h_line / math.hypot(qx, qy), 1.0))
+                    a = phi - s0 * math.acos(min(h_line / _len(qx, qy), 1.0))
                     a = (a + math.pi) % (2.0 * math.pi) - math.pi
                     ang = vote * abs(a)
                     ca, sa = math.cos(ang), math.sin(ang)
+                    rigid = False
                 ox, oy = x - gx, y - gy
                 x, y = gnx + ca * ox - sa * oy, gny + sa * ox + ca * oy
                 th += ang
@@ -272,6 +283,11 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                 for j in range(k, min(k + n_rec, cap)):
                     modes[b, j] = state
             k += n_rec
+            known = True
+            if rigid:
+                # The step maps the tip's point of the box onto the tip's new place, so the boundary
+                # query is unchanged (the reference's re-query finds a round-off depth, ~1e-17 m).
+                continue
             # No-penetration rule: the box gives way along the contact normal by the depth.
             wx, wy = px - x, py - y
             plx, ply = c * wx + s * wy, -s * wx + c * wy
@@ -285,7 +301,6 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                 sd = r
                 if depth > count_tol:
                     slips += 1
-            known = True
         out_poses[b, 0] = x
         out_poses[b, 1] = y
         out_poses[b, 2] = (th + math.pi) % (2.0 * math.pi) - math.pi
