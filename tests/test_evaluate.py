@@ -1,0 +1,116 @@
+"""`pushlab evaluate`: replaying real pushes, the traps of the data, and the command line."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pushlab.cli import main
+from pushlab.data import PushGroup
+from pushlab.evaluate import MIT_TIP_RADIUS, errors, prepare, split
+
+DATA = Path(os.environ.get("PUSHLAB_MIT_PUSH", Path(__file__).resolve().parents[1] / ".." / "shared" / "data"
+                           / "mit-push"))
+needs_data = pytest.mark.skipif(not (DATA / "eval").is_dir(),
+                                reason=f"MIT push data not found at {DATA} (set PUSHLAB_MIT_PUSH)")
+SQUARE = np.array([[0.045, 0.045], [-0.045, 0.045], [-0.045, -0.045], [0.045, -0.045]])
+
+
+def _group(init_tip, final_tip, pose=(0.0, 0.0, 0.0)):
+    n = len(init_tip)
+    poses = np.tile(pose, (n, 1))
+    return PushGroup("abs", "rect1", 10, 0.25, poses, poses, np.asarray(init_tip, float),
+                     np.asarray(final_tip, float), {"quadratic": poses, "poly4": poses})
+
+
+def test_angle_errors_wrap_at_pi():
+    pred = np.array([[0.0, 0.0, np.pi - 0.01], [0.001, 0.0, -3.0]])
+    truth = np.array([[0.0, 0.0, -np.pi + 0.01], [0.0, 0.0, 3.0]])
+    pos, ang = errors(pred, truth)
+    np.testing.assert_allclose(ang, np.degrees([0.02, 2 * np.pi - 6.0]), atol=1e-9)
+    np.testing.assert_allclose(pos, [0.0, 1.0])
+
+
+def test_tips_starting_inside_are_moved_out_along_the_normal_and_counted():
+    depth = 0.0015
+    starts = [[-0.045 - MIT_TIP_RADIUS + depth, 0.01], [-0.06, 0.0]]
+    replay = prepare(_group(starts, np.array(starts) + [0.05, 0.0]), SQUARE)
+    assert replay.moved_out.tolist() == [True, False]
+    np.testing.assert_allclose(replay.starts[0], [-0.045 - MIT_TIP_RADIUS - 1e-7, 0.01], atol=1e-12)
+    np.testing.assert_allclose(replay.starts[1], starts[1])
+    np.testing.assert_allclose(replay.distances, 0.05)
+
+
+def test_a_tip_in_a_concavity_keeps_its_line_and_pushes_as_far_as_it_really_does():
+    # A square with a 20 mm deep, 20 mm wide notch in its left side; the tip starts in the notch.
+    notched = np.array([[0.045, 0.045], [-0.045, 0.045], [-0.045, 0.01], [-0.025, 0.01], [-0.025, -0.01],
+                        [-0.045, -0.01], [-0.045, -0.045], [0.045, -0.045]])
+    start = [-0.04, 0.0]
+    replay = prepare(_group([start], [[0.01, 0.0]]), notched)
+    assert not replay.moved_out[0] and replay.backed[0]
+    np.testing.assert_allclose(replay.starts[0], [-0.045 - MIT_TIP_RADIUS, 0.0], atol=1e-9)
+    # Real contact after 0.04 - 0.025 - r of free travel; the rest (50 mm minus that) is pushed.
+    np.testing.assert_allclose(replay.distances[0], 0.05 - (0.015 - MIT_TIP_RADIUS), atol=1e-9)
+
+
+def test_centre_of_friction_is_the_outline_centroid_in_the_pose_frame():
+    tri = np.array([[0.045, 0.045], [-0.1315, 0.045], [0.045, -0.08061]])
+    replay = prepare(_group([[-0.2, 0.0]], [[-0.15, 0.0]]), tri)
+    np.testing.assert_allclose(replay.cof, tri.mean(axis=0), atol=1e-12)
+    assert 0.2 < replay.tau < 1.0
+
+
+def test_split_is_seeded_disjoint_and_complete():
+    a_train, a_test = split(101, 7, "abs/rect1/10")
+    b_train, b_test = split(101, 7, "abs/rect1/10")
+    np.testing.assert_array_equal(a_train, b_train)
+    assert set(a_train).isdisjoint(a_test) and len(a_train) + len(a_test) == 101
+    assert not np.array_equal(a_train, split(101, 8, "abs/rect1/10")[0])
+
+
+def test_unknown_model_exits_2(tmp_path, capsys):
+    assert main(["evaluate", "--data", str(tmp_path), "--model", "magic"]) == 2
+    assert "magic" in capsys.readouterr().err
+
+
+def _linked_data(tmp_path, shapes=("rect1",), vel=10):
+    (tmp_path / "eval").mkdir()
+    for shape in shapes:
+        for ls in ("quadratic", "poly4"):
+            name = f"abs_{shape}_{ls}_v{vel}.mat"
+            (tmp_path / "eval" / name).symlink_to(DATA / "eval" / name)  # a link, never a copy
+    (tmp_path / "shapes.json").symlink_to(DATA / "shapes.json")
+    return tmp_path
+
+
+@needs_data
+def test_limit_surface_is_near_the_file_baseline_on_the_rectangles(tmp_path, capsys):
+    """The issue's target: over rect1-3 at 10 mm/s, position <= 1.25x and angle <= 1.5x the quadratic file."""
+    data = _linked_data(tmp_path, ("rect1", "rect2", "rect3"))
+    assert main(["evaluate", "--data", str(data), "--model", "limit-surface", "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)["rows"]
+    cell = {(r["model"], r["shape"]): r for r in rows}
+    assert {r["model"] for r in rows} == {"limit-surface", "file-baseline-quadratic", "file-baseline-poly4",
+                                          "no-motion"}
+    assert cell[("limit-surface", "all")]["pushes"] == 3 * 396
+    ls, base, still = cell[("limit-surface", "all")], cell[("file-baseline-quadratic", "all")], cell[
+        ("no-motion", "all")]
+    assert ls["pos_mm"] <= 1.25 * base["pos_mm"] and ls["angle_deg"] <= 1.5 * base["angle_deg"]
+    assert still["pos_mm"] > 15 and ls["pos_mm"] < 0.3 * still["pos_mm"]
+
+
+@needs_data
+def test_text_table_and_fit_report_on_the_held_out_half(tmp_path, capsys):
+    data = _linked_data(tmp_path, ("rect3",))
+    assert main(["evaluate", "--data", str(data), "--model", "limit-surface", "--fit", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    rows = {(r["model"], r["shape"]): r for r in out["rows"]}
+    assert rows[("limit-surface", "rect3")]["pushes"] == 198  # the test half of 396
+    assert len(out["fits"]) == 1 and 0.0 <= out["fits"][0]["mu_p"] <= 1.0
+    assert main(["evaluate", "--data", str(data), "--model", "limit-surface"]) == 0
+    text = capsys.readouterr().out
+    assert "rect3" in text and "no-motion" in text and "moved out" in text
