@@ -1,0 +1,141 @@
+"""The campaign report: Markdown (figures as PNG files beside it) and one self-contained HTML page.
+
+The HTML embeds every figure as a base64 PNG, so the page is one file. Cells:
+ours "mean ± sd" (sample standard deviation), the thesis's "mean ± value as
+printed" (those look like variances); rates shown as percent.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+from pathlib import Path
+
+from pushlab.experiments import tables as tb
+from pushlab.experiments.figures import all_figures
+from pushlab.experiments.store import ResultStore
+
+SPREAD_NOTE = ("Our ± is one sample standard deviation; the thesis's ± values are as printed "
+               "(they look like variances, not standard deviations).")
+
+
+def fmt(value, column: str = "") -> str:
+    """A table cell as text."""
+    if value is None:
+        return "–"
+    if isinstance(value, dict):
+        if value.get("mean") is None:
+            return "–"
+        spread = value.get("sd", value.get("pm_as_printed"))
+        mark = "" if "sd" in value else " (printed)"
+        return f"{value['mean']:.4f} ± {spread:.4f}{mark}" if spread is not None else f"{value['mean']:.4f}"
+    if isinstance(value, bool):
+        return str(value)
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        return f"{100 * value:.2f} %" if column.startswith("rate") else f"{value:.4f}"
+    return str(value)
+
+
+def build(store_path) -> dict:
+    """Everything the report shows, from a result store: meta, trials, overall, tables, effect tables."""
+    store = ResultStore.open(store_path)
+    try:
+        trials, meta = store.trials(), store.meta()
+    finally:
+        store.close()
+    tables = tb.build_tables(trials)
+    effects = tb.effect_tables(trials)
+    return {"meta": meta, "trials": trials, "overall": tb.overall(trials), "tables": tables, "effects": effects,
+            "terminations": tb.termination_table(trials)}
+
+
+def json_summary(data: dict) -> dict:
+    """The `--json` object: {"overall": {...}, "tables": {"4.3": {"columns", "rows"}, ...}} (+ effects)."""
+    tables = {k: {"columns": v["columns"], "rows": v["rows"], "title": v["title"]} for k, v in data["tables"].items()}
+    for k, v in data["effects"].items():
+        tables[k] = {"columns": v["columns"], "rows": v["rows"], "title": v["title"]}
+    tables["terminations"] = {k: data["terminations"][k] for k in ("columns", "rows", "title")}
+    return {"overall": data["overall"], "tables": tables}
+
+
+def _md_table(t: dict) -> str:
+    cols = t["columns"]
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    for row in t["rows"]:
+        lines.append("| " + " | ".join(fmt(v, c) for v, c in zip(row, cols, strict=True)) + " |")
+    return "\n".join(lines)
+
+
+def _html_table(t: dict) -> str:
+    cols = t["columns"]
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in cols)
+    body = []
+    for row in t["rows"]:
+        cls = ' class="thesis"' if row[1] == "thesis" else ""
+        body.append(f"<tr{cls}>" + "".join(f"<td>{html.escape(fmt(v, c))}</td>" for v, c in
+                                             zip(row, cols, strict=True)) + "</tr>")
+    return f"<table><thead><tr>{head}</tr></thead><tbody>{''.join(body)}</tbody></table>"
+
+
+def _sections(data: dict):
+    """(heading, table) in report order."""
+    for number, t in data["tables"].items():
+        yield f"Table {number}: {t['title']}", t
+    for t in data["effects"].values():
+        yield t["title"], t
+    yield data["terminations"]["title"], data["terminations"]
+
+
+def _campaign_line(data: dict) -> str:
+    c = data["meta"].get("campaign", {})
+    keys = ("world", "pusher", "perception", "seed", "trials", "samples", "cof_offsets", "push_distance_sets")
+    return ", ".join(f"{k}={c[k]}" for k in keys if k in c)
+
+
+def write_report(store_path, out_dir) -> dict:
+    """Write report.md, report.html and figures/*.png into `out_dir`; returns the built data."""
+    out = Path(out_dir)
+    figdir = out / "figures"
+    out.mkdir(parents=True, exist_ok=True)
+    data = build(store_path)
+    figures = all_figures(data["trials"], figdir)
+    ov = data["overall"]
+    intro = [f"Campaign: {_campaign_line(data)}.", f"Stored trials: {len(data['trials'])}.", SPREAD_NOTE,
+             "Accuracy compares the predicted pose with the perceived one (as the thesis) and, in the "
+             "'ours (true pose)' rows, with the simulator's true pose. Experiment length counts "
+             "machine-terminated trials only."]
+    md = ["# Pushing with a physics-based model: Chapter 4 reproduced", "", *intro, "",
+          "## Overall", "", "```json", json.dumps(ov, indent=2), "```", ""]
+    h = ["<!doctype html><html><head><meta charset='utf-8'><title>pushlab: Chapter 4 reproduced</title>",
+         "<style>body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em}"
+         "table{border-collapse:collapse;margin:0.5em 0 1.5em;font-size:13px}"
+         "td,th{border:1px solid #bbb;padding:3px 7px;text-align:right}td:first-child,td:nth-child(2)"
+         "{text-align:left}tr.thesis{background:#f3f0e6}.note{color:#555;font-size:13px}"
+         "img{max-width:100%;border:1px solid #ddd;margin:0.3em 0}</style></head><body>",
+         "<h1>Pushing with a physics-based model: Chapter 4 reproduced</h1>"]
+    h += [f"<p>{html.escape(s)}</p>" for s in intro]
+    h.append(f"<h2>Overall</h2><pre>{html.escape(json.dumps(ov, indent=2))}</pre>")
+    md.append("## Tables")
+    h.append("<h2>Tables</h2>")
+    for heading, t in _sections(data):
+        md += ["", f"### {heading}", "", _md_table(t)]
+        h.append(f"<h3>{html.escape(heading)}</h3>{_html_table(t)}")
+        if t.get("note"):
+            md += ["", f"*{t['note']}*"]
+            h.append(f"<p class='note'>{html.escape(t['note'])}</p>")
+    md += ["", "## Figures"]
+    h.append("<h2>Figures</h2>")
+    for caption, path in figures:
+        rel = path.relative_to(out)
+        md += ["", f"### {caption}", "", f"![{caption}]({rel.as_posix()})"]
+        b64 = base64.b64encode(path.read_bytes()).decode("ascii")
+        h.append(f"<h3>{html.escape(caption)}</h3><img alt='{html.escape(caption)}' "
+                 f"src='data:image/png;base64,{b64}'>")
+    h.append("</body></html>")
+    (out / "report.md").write_text("\n".join(md) + "\n", encoding="utf-8")
+    (out / "report.html").write_text("\n".join(h) + "\n", encoding="utf-8")
+    data["figures"] = figures
+    return data
