@@ -37,8 +37,8 @@ MIT_TIP_RADIUS = 0.00475  # m, the dataset's steel pusher
 DEFAULT_MU_S = 0.3  # box-table friction; drops out of quasi-static models
 DEFAULT_MASS = 1.0  # kg; drops out of quasi-static models
 TRAIN_FRACTION = 0.5
-MU_GRID = np.linspace(0.05, 0.8, 10)
-TAU_SCALE_GRID = np.linspace(0.6, 1.5, 10)  # times the uniform-pressure tau
+MU_GRID = np.linspace(0.05, 0.75, 8)
+TAU_SCALE_GRID = np.linspace(0.3, 1.6, 8)  # times the uniform-pressure tau
 FIT_MAX_TRAIN = 200  # pushes per group used for the grid search (keeps --fit fast)
 BASELINES = ("file-baseline-quadratic", "file-baseline-poly4", "no-motion")
 
