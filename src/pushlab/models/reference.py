@@ -211,7 +211,9 @@ def rollout_one(vertices, pose, start, direction, distance, mu_s, mu_p, tau, mas
             l_cg_new = h * cos_a + math.sqrt(max(l_cg * l_cg - (h * sin_a) ** 2, 0.0))
             g_new = _add(p, _scale(cg, l_cg_new / l_cg))
             v1, v2 = _sub(p, g_new), _sub(_add(p, cc), g_new)
-            ang = vote * math.acos(min(max(_dot(v1, v2) / (_norm(v1) * _norm(v2)), -1.0), 1.0))
+            # The angle between v1 and v2 as atan2(|v1 x v2|, v1 . v2): acos of their cosine loses
+            # half the digits for the small turns of one step (1e-8 rad of round-off).
+            ang = vote * math.atan2(abs(_cross(v1, v2)), _dot(v1, v2))
         elif state == ROTATION_ONLY:
             g_new = g
             h_line = _dot(_sub(p, g), n)

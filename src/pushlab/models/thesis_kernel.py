@@ -255,12 +255,12 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                     v1x, v1y = px - gnx, py - gny
                     v2x, v2y = v1x + ccx, v1y + ccy
                     den = _len(v1x, v1y) * _len(v2x, v2y)
-                    ca = min(max((v1x * v2x + v1y * v2y) / den, -1.0), 1.0)
-                    ang = vote * math.acos(ca)
+                    dot = v1x * v2x + v1y * v2y
                     cross = v1x * v2y - v1y * v2x
-                    sa = vote * abs(cross) / den if ca < 1.0 else 0.0
+                    ang = vote * math.atan2(abs(cross), dot)
+                    ca, sa = dot / den, vote * abs(cross) / den
                     # Turning the way the geometry turns, the tip keeps its place on the box.
-                    rigid = ca < 1.0 and vote * cross > 0.0
+                    rigid = vote * cross > 0.0
                 else:  # Fig 2-6: turn about G keeping the tip on the edge's offset line
                     gnx, gny = gx, gy
                     h_line = (px - gx) * nx + (py - gy) * ny
