@@ -79,7 +79,7 @@ def convex_hull(points: np.ndarray) -> np.ndarray:
         for p in seq:
             while len(out) >= 2 and _cross(
                 np.subtract(out[-1], out[-2]), np.subtract(p, out[-2])
-            ) <= 1e-15:
+            ) <= 0.0:
                 out.pop()
             out.append(p)
         return out
