@@ -14,7 +14,6 @@ from __future__ import annotations
 from dataclasses import dataclass, fields, replace
 
 import numpy as np
-from scipy.stats import truncnorm
 
 from pushlab.errors import PushlabError
 
@@ -118,6 +117,8 @@ class ParamPrior:
             elif self.kind == "uniform":
                 out[name] = rng.uniform(lo, hi, n)
             else:
+                from scipy.stats import truncnorm  # scipy.stats takes a second to import: only when used
+
                 centre, sd = 0.5 * (lo + hi), self.spread * 0.5 * (hi - lo)
                 out[name] = truncnorm.rvs((lo - centre) / sd, (hi - centre) / sd, loc=centre, scale=sd,
                                           size=n, random_state=rng)

@@ -9,12 +9,14 @@ from pathlib import Path
 
 import numpy as np
 
+from pushlab.errors import PushlabError
 from pushlab.experiments.trial import start_pose
 from pushlab.geometry import pose_distance
 from pushlab.loop import GOAL, PushRecord, run_experiment
 from pushlab.params import ParamPrior
 from pushlab.planner import Planner, PlannerConfig
 from pushlab.plots import plot_experiment_log
+from pushlab.world.arm_safety import ArmSafetyFilter
 from pushlab.world.materials import MATERIALS
 from pushlab.world.world import World, video_available
 
@@ -43,6 +45,9 @@ def add_arguments(p) -> None:
     p.add_argument("--material", default="paper", help=f"box bottom: {', '.join(MATERIALS)} (default paper)")
     p.add_argument("--pusher", default="tip", choices=("tip", "panda"), help="kinematic tip or the Panda arm")
     p.add_argument("--video", action="store_true", help="also write experiment.gif (needs MUJOCO_GL=egl)")
+    p.add_argument("--arm-safe", action="store_true",
+                   help="with --pusher panda: reject candidate pushes whose arm motion would touch the box "
+                        "elsewhere (5.1.3; about 40 ms per candidate)")
 
 
 def run(args) -> int:
@@ -58,8 +63,11 @@ def run(args) -> int:
     world = World(material=args.material, seed=int(world_seq.generate_state(1)[0]), start_pose=start,
                   perception="laser", actuation_noise=True, pusher=args.pusher, video=video)
     prior = ParamPrior.table_4_2(world.shape.width)
+    if args.arm_safe and args.pusher != "panda":
+        raise PushlabError("--arm-safe needs --pusher panda: the kinematic tip has no arm to check")
+    candidate_filter = ArmSafetyFilter(world.config) if args.arm_safe else None
     planner = Planner(world.shape, prior, PlannerConfig(method="sampling", cost="distance"),
-                      rng=np.random.default_rng(plan_seq))
+                      rng=np.random.default_rng(plan_seq), candidate_filter=candidate_filter)
     print(f"pushlab demo: {args.material} box {world.shape.width:.2f} x {world.shape.length:.2f} m, "
           f"pusher {args.pusher}, seed {args.seed}; start ({start.x:.3f}, {start.y:.3f}) m, goal (0.20, 0, 0)")
     print(_HEADER)
