@@ -1,0 +1,232 @@
+"""Speed measurements (issue 7): planning step per model, rollouts/s of the models, the scalar
+reference and the MuJoCo world, and how planning time grows with samples and candidates.
+
+All times are wall-clock on this process pinned to one core (os.sched_setaffinity), medians of
+repeats after a warm-up; measurements, never asserted in tests.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import sys
+import time
+
+import numpy as np
+
+from pushlab.geometry import Polygon, Pose
+from pushlab.params import ParamPrior
+from pushlab.planner import Planner, PlannerConfig
+
+BOX = (0.10, 0.15)
+POSE = Pose(0.0, 0.0, 0.0)
+GOAL = Pose(0.30, 0.05, 0.2)  # 4.1.3's kind of goal: well beyond one push
+
+
+def machine() -> dict:
+    """CPU model (from /proc/cpuinfo), logical cores, cores this process may use, Python, numpy."""
+    cpu = platform.processor() or "unknown"
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    return {"cpu": cpu, "cores": os.cpu_count(), "pinned_to_core": _pinned, "python": platform.python_version(),
+            "numpy": np.__version__}
+
+
+_pinned: int | None = None
+
+
+def pin_one_core() -> int | None:
+    """Pin this process to one core (the lowest it may use); returns the core, or None if not possible."""
+    global _pinned
+    try:
+        core = min(os.sched_getaffinity(0))
+        os.sched_setaffinity(0, {core})
+        _pinned = core
+    except (AttributeError, OSError):
+        _pinned = None
+    return _pinned
+
+
+def _median_ms(fn, repeats: int, clock=time.perf_counter) -> float:
+    times = []
+    for _ in range(repeats):
+        t = clock()
+        fn()
+        times.append(clock() - t)
+    return 1e3 * float(np.median(times))
+
+
+def planner_for(model_name: str, samples: int = 100, num_locations: int = 10, num_angles: int = 10,
+                seed: int = 0) -> Planner:
+    from pushlab.models import get_model
+
+    shape = Polygon.box(*BOX)
+    config = PlannerConfig(samples=samples, num_locations=num_locations, num_angles=num_angles, model=model_name)
+    return Planner(shape, ParamPrior.table_4_2(BOX[0]), config, np.random.default_rng(seed),
+                   model=get_model(model_name))
+
+
+def plan_ms(model_name: str, repeats: int = 15, clock=time.perf_counter, **kw) -> float:
+    """Median time (ms; wall clock, or `clock`) of one Planner.plan (PlannerConfig defaults unless kw), after
+    one warm-up; the warm-up sets the last best push, so the step has 10 x 10 + 1 = 101 candidates."""
+    planner = planner_for(model_name, **kw)
+    planner.plan(POSE, GOAL)
+    return _median_ms(lambda: planner.plan(POSE, GOAL), repeats, clock)
+
+
+def planning_pushes(n_samples: int = 100, seed: int = 0):
+    """The batch of one planning step (101 candidates x n_samples), as arrays for Model.rollout."""
+    from pushlab.params import PhysicalParams
+
+    planner = planner_for("thesis", samples=n_samples, seed=seed)
+    planner.plan(POSE, GOAL)
+    cands = planner.candidates(POSE, GOAL)
+    pushes = [c.to_world(planner.shape, POSE, planner.config.tip_radius) for c in cands]
+    samples = planner.parameter_samples()
+    n_c, n_s = len(pushes), len(samples)
+    starts = np.repeat(np.array([p.start for p in pushes]), n_s, axis=0)
+    dirs = np.repeat(np.array([p.direction for p in pushes]), n_s)
+    dists = np.repeat(np.array([p.distance for p in pushes]), n_s)
+    return (planner.shape, np.tile(POSE.as_array(), (n_c * n_s, 1)), starts, dirs, dists,
+            PhysicalParams.tile(samples, n_c), planner.config.tip_radius, pushes, samples)
+
+
+def model_rollouts_per_s(model_name: str, batch, repeats: int = 7) -> float:
+    from pushlab.models import get_model
+
+    shape, poses, starts, dirs, dists, params, tip = batch[:7]
+    model = get_model(model_name)
+    model.rollout(shape, poses, starts, dirs, dists, params, tip)
+    ms = _median_ms(lambda: model.rollout(shape, poses, starts, dirs, dists, params, tip), repeats)
+    return len(poses) / (ms / 1e3)
+
+
+def reference_rollouts_per_s(batch, n: int = 300) -> float:
+    """The scalar reference on the first n pushes of the batch (spread over candidates)."""
+    from pushlab.models.reference import rollout_one
+
+    shape, poses, starts, dirs, dists, params, tip = batch[:7]
+    idx = np.linspace(0, len(poses) - 1, n).astype(int)
+    sub = params.take(idx)
+    verts = shape.vertices
+    t = time.perf_counter()
+    for j, i in enumerate(idx):
+        rollout_one(verts, poses[i], starts[i], float(dirs[i]), float(dists[i]), float(sub.mu_s[j]),
+                    float(sub.mu_p[j]), float(sub.tau[j]), float(sub.mass[j]), float(sub.cof_x[j]),
+                    float(sub.cof_y[j]), tip)
+    return n / (time.perf_counter() - t)
+
+
+def mujoco_rollouts_per_s(batch, n: int = 5) -> tuple[float | None, str]:
+    """World.rollout (reset to the pose, one push, the box settled) on n of the planning pushes."""
+    try:
+        from pushlab.world import World
+    except Exception as exc:  # the world is another engineer's module
+        return None, f"pushlab.world not importable ({type(exc).__name__}: {exc})"
+    pushes = batch[7]
+    world = World(material="paper", seed=0, perception="perfect", actuation_noise=False, box_size=(*BOX, 0.07))
+    idx = np.linspace(0, len(pushes) - 1, n).astype(int)
+    world.rollout(POSE, pushes[idx[0]])  # warm-up
+    t = time.perf_counter()
+    for i in idx:
+        world.rollout(POSE, pushes[i])
+    rate = n / (time.perf_counter() - t)
+    return rate, f"World(paper, tip pusher, perfect perception, no actuation noise), {n} pushes"
+
+
+def run_all(progress=None, mujoco_pushes: int = 5, reference_pushes: int = 300, repeats: int = 15) -> dict:
+    """Every figure of the benchmark, as the `pushlab bench --json` object."""
+    say = progress or (lambda msg: None)
+    core = pin_one_core()
+    say(f"pinned to core {core}" if core is not None else "could not pin to one core")
+    models = ("thesis", "limit-surface")
+    notes: dict[str, str] = {}
+    t0 = time.perf_counter()
+    say("warm-up: compiling / loading the thesis kernel")
+    from pushlab.models.thesis import ThesisModel
+
+    first = planning_pushes(1)
+    ThesisModel().rollout(*first[:7])
+    warm_s = time.perf_counter() - t0
+    out: dict = {"plan_ms": {}, "rollouts_per_s": {}, "speedup_vs_scalar": {}, "speedup_vs_mujoco": {}}
+    batch = planning_pushes(100)
+    for name in models:
+        say(f"planning step 101 x 100: {name}")
+        try:
+            out["plan_ms"][name] = plan_ms(name, repeats)
+            out.setdefault("plan_cpu_ms", {})[name] = plan_ms(name, repeats, clock=time.thread_time)
+            say(f"rollouts/s: {name}")
+            out["rollouts_per_s"][name] = model_rollouts_per_s(name, batch)
+        except Exception as exc:  # another engineer's model may not be ready
+            notes[name] = f"{type(exc).__name__}: {exc}"
+            out["plan_ms"][name] = None
+            out["rollouts_per_s"][name] = None
+    say(f"rollouts/s: scalar reference ({reference_pushes} pushes)")
+    out["rollouts_per_s"]["reference"] = reference_rollouts_per_s(batch, reference_pushes)
+    say(f"rollouts/s: MuJoCo world ({mujoco_pushes} pushes)")
+    mj, notes["mujoco"] = mujoco_rollouts_per_s(batch, mujoco_pushes)
+    out["rollouts_per_s"]["mujoco"] = mj
+    for name in models:
+        n = out["rollouts_per_s"][name]
+        out["speedup_vs_scalar"][name] = None if n is None else n / out["rollouts_per_s"]["reference"]
+        out["speedup_vs_mujoco"][name] = None if (n is None or mj is None) else n / mj
+    scaling: dict = {"samples": {}, "candidates": {}}
+    for name in models:
+        if out["plan_ms"][name] is None:
+            continue
+        say(f"scaling: {name}")
+        base = out["plan_ms"][name]  # points expected to take over 3 s a plan are skipped
+        scaling["samples"][name] = {str(s): plan_ms(name, max(3, repeats // (1 + s // 200)), samples=s)
+                                    for s in (10, 100, 1000) if base * s / 100 < 3000}
+        scaling["candidates"][name] = {str(k * k + 1): plan_ms(name, 7, num_locations=k, num_angles=k)
+                                       for k in (5, 10, 20) if base * (k * k + 1) / 101 < 3000}
+    out["scaling"] = scaling
+    out["warmup_s"] = warm_s
+    out["machine"] = machine()
+    out["notes"] = notes
+    return out
+
+
+def table(res: dict) -> str:
+    """The figures as a plain-text table."""
+    def f(v, fmt):
+        return "n/a" if v is None else format(v, fmt)
+
+    lines = [f"machine: {res['machine']['cpu']}, {res['machine']['cores']} cores; "
+             f"pinned to core {res['machine']['pinned_to_core']}",
+             f"first call (compile or load the cached kernel): {res['warmup_s']:.2f} s",
+             "plan: wall-clock median of Planner.plan after a warm-up; cpu: the same in this thread's CPU time", "",
+             f"{'model':<15}{'plan 101x100 (ms)':>19}{'cpu (ms)':>10}{'rollouts/s':>14}{'x reference':>13}"
+             f"{'x MuJoCo':>11}"]
+    cpu = res.get("plan_cpu_ms", {})
+    for name in ("thesis", "limit-surface"):
+        lines.append(f"{name:<15}{f(res['plan_ms'][name], '.1f'):>19}{f(cpu.get(name), '.1f'):>10}"
+                     f"{f(res['rollouts_per_s'][name], ',.0f'):>14}"
+                     f"{f(res['speedup_vs_scalar'][name], ',.0f'):>13}{f(res['speedup_vs_mujoco'][name], ',.0f'):>11}")
+    for name in ("reference", "mujoco"):
+        lines.append(f"{name:<15}{'':>29}{f(res['rollouts_per_s'][name], ',.1f'):>14}")
+    sc = res.get("scaling", {})
+    for axis, label in (("samples", "samples (101 candidates)"), ("candidates", "candidates (100 samples)")):
+        for name, row in sc.get(axis, {}).items():
+            cells = ", ".join(f"{k}: {v:.1f} ms" for k, v in row.items())
+            lines.append(f"plan vs {label}, {name}: {cells}")
+    for k, v in res.get("notes", {}).items():
+        lines.append(f"note ({k}): {v}")
+    return "\n".join(lines)
+
+
+def main() -> int:  # python -m pushlab.bench
+    res = run_all(lambda m: print(m, file=sys.stderr))
+    print(table(res))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
+
