@@ -22,6 +22,8 @@ from pushlab.experiments.store import ResultStore
 from pushlab.experiments.trial import run_trial
 
 # One BLAS/OpenMP thread per worker: the pool is the parallelism (the machine is shared).
+DASK_CONNECT_TIMEOUT = 30.0  # s to reach the scheduler before giving up
+
 _THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS")
 
 
@@ -88,7 +90,7 @@ def _run_dask(pending, address: str, finish) -> None:
     except ImportError:  # pragma: no cover - distributed is a dependency
         raise PushlabError("--dask needs the 'distributed' package") from None
     try:
-        client = Client(address, timeout=30)
+        client = Client(address, timeout=DASK_CONNECT_TIMEOUT)
     except (OSError, TimeoutError, ValueError) as exc:
         raise PushlabError(f"cannot reach the Dask scheduler at {address!r}: {exc}") from None
     try:

@@ -89,7 +89,7 @@ def _thesis_acc(group, d):
 
 def _thesis_success(group, d):
     n, a, pa, b, pb = d
-    return [group, "thesis", n, a, pa / 100.0, b, pb / 100.0]
+    return [group, "thesis", n, a, round(pa / 100.0, 6), b, round(pb / 100.0, 6)]
 
 
 def _thesis_length(group, d):

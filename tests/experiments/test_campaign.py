@@ -1,0 +1,116 @@
+import json
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+
+import pytest
+from helpers import FAST, run_cli
+
+from pushlab.experiments import runner
+from pushlab.experiments.config import CampaignConfig
+from pushlab.experiments.runner import run_campaign
+from pushlab.experiments.store import ResultStore
+from pushlab.experiments.trial import run_trial
+
+KILL_ARGS = ["--trials", "4", "--materials", "paper,acrylic,cotton", "--methods", "sampling,baseline",
+             "--costs", "distance", "--workers", "1", "--seed", "7", *FAST]
+
+
+def _rows(path):
+    """The stored keys, read-only (a plain connect would create the file the campaign must create)."""
+    if not path.exists():
+        return []
+    conn = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
+    try:
+        return conn.execute("SELECT cell_hash, trial_index FROM trials").fetchall()
+    except sqlite3.OperationalError:
+        return []
+    finally:
+        conn.close()
+
+
+def _expected_keys():
+    cfg = CampaignConfig(materials=("paper", "acrylic", "cotton"), methods=("sampling", "baseline"),
+                         costs=("distance",), trials=4, seed=7, world="model", samples=5, max_pushes=8)
+    return cfg, {(c.hash, i) for c, i in cfg.trials_list()}
+
+
+def test_sigkill_then_resume_holds_every_trial_exactly_once(tmp_path):
+    out = tmp_path / "killed.sqlite"
+    cmd = [sys.executable, "-m", "pushlab.cli", "campaign", "--out", str(out), *KILL_ARGS]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 90
+    while len(_rows(out)) < 3 and time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.05)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    cfg, expected = _expected_keys()
+    partial = _rows(out)
+    assert 3 <= len(partial) < len(expected), "the kill must land mid-run"
+    rc = subprocess.run(cmd + ["--resume"], capture_output=True, text=True)
+    assert rc.returncode == 0, rc.stderr
+    summary = json.loads(rc.stdout.strip().splitlines()[-1])
+    assert summary["skipped"] == len(partial) and summary["ran"] == len(expected) - len(partial)
+    rows = _rows(out)
+    assert len(rows) == len(expected) and set(rows) == expected
+    # The resumed trials are the same pure function of (configuration, seed).
+    store = ResultStore.open(out)
+    stored = {(t["cell_hash"], t["trial_index"]): t for t in store.trials()}
+    store.close()
+    cell, index = cfg.trials_list()[-1]
+    assert stored[(cell.hash, index)]["record"] == run_trial(cell.to_dict(), index)["record"]
+
+
+def test_existing_out_is_refused_and_untouched(tmp_path, capsys):
+    out = tmp_path / "taken.sqlite"
+    out.write_bytes(b"precious")
+    assert run_cli("campaign", "--out", str(out), *FAST) == 2
+    assert "already exists" in capsys.readouterr().err
+    assert out.read_bytes() == b"precious"
+
+
+@pytest.mark.parametrize("argv, word", [(["--materials", "wood"], "wood"), (["--trials", "ten"], "ten"),
+                                        (["--cof-offset", "0.01"], "cof-offset"),
+                                        (["--push-distances", "0.04,x"], "'x'"), (["--workers", "0"], "workers")])
+def test_bad_input_exits_2_naming_it(tmp_path, capsys, argv, word):
+    out = tmp_path / "bad.sqlite"
+    assert run_cli("campaign", "--out", str(out), *argv, *FAST) == 2
+    assert word in capsys.readouterr().err
+    assert not out.exists()
+
+
+def _results(path):
+    store = ResultStore.open(path)
+    try:
+        return {(t["cell_hash"], t["trial_index"]): t["record"] for t in store.trials()}
+    finally:
+        store.close()
+
+
+def test_dask_local_cluster_gives_the_pool_results(tmp_path):
+    from distributed import LocalCluster
+
+    cfg = CampaignConfig(materials=("rubber",), methods=("sampling", "baseline"), costs=("safety",), trials=2,
+                         seed=3, world="model", samples=5, max_pushes=6)
+    pool_store = ResultStore.create(tmp_path / "pool.sqlite", resume=False)
+    run_campaign(cfg, pool_store, workers=2, progress=False)
+    pool_store.close()
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        dask_store = ResultStore.create(tmp_path / "dask.sqlite", resume=False)
+        counts = run_campaign(cfg, dask_store, dask_address=cluster.scheduler_address, progress=False)
+        dask_store.close()
+    assert counts["ran"] == 4
+    a, b = _results(tmp_path / "pool.sqlite"), _results(tmp_path / "dask.sqlite")
+    assert a.keys() == b.keys() and len(a) == 4
+    assert a == b
+
+
+def test_unreachable_dask_scheduler_is_bad_input(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(runner, "DASK_CONNECT_TIMEOUT", 2.0)
+    rc = run_cli("campaign", "--out", str(tmp_path / "d.sqlite"), "--trials", "1", "--materials", "paper",
+                 "--methods", "baseline", "--dask", "tcp://127.0.0.1:1", *FAST)
+    assert rc == 2
+    assert "Dask scheduler" in capsys.readouterr().err

@@ -1,0 +1,52 @@
+import numpy as np
+import pytest
+
+from pushlab.errors import PushlabError
+from pushlab.experiments.config import CampaignConfig, parse_cof_offset, parse_push_distances
+
+
+def test_default_grid_is_the_thesis_grid():
+    cfg = CampaignConfig()
+    cells = cfg.cells()
+    physics = [c for c in cells if c.method != "baseline"]
+    assert len(physics) == 2 * 2 * 4 and len(cells) - len(physics) == 4
+    assert len(cfg.trials_list()) == 200  # 160 physics-based and 40 baseline trials
+    assert all(c.push_distances == () and c.cost is None for c in cells if c.method == "baseline")
+
+
+def test_seeds_do_not_depend_on_filters_or_workers():
+    full = {c.grid_values().__repr__(): c for c in CampaignConfig().cells()}
+    few = CampaignConfig(materials=("rubber",), methods=("mean",), costs=("safety",)).cells()
+    assert len(few) == 1
+    same = full[few[0].grid_values().__repr__()]
+    assert same.hash == few[0].hash
+    a, b = few[0].trial_seed(3), same.trial_seed(3)
+    assert np.array_equal(a.generate_state(4), b.generate_state(4))
+    assert not np.array_equal(a.generate_state(4), few[0].trial_seed(4).generate_state(4))
+
+
+def test_seed_changes_the_hash_and_the_numbers():
+    a = CampaignConfig(seed=1).cells()[0]
+    b = CampaignConfig(seed=2).cells()[0]
+    assert a.hash != b.hash
+    assert not np.array_equal(a.trial_seed(0).generate_state(2), b.trial_seed(0).generate_state(2))
+
+
+@pytest.mark.parametrize("kwargs, word", [({"materials": ("wood",)}, "wood"), ({"methods": ("greedy",)}, "greedy"),
+                                          ({"costs": ("time",)}, "time"), ({"pusher": "hand"}, "hand"),
+                                          ({"trials": 0}, "trials"), ({"cof_offsets": ((0.2, 0.0),)}, "cof")])
+def test_bad_configuration_names_the_value(kwargs, word):
+    with pytest.raises(PushlabError, match=word):
+        CampaignConfig(**kwargs)
+
+
+def test_parsers():
+    assert parse_cof_offset("0.005,-0.01") == (0.005, -0.01)
+    assert parse_push_distances("0.02,0.04,0.02+0.08") == ((0.02,), (0.04,), (0.02, 0.08))
+    for bad in ("0.01", "a,b"):
+        with pytest.raises(PushlabError, match="cof-offset"):
+            parse_cof_offset(bad)
+    with pytest.raises(PushlabError, match="0.0x"):
+        parse_push_distances("0.02,0.0x")
+    with pytest.raises(PushlabError, match="push distances"):
+        CampaignConfig(push_distance_sets=((-0.02,),))
