@@ -74,3 +74,13 @@ def test_perfect_perception_is_true_pose():
 def test_unwanted_contact_reported():
     w = World("paper", seed=0, actuation_noise=False)
     assert "unwanted contact" in w.execute(Push((0.0, 0.0), 0.0, 0.04))
+
+
+def test_tracker_follows_a_box_moved_farther_than_its_gate():
+    # The baseline pushes the whole 20 cm at once: the tracker must still find the box there.
+    world = World(material="paper", seed=3, start_pose=Pose(0.0, 0.0, 0.0), actuation_noise=False)
+    world.observe()
+    world.reset(Pose(0.21, 0.01, 0.05))
+    world._estimate = Pose(0.0, 0.0, 0.0)  # the tracker's last estimate is still the start
+    seen = world.observe()
+    assert abs(seen.x - 0.21) < 0.03 and abs(seen.y - 0.01) < 0.03

@@ -8,6 +8,9 @@ enclose the smallest area is the fit, and the centre of those extents is the
 position. The known size resolves the rectangle's 90-degree symmetry: the search
 stays within 45 degrees of the last estimate. `observe` averages the fits of
 several scans (5 in thesis 4.2); with too few points it keeps the last estimate.
+Before the fine rounds the position is re-acquired from the median of the top-height
+points within `acquire` (m) of the last estimate, so a box moved farther than the
+gate (the baseline's single 20 cm push) is still found.
 
 Measured error (tests/world/test_tracker.py, 100 random box poses in x in
 [-0.05, 0.30], y in [-0.10, 0.10] m, any heading, scanner defaults, 5 scans
@@ -32,8 +35,10 @@ class TopFaceTracker:
     """Tracks a width x length (m) top face at `height` (m) above the table."""
 
     def __init__(self, width: float, length: float, height: float, band: float = 0.02, gate: float = 0.15,
-                 search: float = math.radians(30.0), step: float = math.radians(0.5), trim: float = 0.03):
+                 search: float = math.radians(30.0), step: float = math.radians(0.5), trim: float = 0.03,
+                 acquire: float = 0.5):
         self.width, self.length, self.height = float(width), float(length), float(height)
+        self.acquire = float(acquire)
         self.band, self.gate, self.trim = float(band), float(gate), float(trim)
         self.offsets = np.arange(-search, search + step / 2, step)
 
@@ -45,7 +50,11 @@ class TopFaceTracker:
         """
         pts = np.asarray(points, float)
         xy = pts[np.abs(pts[:, 2] - self.height) < self.band, :2]
-        pose, gate = last, self.gate
+        near = xy[np.hypot(xy[:, 0] - last.x, xy[:, 1] - last.y) < self.acquire]
+        if len(near) < 20:
+            return None
+        centre = np.median(near, axis=0)
+        pose, gate = Pose(float(centre[0]), float(centre[1]), last.theta), self.gate
         for _ in range(rounds):
             new = self._fit_once(xy, pose, gate)
             if new is None:
