@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -92,7 +93,8 @@ def convex_hull(points: np.ndarray) -> np.ndarray:
 
 
 class Polygon:
-    """A convex polygon in the object frame (m), vertices counter-clockwise.
+    """A convex polygon in the object frame (m), vertices counter-clockwise; treat it as immutable
+    (edges, normals, area and centroid are computed once).
 
     A non-convex or clockwise outline is replaced by its convex hull (a point
     pusher only ever meets the hull), with a warning when vertices are dropped.
@@ -132,23 +134,23 @@ class Polygon:
     def edge_starts(self) -> np.ndarray:
         return self.vertices
 
-    @property
+    @cached_property
     def edge_ends(self) -> np.ndarray:
         return np.roll(self.vertices, -1, axis=0)
 
-    @property
+    @cached_property
     def normals(self) -> np.ndarray:
         """Outward unit normals of the edges (edge i runs from vertex i to i+1)."""
         e = self.edge_ends - self.edge_starts
         n = np.stack([e[:, 1], -e[:, 0]], axis=1)
         return n / np.linalg.norm(n, axis=1, keepdims=True)
 
-    @property
+    @cached_property
     def area(self) -> float:
         v, w = self.edge_starts, self.edge_ends
         return 0.5 * float(np.sum(_cross(v, w)))
 
-    @property
+    @cached_property
     def centroid(self) -> np.ndarray:
         v, w = self.edge_starts, self.edge_ends
         c = _cross(v, w)
