@@ -82,19 +82,12 @@ def plan_ms(model_name: str, repeats: int = 15, clock=time.perf_counter, **kw) -
 
 def planning_pushes(n_samples: int = 100, seed: int = 0):
     """The batch of one planning step (101 candidates x n_samples), as arrays for Model.rollout."""
-    from pushlab.params import PhysicalParams
-
     planner = planner_for("thesis", samples=n_samples, seed=seed)
     planner.plan(POSE, GOAL)
     cands = planner.candidates(POSE, GOAL)
     pushes = [c.to_world(planner.shape, POSE, planner.config.tip_radius) for c in cands]
     samples = planner.parameter_samples()
-    n_c, n_s = len(pushes), len(samples)
-    starts = np.repeat(np.array([p.start for p in pushes]), n_s, axis=0)
-    dirs = np.repeat(np.array([p.direction for p in pushes]), n_s)
-    dists = np.repeat(np.array([p.distance for p in pushes]), n_s)
-    return (planner.shape, np.tile(POSE.as_array(), (n_c * n_s, 1)), starts, dirs, dists,
-            PhysicalParams.tile(samples, n_c), planner.config.tip_radius, pushes, samples)
+    return planner.rollout_batch(POSE, pushes, samples) + (pushes, samples)
 
 
 def model_rollouts_per_s(model_name: str, batch, repeats: int = 7) -> float:

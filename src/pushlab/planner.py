@@ -134,16 +134,21 @@ class Planner:
             raise PushlabError("every candidate push was rejected by the candidate filter")
         return out
 
+    def rollout_batch(self, pose: Pose, pushes: list[Push], samples: PhysicalParams) -> tuple:
+        """Every (push, sample) pair, push-major, as the arguments of `PushModel.rollout`."""
+        n_c, n_s = len(pushes), len(samples)
+        starts = np.repeat(np.array([p.start for p in pushes]), n_s, axis=0)
+        dirs = np.repeat(np.array([p.direction for p in pushes]), n_s)
+        dists = np.repeat(np.array([p.distance for p in pushes]), n_s)
+        return (self.shape, np.tile(pose.as_array(), (n_c * n_s, 1)), starts, dirs, dists,
+                PhysicalParams.tile(samples, n_c), self.config.tip_radius)
+
     def plan(self, pose: Pose, goal: Pose) -> Plan:
         cands = self.candidates(pose, goal)
         pushes = [c.to_world(self.shape, pose, self.config.tip_radius) for c in cands]
         samples = self.parameter_samples()
         n_c, n_s = len(pushes), len(samples)
-        starts = np.repeat(np.array([p.start for p in pushes]), n_s, axis=0)
-        dirs = np.repeat(np.array([p.direction for p in pushes]), n_s)
-        dists = np.repeat(np.array([p.distance for p in pushes]), n_s)
-        out = self.model.rollout(self.shape, np.tile(pose.as_array(), (n_c * n_s, 1)), starts, dirs, dists,
-                                 PhysicalParams.tile(samples, n_c), self.config.tip_radius)
+        out = self.model.rollout(*self.rollout_batch(pose, pushes, samples))
         finals = out.poses.reshape(n_c, n_s, 3)
         costs = self.cost(finals, goal.as_array()).mean(axis=1)
         best = int(np.argmin(costs))
