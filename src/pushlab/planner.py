@@ -23,7 +23,7 @@ from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon, Pose, wrap_angle
 from pushlab.models import PushModel, get_model
 from pushlab.params import ParamPrior, PhysicalParams
-from pushlab.push import DEFAULT_TIP_RADIUS, Push
+from pushlab.push import APPROACH_CLEARANCE, DEFAULT_TIP_RADIUS, Push
 
 METHODS = ("sampling", "mean")
 
@@ -38,11 +38,22 @@ class EdgePush:
     distance: float
 
     def to_world(self, shape: Polygon, pose: Pose, tip_radius: float) -> Push:
-        a, b = shape.edge_starts[self.edge], shape.edge_ends[self.edge]
-        contact = pose.to_world(a + self.place * (b - a))
-        n = shape.normals[self.edge]
-        inward = math.atan2(-n[1], -n[0]) + pose.theta
-        return Push.planned(contact, inward + self.angle, self.distance, tip_radius)
+        starts, dirs, dists = edge_pushes_to_world(shape, pose, [self], tip_radius)
+        return Push((float(starts[0, 0]), float(starts[0, 1])), float(dirs[0]), float(dists[0]))
+
+
+def edge_pushes_to_world(shape: Polygon, pose: Pose, pushes: list[EdgePush], tip_radius: float):
+    """The thesis's planned pushes as tip motions, all at once: starts (N, 2) world m, directions (N,)
+    rad, distances (N,) m; each starts r + 1 cm back from its contact point (`Push.planned`)."""
+    edges = np.array([p.edge for p in pushes])
+    places = np.array([p.place for p in pushes])[:, None]
+    a, b = shape.edge_starts[edges], shape.edge_ends[edges]
+    contacts = pose.to_world(a + places * (b - a))
+    n = shape.normals[edges]
+    dirs = np.arctan2(-n[:, 1], -n[:, 0]) + pose.theta + np.array([p.angle for p in pushes])
+    back = tip_radius + APPROACH_CLEARANCE
+    starts = contacts - back * np.stack([np.cos(dirs), np.sin(dirs)], axis=1)
+    return starts, dirs, np.array([p.distance for p in pushes]) + back
 
 
 @dataclass
@@ -134,26 +145,25 @@ class Planner:
             raise PushlabError("every candidate push was rejected by the candidate filter")
         return out
 
-    def rollout_batch(self, pose: Pose, pushes: list[Push], samples: PhysicalParams) -> tuple:
-        """Every (push, sample) pair, push-major, as the arguments of `PushModel.rollout`."""
-        n_c, n_s = len(pushes), len(samples)
-        starts = np.repeat(np.array([p.start for p in pushes]), n_s, axis=0)
-        dirs = np.repeat(np.array([p.direction for p in pushes]), n_s)
-        dists = np.repeat(np.array([p.distance for p in pushes]), n_s)
-        return (self.shape, np.tile(pose.as_array(), (n_c * n_s, 1)), starts, dirs, dists,
-                PhysicalParams.tile(samples, n_c), self.config.tip_radius)
+    def rollout_batch(self, pose: Pose, cands: list[EdgePush], samples: PhysicalParams) -> tuple:
+        """Every (candidate, sample) pair, candidate-major, as the arguments of `PushModel.rollout`."""
+        starts, dirs, dists = edge_pushes_to_world(self.shape, pose, cands, self.config.tip_radius)
+        n_c, n_s = len(cands), len(samples)
+        return (self.shape, np.tile(pose.as_array(), (n_c * n_s, 1)), np.repeat(starts, n_s, axis=0),
+                np.repeat(dirs, n_s), np.repeat(dists, n_s), PhysicalParams.tile(samples, n_c),
+                self.config.tip_radius)
 
     def plan(self, pose: Pose, goal: Pose) -> Plan:
         cands = self.candidates(pose, goal)
-        pushes = [c.to_world(self.shape, pose, self.config.tip_radius) for c in cands]
         samples = self.parameter_samples()
-        n_c, n_s = len(pushes), len(samples)
-        out = self.model.rollout(*self.rollout_batch(pose, pushes, samples))
+        n_c, n_s = len(cands), len(samples)
+        out = self.model.rollout(*self.rollout_batch(pose, cands, samples))
         finals = out.poses.reshape(n_c, n_s, 3)
         costs = self.cost(finals, goal.as_array()).mean(axis=1)
         best = int(np.argmin(costs))
         self.last_best = cands[best]
-        return Plan(pushes[best], cands[best], float(costs[best]), Pose.from_array(mean_pose(finals[best])),
+        push = cands[best].to_world(self.shape, pose, self.config.tip_radius)
+        return Plan(push, cands[best], float(costs[best]), Pose.from_array(mean_pose(finals[best])),
                     candidates=n_c, costs=costs)
 
     def reset(self) -> None:

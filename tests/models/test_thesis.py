@@ -138,3 +138,18 @@ def test_resting_rule_keeps_the_tip_out_and_is_counted():
     resting = np.any(out.modes == RESTING, axis=1)
     assert resting.sum() > 10
     assert np.mean(out.slip_rule_steps[resting] > 0) > 0.9
+
+
+@pytest.mark.parametrize("travel", [0.01, 0.03, 0.05])
+def test_translation_and_rotation_follows_the_analytic_tractrix(travel):
+    # Stuck contact (wide cone, little torque): G is dragged at constant distance L from the tip,
+    # tan(psi/2) = tan(psi0/2) exp(s/L), psi the angle from the push to tip->G.
+    params = PhysicalParams(0.3, 0.8, 0.05, 0.3, 0.0, 0.0)
+    pose, modes = predict(MODEL, BOX, Pose(0, 0, 0), Push((-0.07, 0.03), 0.0, 0.015 + travel), params, R)
+    assert modes == ["NO_CONTACT", "TRANSLATION_AND_ROTATION"]
+    psi0, length = math.atan2(0.03, 0.055), math.hypot(0.055, 0.03)
+    psi = 2.0 * math.atan(math.tan(psi0 / 2) * math.exp(travel / length))
+    tip = np.array([-0.055 + travel, 0.03])
+    centre = tip + length * np.array([math.cos(psi), -math.sin(psi)])
+    assert pose.theta == pytest.approx(-(psi - psi0), abs=1e-12)
+    assert pose.as_array()[:2] == pytest.approx(centre, abs=1e-12)

@@ -17,7 +17,7 @@ from pushlab.models.base import (
     TRANSLATION_AND_ROTATION,
     TRANSLATION_ONLY,
 )
-from pushlab.models.thesis import CONTACT_TOL, DEFAULT_STEP, PENETRATION_COUNT_TOL
+from pushlab.models.thesis import CONTACT_TOL, DEFAULT_STEP, MAX_TURN, PENETRATION_COUNT_TOL
 from pushlab.params import GRAVITY
 
 
@@ -52,6 +52,16 @@ def _rot(a, angle):
 
 def _sign(x):
     return 1.0 if x > 0 else (-1.0 if x < 0 else 0.0)
+
+
+def tractrix_travel(psi0, length, remaining, step):
+    """Tip travel (m) of one TRANSLATION_AND_ROTATION segment: until the tractrix has turned MAX_TURN
+    (rad) from psi0 (rad) at rod length `length` (m), but at least one step and at most what is left."""
+    if psi0 + MAX_TURN >= math.pi - 1e-9 or psi0 <= 0.0:
+        travel = remaining
+    else:
+        travel = length * math.log(math.tan(0.5 * (psi0 + MAX_TURN)) / math.tan(0.5 * psi0))
+    return min(max(travel, min(step, remaining)), remaining)
 
 
 def _steps_left(remaining, step):
@@ -204,16 +214,17 @@ def rollout_one(vertices, pose, start, direction, distance, mu_s, mu_p, tau, mas
                      + _sign(_cross(gc, _rot(n_in, -half))))
         n_steps = 1
         if state == TRANSLATION_AND_ROTATION:
+            # Fig 2-9 taken to the limit of small steps: G is dragged along the line from the tip
+            # at a constant distance L (a tractrix), tan(psi/2) = tan(psi0/2) e^(s/L), psi the angle
+            # from the push to tip->G; the box turns with that line, the tip keeping its place on it.
             cg = _sub(g, p)
             l_cg = _norm(cg)
-            cos_a = _dot(cg, cc) / (l_cg * h)
-            sin_a = _cross(cg, cc) / (l_cg * h)
-            l_cg_new = h * cos_a + math.sqrt(max(l_cg * l_cg - (h * sin_a) ** 2, 0.0))
-            g_new = _add(p, _scale(cg, l_cg_new / l_cg))
-            v1, v2 = _sub(p, g_new), _sub(_add(p, cc), g_new)
-            # The angle between v1 and v2 as atan2(|v1 x v2|, v1 . v2): acos of their cosine loses
-            # half the digits for the small turns of one step (1e-8 rad of round-off).
-            ang = vote * math.atan2(abs(_cross(v1, v2)), _dot(v1, v2))
+            psi0 = abs(math.atan2(_cross(u, cg), _dot(u, cg)))
+            if vote != 0.0 and vote == _sign(_cross(u, cg)):
+                h = tractrix_travel(psi0, l_cg, remaining, step)
+                cc = _scale(u, h)
+            ang = vote * (2.0 * math.atan(math.tan(0.5 * psi0) * math.exp(h / l_cg)) - psi0)
+            g_new = _add(_add(p, cc), _rot(cg, ang))
         elif state == ROTATION_ONLY:
             g_new = g
             h_line = _dot(_sub(p, g), n)

@@ -2,7 +2,14 @@
 
 Readings of the thesis where it is loose (each tested in tests/models):
 - A push is integrated in steps of DEFAULT_STEP (1 mm) of tip travel while in
-  contact, re-deciding the state (Alg 2.1) at each; free motion is one exact
+  contact, re-deciding the state (Alg 2.1) at each. TRANSLATION_AND_ROTATION is
+  integrated exactly: in the limit of small steps Fig 2-9's motion (G dragged
+  along CG at constant distance from the tip) is a tractrix,
+  tan(psi/2) = tan(psi0/2) exp(s/L), so a segment runs until the box has turned
+  MAX_TURN (10 degrees) or at least one step, the state re-decided after it. Against a 0.1 mm,
+  0.01 degree integration of the 10100 pushes of one planning step, 1, 5 and 10 degrees all give
+  0.03-0.04 mm and 0.04-0.06 degrees mean error (p99 0.67 mm, 1.0 degree, set by the 1 mm steps of
+  the other states), and 10 degrees plans 3x faster than 1; free motion is one exact
   jump to the moment of contact; a TRANSLATION_ONLY step leaves the tip-box
   geometry unchanged (every later step would decide the same), so the rest of
   the push is one exact segment, recorded as one TRANSLATION_ONLY per step; around a corner the contact follows the
@@ -45,6 +52,7 @@ from pushlab.push import DEFAULT_TIP_RADIUS
 DEFAULT_STEP = 0.001  # m of tip travel per integration step in contact
 CONTACT_TOL = 1e-9  # m: a tip centre this close to the offset boundary is in contact
 PENETRATION_COUNT_TOL = 1e-9  # m: smaller corrections are round-off, not counted
+MAX_TURN = math.radians(10.0)  # rad: a TRANSLATION_AND_ROTATION segment turns the box at most this much
 
 
 class ThesisModel:
@@ -80,7 +88,7 @@ class ThesisModel:
         else:
             modes = np.full((n, 0), -1, dtype=np.int8)
         rollout_batch(np.ascontiguousarray(shape.vertices, dtype=float), pose, tip, dirs, dists, *cols,
-                      float(tip_radius), float(self.step), CONTACT_TOL, PENETRATION_COUNT_TOL, GRAVITY,
+                      float(tip_radius), float(self.step), MAX_TURN, CONTACT_TOL, PENETRATION_COUNT_TOL, GRAVITY,
                       out, slips, modes, n_modes, record_modes)
         if record_modes:
             used = int(n_modes.max(initial=0))

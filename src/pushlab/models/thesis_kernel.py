@@ -12,7 +12,10 @@ rearranged for speed:
   the next step, where it is the same query of the same configuration;
 - a TRANSLATION_ONLY step leaves the tip-object geometry unchanged, so the state
   would be re-decided the same way at every later step: the rest of the push is
-  one exact segment (the reference does the same, recording one mode per step).
+  one exact segment (the reference does the same, recording one mode per step);
+- a TRANSLATION_AND_ROTATION segment follows the exact tractrix until the box has
+  turned MAX_TURN (at least one step), and its rigid motion keeps the tip's place
+  on the box, so the boundary query is carried over.
 
 Frames: the object's vertices are in the object frame (m); poses, tip positions
 and directions are in the world frame (m, rad). Single-threaded and
@@ -100,6 +103,17 @@ def _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, sx, sy, dx, dy, r):
 
 
 @njit(cache=True)
+def _tractrix_travel(psi0, length, remaining, step, max_turn):
+    """Tip travel (m) until the tractrix turns max_turn from psi0 (rad), rod `length` (m); within
+    [min(step, remaining), remaining]. Same as `reference.tractrix_travel`."""
+    if psi0 + max_turn >= math.pi - 1e-9 or psi0 <= 0.0:
+        travel = remaining
+    else:
+        travel = length * math.log(math.tan(0.5 * (psi0 + max_turn)) / math.tan(0.5 * psi0))
+    return min(max(travel, min(step, remaining)), remaining)
+
+
+@njit(cache=True)
 def _len(a, b):
     """|(a, b)|: sqrt(a^2 + b^2) (libm's hypot guards against overflow, at several times the cost)."""
     return math.sqrt(a * a + b * b)
@@ -129,7 +143,7 @@ def _edge_force(fx, fy, e1x, e1y, e2x, e2y, ok1, ok2):
 
 @njit(cache=True)
 def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, mass, cof_x, cof_y, r, step,
-                  contact_tol, count_tol, gravity, out_poses, out_slips, modes, n_modes, record):
+                  max_turn, contact_tol, count_tol, gravity, out_poses, out_slips, modes, n_modes, record):
     """Push every object of the batch; fills out_poses (B, 3), out_slips (B,) and, if record, modes (B, S)
     and n_modes (B,) (modes pre-filled with -1; steps beyond its S are counted in n_modes, not written)."""
     nv = verts.shape[0]
@@ -245,22 +259,19 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
             elif state == TRANSLATION_AND_ROTATION or state == ROTATION_ONLY:
                 vote = _sign(_sign(gcx * ccy - gcy * ccx) + _sign(gcx * e1y - gcy * e1x)
                              + _sign(gcx * e2y - gcy * e2x))
-                if state == TRANSLATION_AND_ROTATION:  # Fig 2-9: G moves along CG, turns about it
+                if state == TRANSLATION_AND_ROTATION:  # Fig 2-9 in the limit: a tractrix (see reference)
                     cgx, cgy = gx - px, gy - py
                     l_cg = _len(cgx, cgy)
-                    cos_a = (cgx * ccx + cgy * ccy) / (l_cg * h)
-                    sin_a = (cgx * ccy - cgy * ccx) / (l_cg * h)
-                    l_new = h * cos_a + math.sqrt(max(l_cg * l_cg - (h * sin_a) ** 2, 0.0))
-                    gnx, gny = px + cgx * (l_new / l_cg), py + cgy * (l_new / l_cg)
-                    v1x, v1y = px - gnx, py - gny
-                    v2x, v2y = v1x + ccx, v1y + ccy
-                    den = _len(v1x, v1y) * _len(v2x, v2y)
-                    dot = v1x * v2x + v1y * v2y
-                    cross = v1x * v2y - v1y * v2x
-                    ang = vote * math.atan2(abs(cross), dot)
-                    ca, sa = dot / den, vote * abs(cross) / den
-                    # Turning the way the geometry turns, the tip keeps its place on the box.
-                    rigid = vote * cross > 0.0
+                    crs = ux * cgy - uy * cgx
+                    psi0 = abs(math.atan2(crs, ux * cgx + uy * cgy))
+                    if vote != 0.0 and vote == _sign(crs):
+                        h = _tractrix_travel(psi0, l_cg, rem, step, max_turn)
+                        ccx, ccy = ux * h, uy * h
+                    ang = vote * (2.0 * math.atan(math.tan(0.5 * psi0) * math.exp(h / l_cg)) - psi0)
+                    ca, sa = math.cos(ang), math.sin(ang)
+                    # The rigid motion that carries the tip's point of the box along with the tip.
+                    gnx, gny = px + ccx + ca * cgx - sa * cgy, py + ccy + sa * cgx + ca * cgy
+                    rigid = True
                 else:  # Fig 2-6: turn about G keeping the tip on the edge's offset line
                     gnx, gny = gx, gy
                     h_line = (px - gx) * nx + (py - gy) * ny
