@@ -18,6 +18,7 @@ from pushlab.models.base import (
     TRANSLATION_ONLY,
 )
 from pushlab.models.thesis import CONTACT_TOL, DEFAULT_STEP, MAX_TURN, PENETRATION_COUNT_TOL
+from pushlab.models.thesis_kernel import count_steps  # bookkeeping only: how many 1 mm steps to record
 from pushlab.params import GRAVITY
 
 
@@ -62,15 +63,6 @@ def tractrix_travel(psi0, length, remaining, step):
     else:
         travel = length * math.log(math.tan(0.5 * (psi0 + MAX_TURN)) / math.tan(0.5 * psi0))
     return min(max(travel, min(step, remaining)), remaining)
-
-
-def _steps_left(remaining, step):
-    """The number of steps of at most `step` (m) that cover `remaining` (m), as the push loop counts them."""
-    k = 0
-    while remaining > 1e-12:
-        remaining -= min(step, remaining)
-        k += 1
-    return k
 
 
 def _wrap(a):
@@ -235,7 +227,7 @@ def rollout_one(vertices, pose, start, direction, distance, mu_s, mu_p, tau, mas
         elif state == TRANSLATION_ONLY:
             # The tip-box geometry stays as it is, so every later step would decide the same:
             # the rest of the push is one segment, recorded as one TRANSLATION_ONLY per step.
-            n_steps = _steps_left(remaining, step)
+            n_steps = count_steps(remaining, step)
             h = remaining
             cc = _scale(u, h)
             g_new, ang = _add(g, cc), 0.0
