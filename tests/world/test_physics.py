@@ -29,7 +29,7 @@ def make_sim(material, support=None, spin_servo=False):
     tip.attach(spec, cfg)
     if spin_servo:
         act = spec.add_actuator(name="spin", target="box_yaw", trntype=mujoco.mjtTrn.mjTRN_JOINT)
-        act.set_to_velocity(kv=5.0)
+        act.set_to_velocity(kv=50.0)  # N m s: stiff enough to hold 0.1 rad/s within 1%
     model, data = compile_scene(spec)
     sim = Sim(model, data)
     tip.bind(sim)
@@ -62,33 +62,59 @@ def test_steady_sliding_force_is_mu_m_g(material):
     assert steady == pytest.approx(expected, rel=0.05)
 
 
-def spin_torque(material, support=None, omega=0.5):
-    """Mean torque (N m) a velocity servo needs to spin the box in place at omega (rad/s)."""
+def support_loads(sim):
+    """Normal force (N) each support sphere/foot carries, in the order of the support geoms."""
+    model, data = sim.model, sim.data
+    ids = [g for g in range(model.ngeom) if model.geom(g).name.startswith("support")]
+    loads, f6 = dict.fromkeys(ids, 0.0), np.zeros(6)
+    for i in range(data.ncon):
+        c = data.contact[i]
+        g = int(c.geom1) if int(c.geom1) in loads else int(c.geom2)
+        if g in loads:
+            mujoco.mj_contactForce(model, data, i, f6)
+            loads[g] += f6[0]
+    return np.array([loads[g] for g in ids])
+
+
+def spin_torque(material, support=None, omega=0.1):
+    """Mean torque (N m) a velocity servo needs to spin the box in place at omega (rad/s), and the
+    mean normal force (N) on each support over the same steps.
+
+    Quasi-static: 0.1 rad/s moves the box's corners at 9 mm/s, the slide test's 1 cm/s.
+    """
     cfg, sim, _ = make_sim(material, support, spin_servo=True)
     sim.data.ctrl[0] = omega
-    torques = []
+    torques, loads = [], []
     for _ in range(400):
         sim.step()
         torques.append(sim.data.actuator_force[0])
+        loads.append(support_loads(sim))
     assert sim.data.qvel[sim.box_dof + 3] == pytest.approx(omega, rel=0.05)
-    return cfg, float(np.mean(torques[200:]))
+    return cfg, float(np.mean(torques[200:])), np.mean(loads[200:], axis=0)
 
 
-@pytest.mark.xfail(strict=True, reason="MuJoCo's contact solver gathers the normal force on the outer grid "
-                   "spheres while they slide: measured 1.43 x the uniform-pressure torque (see report)")
 def test_spin_torque_is_uniform_pressure_value():
-    cfg, torque = spin_torque("paper")
+    cfg, torque, loads = spin_torque("paper")
     w, l, _ = cfg.box_size
-    expected = cfg.material.mu_s * cfg.material.mass * GRAVITY * uniform_mean_distance(w, l)
-    assert torque == pytest.approx(expected, rel=0.10)
+    full = cfg.material.mu_s * cfg.material.mass * GRAVITY
+    # Uniform pressure: every sphere carries its share of the weight while it slides (the stiff
+    # default contacts put 93% spread on the loads here and 1.24 x on the torque).
+    assert loads.sum() == pytest.approx(cfg.material.mass * GRAVITY, rel=0.01)
+    assert np.std(loads) / np.mean(loads) < 0.15
+    assert torque == pytest.approx(full * uniform_mean_distance(w, l), rel=0.10)
+    # params.py's reading of tau: uniform pressure on the 0.10 x 0.15 m box is about 0.54 of mu_s m g R.
+    r_box = math.hypot(w / 2, l / 2)
+    assert uniform_mean_distance(w, l) / r_box == pytest.approx(0.54, abs=0.005)
+    assert torque / (full * r_box) == pytest.approx(0.54, rel=0.10)
 
 
 def test_spin_torque_on_corner_feet_and_tau_reading():
     # params.py reads tau as a fraction of mu_s m g R, R the largest distance from the centre of
     # friction to the support outline: four corner feet put all support at distance R_feet.
-    cfg, torque = spin_torque("rubber", omega=2.0)  # fast enough that soft friction saturates
+    cfg, torque, loads = spin_torque("rubber")
     r_feet = float(np.hypot(*cfg.support_points().T).max())
     r_box = math.hypot(cfg.box_size[0] / 2, cfg.box_size[1] / 2)
     full = cfg.material.mu_s * cfg.material.mass * GRAVITY
+    assert loads == pytest.approx(np.full(4, cfg.material.mass * GRAVITY / 4), rel=0.02)
     assert torque / (full * r_feet) == pytest.approx(1.0, rel=0.10)  # tau ~ 1 against the feet's outline
     assert torque / (full * r_box) == pytest.approx(r_feet / r_box, rel=0.10)

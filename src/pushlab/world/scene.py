@@ -24,6 +24,26 @@ centre of friction (5.2.1) is moved to ``cof_offset`` (object frame, m) by givin
 the supports friction weights: mu_i = mu_s (1 + a . r_i), a chosen so that the
 friction-weighted centroid sum(mu_i r_i) / sum(mu_i) is the offset while the mean
 of mu_i stays mu_s (a rougher patch on one side of the bottom).
+
+Support contact softness (``SUPPORT_SOLREF``, ``SUPPORT_SOLIMP``; they win over the
+table's because the supports have the higher friction priority). In MuJoCo's soft
+elliptic cone a sliding contact's normal force grows with its own slip speed (the
+cone's middle zone adds mu |tangential jar| ~ mu b |v_slip| to the normal residual
+k |penetration|). With MuJoCo's default stiff contacts the penetration term is tiny,
+so while the box spun the fast outer spheres took nearly all the weight (per-sphere
+load spread 170% of the mean at 0.5 rad/s, 93% at 0.1 rad/s; spin torque 1.43 x the
+uniform-pressure value) and a push off the centre turned the box a third of what
+quasi-static theory says. A softer normal (impedance 0.3 instead of 0.9-0.95; time
+constant 70 ms for the grid, 20 ms for the feet, which carry 9 x the load each) makes
+the penetration term dominate, and as the box cannot tilt every support penetrates
+alike, so each carries m g / n as a uniform pressure (or four equal feet) should.
+Measured (tests/world/test_physics.py): at 0.1 rad/s load spread 8%, spin torque
+1.02 x uniform pressure, feet 1.00 x; steady slide force mu m g within 1.1%. An
+offset push (4 cm from x = -0.05 at y = 0.02, paper) now turns the box 0.16 rad,
+the uniform-pressure limit-surface model 0.21 (the stiff contacts gave 0.04); with
+feet 0.10 rad against 0.10. The box sinks about 1 mm (grid) / 0.7 mm (feet) into
+the table; under a steady force below mu m g it creeps at < 0.25 mm/s (grid),
+< 1 mm/s (feet).
 """
 
 from __future__ import annotations
@@ -44,6 +64,10 @@ TABLE_HALF = (0.6, 0.6, 0.02)  # m, half sizes of the table slab
 TABLE_CENTRE = (0.1, 0.0)  # m, the table's centre in the world (x, y)
 SUPPORT_RADIUS = 0.003  # m, radius of each support sphere
 FOOT_RADIUS = 0.005  # m, radius of each corner foot
+# Soft support contacts (see the module docstring), per support pattern: solref = (time
+# constant s, damping ratio); solimp = impedance 0.3 at every penetration (dmin = dmax).
+SUPPORT_SOLREF = {"grid": (0.07, 1.0), "feet": (0.02, 1.0)}
+SUPPORT_SOLIMP = (0.3, 0.3, 0.001, 0.5, 2.0)
 DEFAULT_BOX_SIZE = (0.10, 0.15, 0.07)  # m: width (object x), length (object y), height
 SUPPORTS = ("grid", "feet")
 
@@ -152,7 +176,9 @@ def build_scene(config: SceneConfig) -> mujoco.MjSpec:
         s.contype, s.conaffinity = TABLE_BITS, 0
         s.friction = [float(mu), 0.0, 0.0]
         s.condim = 3
-        s.priority = 1  # the support's friction, not the table's, sets mu_s
+        s.priority = 1  # the support's friction and softness, not the table's, set the contact
+        s.solref = list(SUPPORT_SOLREF[config.support])
+        s.solimp = list(SUPPORT_SOLIMP)
     # A visible mark on the laser scanner's mount (see scanner.py); no collisions.
     return spec
 
