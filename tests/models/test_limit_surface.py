@@ -13,6 +13,7 @@ from pushlab.geometry import Polygon, convex_hull
 from pushlab.models import get_model
 from pushlab.models.base import NO_CONTACT, SLIDING_LEFT, SLIDING_RIGHT, STICKING
 from pushlab.models.limit_surface import LimitSurfaceModel, contact_twist, torque_ratio
+from pushlab.models.limit_surface_kernel import contact_twist_scalar
 from pushlab.params import PhysicalParams
 
 R_TIP = 0.005
@@ -94,6 +95,10 @@ def test_closed_form_matches_complementarity_solution(angle, px, push, mu, c):
     scale = np.linalg.norm(u)
     np.testing.assert_allclose(twist[0] / scale, expected / scale, atol=2e-4)
     assert mode[0] in (STICKING, SLIDING_LEFT, SLIDING_RIGHT)
+    # The compiled kernel's scalar solution is the same one.
+    *scalar, scalar_mode = contact_twist_scalar(p[0], p[1], n_in[0], n_in[1], u[0], u[1], mu, c * c)
+    np.testing.assert_allclose(scalar, twist[0], rtol=1e-12, atol=1e-18)
+    assert scalar_mode == mode[0]
 
 
 @settings(max_examples=60, deadline=None)
@@ -231,3 +236,68 @@ def test_bad_input_is_refused_by_name():
     with pytest.raises(PushlabError, match="tau"):
         LimitSurfaceModel(torque_from="tau").rollout(box, np.zeros((1, 3)), [[-0.1, 0]], [0.0], [0.1],
                                                      _params(1, tau=0.0))
+
+
+# --- the compiled kernel against the numpy oracle -------------------------------------------------------
+
+def _random_batch(seed, n=24):
+    rng = np.random.default_rng(seed)
+    k = rng.integers(3, 9)
+    ang = np.sort(rng.uniform(0, 2 * np.pi, k))
+    radius = rng.uniform(0.03, 0.08, k)
+    shape = Polygon(convex_hull(np.stack([radius * np.cos(ang), radius * np.sin(ang)], 1)))
+    poses = np.column_stack([rng.uniform(-0.1, 0.1, (n, 2)), rng.uniform(-np.pi, np.pi, n)])
+    bearing = rng.uniform(-np.pi, np.pi, n)
+    starts = poses[:, :2] + 0.12 * np.column_stack([np.cos(bearing), np.sin(bearing)])
+    dirs = bearing + np.pi + rng.uniform(-0.4, 0.4, n)
+    dist = rng.uniform(0.0, 0.12, n)
+    params = PhysicalParams(0.3, rng.uniform(0.0, 1.0, n), rng.uniform(0.05, 1.0, n), 0.2,
+                            rng.uniform(-0.005, 0.005, n), rng.uniform(-0.005, 0.005, n))
+    return shape, poses, starts, dirs, dist, params
+
+
+@settings(max_examples=20, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), torque=st.sampled_from(["tau", "pressure"]))
+def test_fixed_step_kernel_matches_the_numpy_oracle_to_1e9(seed, torque):
+    shape, poses, starts, dirs, dist, params = _random_batch(seed)
+    model = LimitSurfaceModel(step=0.001, exact=False, torque_from=torque)
+    fast = model.rollout(shape, poses, starts, dirs, dist, params, R_TIP, record_modes=True)
+    slow = model.rollout_numpy(shape, poses, starts, dirs, dist, params, R_TIP, record_modes=True)
+    np.testing.assert_allclose(fast.poses, slow.poses, atol=1e-9, rtol=0)
+    np.testing.assert_array_equal(fast.slip_rule_steps, slow.slip_rule_steps)
+    for i in range(len(poses)):  # the numpy oracle steps through free motion; the kernel jumps
+        assert [m for m in fast.mode_sequence(i) if m != "NO_CONTACT"] == [
+            m for m in slow.mode_sequence(i) if m != "NO_CONTACT"]
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_closed_form_sticking_converges_to_fine_fixed_steps(seed):
+    """The default (closed-form sticking, 0.5 mm sliding steps) is as close to a 0.05 mm integration
+    as 0.5 mm fixed steps are."""
+    shape, poses, starts, dirs, dist, params = _random_batch(seed, n=60)
+    fine = LimitSurfaceModel(step=0.00005, exact=False).rollout(shape, poses, starts, dirs, dist, params, R_TIP)
+    fixed = LimitSurfaceModel(exact=False).rollout(shape, poses, starts, dirs, dist, params, R_TIP)
+    exact = LimitSurfaceModel().rollout(shape, poses, starts, dirs, dist, params, R_TIP, record_modes=True)
+    assert np.any(exact.modes == STICKING)
+
+    def err(out):
+        d = out.poses - fine.poses
+        return np.hypot(d[:, 0], d[:, 1]), np.abs(np.angle(np.exp(1j * d[:, 2])))
+
+    (pe, ae), (pf, af) = err(exact), err(fixed)
+    assert pe.max() <= pf.max() + 5e-5 and ae.max() <= af.max() + np.radians(0.05)
+    assert pe.mean() <= 1.5 * pf.mean() + 1e-6 and ae.mean() <= 1.5 * af.mean() + 1e-5
+
+
+def test_closed_form_sticking_of_a_point_pusher_is_one_segment_and_matches_fine_steps():
+    # r = 0, high friction, off-centre: the contact sticks and the object turns towards the push line.
+    box = Polygon.box(0.10, 0.10)
+    args = (box, np.zeros((1, 3)), np.array([[-0.06, 0.02]]), np.zeros(1), np.array([0.05]),
+            _params(1, mu_p=1.5))
+    exact = LimitSurfaceModel().rollout(*args, 0.0, record_modes=True)
+    fixed = [LimitSurfaceModel(step=h, exact=False).rollout(*args, 0.0).poses for h in (2e-5, 5e-6)]
+    assert exact.mode_sequence(0) == ["NO_CONTACT", "STICKING"]
+    assert exact.poses[0, 2] < -0.05
+    # Fixed steps converge (first order) onto the closed form.
+    gaps = [np.abs(f - exact.poses).max() for f in fixed]
+    assert gaps[1] < 0.4 * gaps[0] and gaps[1] < 1e-5

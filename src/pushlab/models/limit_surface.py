@@ -15,7 +15,9 @@ about the COF (uniform pressure by default), the usual ellipsoid fit. With
 so c = tau R.
 
 Reading of the integration (one line each, as DESIGN.md asks):
-- The tip moves in steps of `step` (m); the contact mode is re-decided every step.
+- The tip moves in steps of `step` (m); the contact mode is re-decided every step. With
+  `exact` (the default) a sticking contact is instead one closed-form segment until the
+  tip's motion leaves the motion cone (`pushlab.models.limit_surface_kernel`).
 - Before contact the object does not move; the moment of contact is found exactly.
 - Contact point: the nearest boundary point to the tip centre; the normal turns
   continuously around a vertex (the disc rolls round the corner onto the next edge).
@@ -151,14 +153,16 @@ def _rot(theta):
 class LimitSurfaceModel:
     """Batched ellipsoidal limit-surface model (see the module docstring).
 
-    step: tip travel per integration step (m); torque_from: "pressure" (c from the
-    pressure over the support, tau ignored) or "tau" (c = tau R); support: optional
+    step: tip travel per integration step while sliding (m; every contact step with
+    exact=False); exact: integrate sticking in closed form (see `limit_surface_kernel`);
+    torque_from: "pressure" (c from the pressure over the support, tau ignored) or "tau" (c = tau R); support: optional
     (V, 2) outline carrying the pressure (object frame, m; default the shape itself);
     pressure: optional pressure function of object-frame points (default uniform).
     """
 
     name: str = "limit-surface"
     step: float = 0.0005
+    exact: bool = True
     torque_from: str = "pressure"
     support: np.ndarray | None = None
     pressure: object = None
@@ -179,10 +183,10 @@ class LimitSurfaceModel:
         unique, inverse = np.unique(cof, axis=0, return_inverse=True)
         return torque_ratio(support, unique, self.pressure)[inverse.reshape(-1)]
 
-    def rollout(self, shape: Polygon, poses, starts, directions, distances, params: PhysicalParams,
-                tip_radius: float = DEFAULT_TIP_RADIUS, record_modes: bool = False) -> Rollout:
-        """Push B objects: poses (B, 3) world (m, m, rad), tip starts (B, 2) world m,
-        directions (B,) rad, distances (B,) m, params arrays of shape (B,)."""
+    def _inputs(self, shape: Polygon, poses, starts, directions, distances, params: PhysicalParams,
+                tip_radius: float):
+        """Validated inputs: poses (B, 3), starts (B, 2), directions (B,), distances (B,), cof (B, 2),
+        c (B,) and mu_p (B,) as float arrays; raises PushlabError on bad input."""
         poses = np.array(poses, float, ndmin=2)
         starts = np.array(starts, float, ndmin=2)
         directions = np.atleast_1d(np.asarray(directions, float))
@@ -199,11 +203,55 @@ class LimitSurfaceModel:
         if not (np.isfinite(tip_radius) and tip_radius >= 0):
             raise PushlabError(f"tip radius must be a finite number >= 0 m, got {tip_radius}")
         params = params.as_arrays(n) if len(params) != n else params
-        cof = np.stack([np.asarray(params.cof_x, float), np.asarray(params.cof_y, float)], axis=1)
+        cof = np.stack([np.broadcast_to(np.asarray(params.cof_x, float), (n,)),
+                        np.broadcast_to(np.asarray(params.cof_y, float), (n,))], axis=1)
         c = self.ratio(shape, cof, params.tau)
         if np.any(~np.isfinite(c) | (c <= 0)):
             raise PushlabError("torque ratio must be > 0: tau must be > 0 with torque_from='tau'")
-        mu = np.asarray(params.mu_p, float)
+        mu = np.broadcast_to(np.asarray(params.mu_p, float), (n,))
+        return poses, starts, directions, distances, cof, c, mu
+
+    def rollout(self, shape: Polygon, poses, starts, directions, distances, params: PhysicalParams,
+                tip_radius: float = DEFAULT_TIP_RADIUS, record_modes: bool = False) -> Rollout:
+        """Push B objects: poses (B, 3) world (m, m, rad), tip starts (B, 2) world m,
+        directions (B,) rad, distances (B,) m, params arrays of shape (B,).
+
+        Runs the compiled kernel (`pushlab.models.limit_surface_kernel`): with `exact` (default)
+        sticking is integrated in closed form, sliding in steps of `step`; with exact=False it is
+        the fixed-step integration of `rollout_numpy`, to round-off. Modes are recorded one per
+        integration segment (a closed-form sticking segment counts once)."""
+        from pushlab.models.limit_surface_kernel import rollout_batch
+
+        poses, starts, directions, distances, cof, c, mu = self._inputs(
+            shape, poses, starts, directions, distances, params, tip_radius)
+        n = len(poses)
+        out = np.empty((n, 3))
+        slips = np.zeros(n, dtype=np.int64)
+        n_modes = np.zeros(n, dtype=np.int64)
+        cap = 2 * int(np.ceil(np.max(distances, initial=0.0) / self.step)) + 6 if record_modes else 0
+        modes = np.full((n, cap), -1, dtype=np.int64)
+        unfinished = rollout_batch(
+            np.ascontiguousarray(shape.vertices, dtype=float), np.ascontiguousarray(poses),
+            np.ascontiguousarray(starts), np.ascontiguousarray(directions), np.ascontiguousarray(distances),
+            np.ascontiguousarray(mu), np.ascontiguousarray(c), np.ascontiguousarray(cof[:, 0]),
+            np.ascontiguousarray(cof[:, 1]), float(tip_radius), float(self.step), bool(self.exact), CONTACT_TOL,
+            SLIP_RULE_FRACTION, out, slips, modes, n_modes, bool(record_modes))
+        if unfinished:
+            raise PushlabError("limit-surface integration did not finish: step too small for the push")
+        if record_modes:
+            used = int(n_modes.max(initial=0))
+            if used > cap:
+                raise RuntimeError(f"mode record overflow: {used} segments > {cap}")
+            modes = modes[:, :used]
+        return Rollout(poses=out, slip_rule_steps=slips, modes=modes if record_modes else None)
+
+    def rollout_numpy(self, shape: Polygon, poses, starts, directions, distances, params: PhysicalParams,
+                      tip_radius: float = DEFAULT_TIP_RADIUS, record_modes: bool = False) -> Rollout:
+        """The numpy oracle of `rollout` (fixed steps of `step`, vectorised over the batch, slow):
+        same inputs and units. `rollout` with exact=False agrees with it to round-off."""
+        poses, starts, directions, distances, cof, c, mu = self._inputs(
+            shape, poses, starts, directions, distances, params, tip_radius)
+        n = len(poses)
         verts = shape.vertices
         direction = np.stack([np.cos(directions), np.sin(directions)], axis=1)
 

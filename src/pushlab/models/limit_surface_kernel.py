@@ -1,0 +1,280 @@
+"""Compiled (numba) kernel of the ellipsoidal limit-surface model: one loop over the batch, scalar code.
+
+The model is the one documented in `pushlab.models.limit_surface`; its numpy
+implementation (`LimitSurfaceModel.rollout_numpy`, fixed steps) is the oracle this
+kernel is tested against (to 1e-9 with `exact=False`). The arithmetic is the same,
+rearranged for speed:
+- all vectors are pairs of float locals (no arrays inside the loop);
+- the boundary queries reuse the thesis kernel's `_nearest` and `_first_touch`;
+- free motion is one exact jump to the moment of contact (or the push's end);
+- with `exact=True`, a STICKING contact is integrated in closed form (below), one
+  segment until the push ends or the tip's motion leaves the motion cone; sliding
+  contacts keep the fixed steps of `step` m (the contact point moves along the
+  boundary and the mode is re-decided every step).
+
+Sticking in closed form. While the contact sticks, the contact point and the tip
+centre are fixed in the object frame, and the object's turn rate per metre of tip
+travel is omega = (q . u_local) / (c^2 + |p|^2), with p the contact point from the
+centre of friction (object frame), q = perp(p) and u_local the tip's unit direction
+in the object frame. (The centre of rotation is therefore *not* fixed in the body:
+u_local turns with the object.) With psi the angle from the tip's world direction to
+R(theta) q this is d psi / ds = K cos psi, K = |p| / (c^2 + |p|^2), whose solution is
+gd^-1(psi(s)) = gd^-1(psi0) + K s (gd the Gudermannian): the object turns towards
+the push line through the centre of friction. The contact point is not quite fixed: the disc
+tip (radius r) rolls on the object as it turns, its centre moving by -r dtheta perp(n_out)
+in the object frame (n_out the outward normal), so a segment is at most MAX_STICK_TURN and is
+solved twice, the second time with the contact point of the segment's middle (second order in
+the turn); the pose then follows from theta and the tip's new place in the object frame
+(origin = tip_world - R(theta) tip_local), re-touched along the normal as after a fixed step. The
+segment also ends where u_local reaches the edge of the motion cone (the contact velocities of the two cone-edge
+forces, fixed in the object frame for a fixed contact), found exactly.
+
+Frames: vertices in the object frame (m); poses, tips, directions in the world frame
+(m, rad); c is the ellipsoid ratio m_max / f_max (m). Single-threaded, deterministic,
+compiled once and cached on disk (`cache=True`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from pushlab.models.base import NO_CONTACT, SLIDING_LEFT, SLIDING_RIGHT, STICKING
+from pushlab.models.thesis_kernel import _first_touch, _nearest
+
+MAX_STICK_TURN = math.radians(2.0)  # rad: the most a closed-form sticking segment turns the object
+
+
+@njit(cache=True)
+def contact_twist_scalar(px, py, nx, ny, ux, uy, mu, c2):
+    """Scalar `limit_surface.contact_twist`: contact point (px, py) from the COF, unit inward normal
+    (nx, ny), pusher displacement (ux, uy), all object frame (m); pusher friction mu; c2 = c^2 (m^2).
+    Returns (dx, dy, dtheta, mode): the object's displacement (m, rad) and the mode code."""
+    qx, qy = -py, px
+    tx, ty = -ny, nx
+    flx, fly = nx + mu * tx, ny + mu * ty
+    frx, fry = nx - mu * tx, ny - mu * ty
+    wl = (px * fly - py * flx) / c2
+    vlx, vly = flx + wl * qx, fly + wl * qy
+    wr = (px * fry - py * frx) / c2
+    vrx, vry = frx + wr * qx, fry + wr * qy
+    un = ux * nx + uy * ny
+    if not un > 0.0:
+        return 0.0, 0.0, 0.0, NO_CONTACT
+    beyond_left = vlx * uy - vly * ux > 0.0
+    beyond_right = ux * vry - uy * vrx > 0.0
+    if beyond_left:
+        vn = vlx * nx + vly * ny
+        ex, ey = flx, fly
+    else:
+        vn = vrx * nx + vry * ny
+        ex, ey = frx, fry
+    if (beyond_left or beyond_right) and vn > 1e-12:
+        scale = un / vn
+        fx, fy = ex * scale, ey * scale
+        mode = SLIDING_LEFT if beyond_left else SLIDING_RIGHT
+    else:
+        k = (qx * ux + qy * uy) / (c2 + px * px + py * py)
+        fx, fy = ux - qx * k, uy - qy * k
+        mode = STICKING
+    return fx, fy, (px * fy - py * fx) / c2, mode
+
+
+@njit(cache=True)
+def _gd_inv(psi):
+    """Inverse Gudermannian asinh(tan psi), |psi| < pi/2."""
+    return math.asinh(math.tan(psi))
+
+
+@njit(cache=True)
+def _gd(g):
+    """Gudermannian 2 atan(tanh(g / 2)) (rad)."""
+    return 2.0 * math.atan(math.tanh(0.5 * g))
+
+
+@njit(cache=True)
+def sticking_segment(px, py, nx, ny, ulx, uly, mu, c2, theta, ux, uy, rem, max_turn):
+    """Closed-form sticking (module docstring) from the current contact, for at most rem m of tip travel.
+
+    (px, py): contact point from the COF, (nx, ny) unit inward normal, (ulx, uly) the tip's unit direction,
+    all object frame; theta the object's angle and (ux, uy) the tip's unit direction, world frame.
+    Returns (travel, dtheta): the travel (m) until the tip's motion leaves the motion cone, the object
+    has turned max_turn (rad) or rem, and the object's turn over it (rad); travel = -1.0 when the
+    closed form does not apply (a cone that is not a proper wedge in front of the contact), so the
+    caller takes a fixed step."""
+    qx, qy = -py, px
+    tx, ty = -ny, nx
+    flx, fly = nx + mu * tx, ny + mu * ty
+    frx, fry = nx - mu * tx, ny - mu * ty
+    wl = (px * fly - py * flx) / c2
+    vlx, vly = flx + wl * qx, fly + wl * qy
+    wr = (px * fry - py * frx) / c2
+    vrx, vry = frx + wr * qx, fry + wr * qy
+    if not (vlx * nx + vly * ny > 1e-12 and vrx * nx + vry * ny > 1e-12 and vrx * vly - vry * vlx > 0.0):
+        return -1.0, 0.0
+    r2 = px * px + py * py
+    lp = math.sqrt(r2)
+    kk = lp / (c2 + r2)
+    if lp <= 1e-12:
+        return rem, 0.0
+    ct, st = math.cos(theta), math.sin(theta)
+    qwx, qwy = ct * qx - st * qy, st * qx + ct * qy
+    psi = math.atan2(ux * qwy - uy * qwx, ux * qwx + uy * qwy)  # from the tip's direction to R(theta) q
+    if math.cos(psi) < 0.0:  # the other half-line: psi' = psi -+ pi turns the other way
+        kk = -kk
+        psi = psi - math.pi if psi > 0.0 else psi + math.pi
+    if abs(psi) >= 0.5 * math.pi - 1e-12:  # at a fixed point: the push line is through the COF
+        return rem, 0.0
+    # The turn that brings u_local onto the cone edge it turns towards (u_local turns by -dtheta).
+    if kk > 0.0:
+        need = min(math.atan2(vrx * uly - vry * ulx, vrx * ulx + vry * uly), max_turn)  # from v_right to u_local
+        limit = 0.5 * math.pi - psi
+    else:
+        need = max(-math.atan2(ulx * vly - uly * vlx, ulx * vlx + uly * vly), -max_turn)
+        limit = -0.5 * math.pi - psi
+    g0 = _gd_inv(psi)
+    travel = rem
+    if abs(need) < abs(limit):
+        travel = min(rem, (_gd_inv(psi + need) - g0) / kk)
+    return travel, _gd(g0 + kk * travel) - psi
+
+
+@njit(cache=True)
+def _se2(vx, vy, w):
+    """Exact displacement (in the frame at the step's start) of a constant body twist (m, m, rad)."""
+    if abs(w) < 1e-9:
+        sw, cw = 1.0 - w * w / 6.0, w / 2.0
+    else:
+        sw, cw = math.sin(w) / w, (1.0 - math.cos(w)) / w
+    return sw * vx - cw * vy, cw * vx + sw * vy
+
+
+@njit(cache=True)
+def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x, cof_y, r, step, exact,
+                  contact_tol, slip_fraction, out_poses, out_slips, modes, n_modes, record):
+    """Push every object of the batch: fills out_poses (B, 3), out_slips (B,), n_modes (B,) and, if record,
+    modes (B, S) (pre-filled with -1; entries beyond S are counted in n_modes, not written).
+    mu, ratio (c, m), cof_x, cof_y (object frame, m): (B,). Returns the number of pushes that did not finish
+    within the iteration guard (0 normally)."""
+    nv = verts.shape[0]
+    vx = verts[:, 0].copy()
+    vy = verts[:, 1].copy()
+    ex = np.empty(nv)
+    ey = np.empty(nv)
+    enx = np.empty(nv)
+    eny = np.empty(nv)
+    inv_ll = np.empty(nv)
+    for i in range(nv):
+        j = (i + 1) % nv
+        ex[i] = vx[j] - vx[i]
+        ey[i] = vy[j] - vy[i]
+        ln = math.sqrt(ex[i] * ex[i] + ey[i] * ey[i])
+        enx[i] = ey[i] / ln
+        eny[i] = -ex[i] / ln
+        inv_ll[i] = 1.0 / (ex[i] * ex[i] + ey[i] * ey[i])
+    cap = modes.shape[1]
+    unfinished = 0
+    for b in range(poses.shape[0]):
+        x, y, th = poses[b, 0], poses[b, 1], poses[b, 2]
+        sx, sy = starts[b, 0], starts[b, 1]
+        ux, uy = math.cos(directions[b]), math.sin(directions[b])
+        dist = distances[b]
+        cfx, cfy = cof_x[b], cof_y[b]
+        c2 = ratio[b] * ratio[b]
+        m = mu[b]
+        slips = 0
+        k = 0
+        travelled = 0.0
+        guard = int(math.ceil(dist / step)) * 3 + 10
+        # Free motion up to the first contact (the object is still).
+        c, s = math.cos(th), math.sin(th)
+        wx, wy = sx - x, sy - y
+        lx, ly = c * wx + s * wy, -s * wx + c * wy
+        sd, _, _ = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, lx, ly)
+        if sd > r + 1e-12:
+            hit = _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, lx, ly, c * ux + s * uy, -s * ux + c * uy, r)
+            travelled = hit if hit <= dist else dist
+        if record and k < cap:
+            modes[b, k] = NO_CONTACT
+        k += 1
+        it = 0
+        while travelled < dist - 1e-12:
+            it += 1
+            if it > guard:
+                unfinished += 1
+                break
+            h = min(step, dist - travelled)
+            c, s = math.cos(th), math.sin(th)
+            twx, twy = sx + travelled * ux, sy + travelled * uy
+            wx, wy = twx - x, twy - y
+            lx, ly = c * wx + s * wy, -s * wx + c * wy
+            dlx, dly = c * ux + s * uy, -s * ux + c * uy
+            sd, nlx, nly = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, lx, ly)
+            pcx, pcy = lx - sd * nlx - cfx, ly - sd * nly - cfy  # contact point from the COF
+            dx, dy, dth, mode = contact_twist_scalar(pcx, pcy, -nlx, -nly, dlx * h, dly * h, m, c2)
+            if not (sd - r <= contact_tol and mode != NO_CONTACT):
+                # Free: to the end of the push or the next contact, whichever is first.
+                adv = dist - travelled
+                if sd > r + 1e-12:
+                    adv = min(adv, _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, lx, ly, dlx, dly, r))
+                else:  # touching but leaving: leave for the whole step
+                    adv = h
+                travelled += adv
+                if record and k < cap:
+                    modes[b, k] = NO_CONTACT
+                k += 1
+                continue
+            if exact and mode == STICKING:
+                rem = dist - travelled
+                seg, turn = sticking_segment(pcx, pcy, -nlx, -nly, dlx, dly, m, c2, th, ux, uy, rem, MAX_STICK_TURN)
+                if seg >= h:
+                    # Again with the contact point of the segment's middle (the disc rolls by r turn).
+                    rx, ry = -nly * r, nlx * r  # r perp(n_out)
+                    seg, turn = sticking_segment(pcx - 0.5 * turn * rx, pcy - 0.5 * turn * ry, -nlx, -nly, dlx,
+                                                 dly, m, c2, th, ux, uy, rem, MAX_STICK_TURN)
+                if seg >= h:
+                    th += turn
+                    travelled += seg
+                    c, s = math.cos(th), math.sin(th)
+                    lx, ly = lx - turn * rx, ly - turn * ry
+                    tex, tey = sx + travelled * ux, sy + travelled * uy
+                    x, y = tex - (c * lx - s * ly), tey - (s * lx + c * ly)
+                    sd2, n2x, n2y = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, lx, ly)
+                    err = sd2 - r
+                    x += err * (c * n2x - s * n2y)
+                    y += err * (s * n2x + c * n2y)
+                    if abs(err) > slip_fraction * seg:
+                        slips += 1
+                    if record and k < cap:
+                        modes[b, k] = STICKING
+                    k += 1
+                    continue
+            # One fixed step: the twist's exact SE(2) motion about the COF, then re-touch along the normal.
+            gx, gy = x + c * cfx - s * cfy, y + s * cfx + c * cfy
+            ddx, ddy = _se2(dx, dy, dth)
+            gx += c * ddx - s * ddy
+            gy += s * ddx + c * ddy
+            th += dth
+            c, s = math.cos(th), math.sin(th)
+            x, y = gx - (c * cfx - s * cfy), gy - (s * cfx + c * cfy)
+            tex, tey = twx + h * ux, twy + h * uy
+            wx, wy = tex - x, tey - y
+            lx, ly = c * wx + s * wy, -s * wx + c * wy
+            sd2, n2x, n2y = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, lx, ly)
+            err = sd2 - r
+            x += err * (c * n2x - s * n2y)
+            y += err * (s * n2x + c * n2y)
+            if abs(err) > slip_fraction * h:
+                slips += 1
+            travelled += h
+            if record and k < cap:
+                modes[b, k] = mode
+            k += 1
+        out_poses[b, 0] = x
+        out_poses[b, 1] = y
+        out_poses[b, 2] = th
+        out_slips[b] = slips
+        n_modes[b] = k
+    return unfinished
