@@ -153,8 +153,9 @@ def _rot(theta):
 class LimitSurfaceModel:
     """Batched ellipsoidal limit-surface model (see the module docstring).
 
-    step: tip travel per integration step while sliding (m; every contact step with
-    exact=False); exact: integrate sticking in closed form (see `limit_surface_kernel`);
+    step: tip travel per integration step (m) with exact=False; slide_step: tip travel per
+    midpoint-rule sliding step (m) with exact=True; exact: integrate sticking in closed form
+    (see `limit_surface_kernel`);
     torque_from: "pressure" (c from the pressure over the support, tau ignored) or "tau" (c = tau R); support: optional
     (V, 2) outline carrying the pressure (object frame, m; default the shape itself);
     pressure: optional pressure function of object-frame points (default uniform).
@@ -163,13 +164,16 @@ class LimitSurfaceModel:
     name: str = "limit-surface"
     step: float = 0.0005
     exact: bool = True
+    slide_step: float = 0.002
     torque_from: str = "pressure"
     support: np.ndarray | None = None
     pressure: object = None
 
     def __post_init__(self):
-        if not (np.isfinite(self.step) and self.step > 0):
-            raise PushlabError(f"step must be a positive number of m, got {self.step}")
+        for label in ("step", "slide_step"):
+            value = getattr(self, label)
+            if not (np.isfinite(value) and value > 0):
+                raise PushlabError(f"{label} must be a positive number of m, got {value}")
         if self.torque_from not in ("pressure", "tau"):
             raise PushlabError(f"torque_from must be 'pressure' or 'tau', got {self.torque_from!r}")
 
@@ -217,8 +221,9 @@ class LimitSurfaceModel:
         directions (B,) rad, distances (B,) m, params arrays of shape (B,).
 
         Runs the compiled kernel (`pushlab.models.limit_surface_kernel`): with `exact` (default)
-        sticking is integrated in closed form, sliding in steps of `step`; with exact=False it is
-        the fixed-step integration of `rollout_numpy`, to round-off. Modes are recorded one per
+        sticking is integrated in closed form, sliding by the midpoint rule in steps of
+        `slide_step`; with exact=False it is the fixed-step integration of `rollout_numpy`, to
+        round-off. Modes are recorded one per
         integration segment (a closed-form sticking segment counts once)."""
         from pushlab.models.limit_surface_kernel import rollout_batch
 
@@ -228,13 +233,15 @@ class LimitSurfaceModel:
         out = np.empty((n, 3))
         slips = np.zeros(n, dtype=np.int64)
         n_modes = np.zeros(n, dtype=np.int64)
-        cap = 2 * int(np.ceil(np.max(distances, initial=0.0) / self.step)) + 6 if record_modes else 0
+        finest = min(self.step, self.slide_step)
+        cap = 2 * int(np.ceil(np.max(distances, initial=0.0) / finest)) + 6 if record_modes else 0
         modes = np.full((n, cap), -1, dtype=np.int64)
         unfinished = rollout_batch(
             np.ascontiguousarray(shape.vertices, dtype=float), np.ascontiguousarray(poses),
             np.ascontiguousarray(starts), np.ascontiguousarray(directions), np.ascontiguousarray(distances),
             np.ascontiguousarray(mu), np.ascontiguousarray(c), np.ascontiguousarray(cof[:, 0]),
-            np.ascontiguousarray(cof[:, 1]), float(tip_radius), float(self.step), bool(self.exact), CONTACT_TOL,
+            np.ascontiguousarray(cof[:, 1]), float(tip_radius), float(self.step), float(self.slide_step),
+            bool(self.exact), CONTACT_TOL,
             SLIP_RULE_FRACTION, out, slips, modes, n_modes, bool(record_modes))
         if unfinished:
             raise PushlabError("limit-surface integration did not finish: step too small for the push")

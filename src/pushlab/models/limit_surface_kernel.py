@@ -9,8 +9,10 @@ rearranged for speed:
 - free motion is one exact jump to the moment of contact (or the push's end);
 - with `exact=True`, a STICKING contact is integrated in closed form (below), one
   segment until the push ends or the tip's motion leaves the motion cone; sliding
-  contacts keep the fixed steps of `step` m (the contact point moves along the
-  boundary and the mode is re-decided every step).
+  contacts take midpoint-rule steps of `slide_step` m (the twist of the half-way
+  configuration, second order; the mode is re-decided every step). Against a 0.05 mm
+  fixed-step integration of one planning step's 10100 pushes: 0.005 mm / 0.002 deg mean,
+  0.017 mm / 0.017 deg max (0.5 mm fixed steps: 0.03 mm / 0.015 deg mean).
 
 Sticking in closed form. While the contact sticks, the contact point and the tip
 centre are fixed in the object frame, and the object's turn rate per metre of tip
@@ -152,7 +154,7 @@ def _se2(vx, vy, w):
 
 
 @njit(cache=True)
-def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x, cof_y, r, step, exact,
+def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x, cof_y, r, step, slide_step, exact,
                   contact_tol, slip_fraction, out_poses, out_slips, modes, n_modes, record):
     """Push every object of the batch: fills out_poses (B, 3), out_slips (B,), n_modes (B,) and, if record,
     modes (B, S) (pre-filled with -1; entries beyond S are counted in n_modes, not written).
@@ -187,7 +189,7 @@ def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x,
         slips = 0
         k = 0
         travelled = 0.0
-        guard = int(math.ceil(dist / step)) * 3 + 10
+        guard = int(math.ceil(dist / min(step, slide_step))) * 3 + 10
         # Free motion up to the first contact (the object is still).
         c, s = math.cos(th), math.sin(th)
         wx, wy = sx - x, sy - y
@@ -205,7 +207,7 @@ def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x,
             if it > guard:
                 unfinished += 1
                 break
-            h = min(step, dist - travelled)
+            h = min(slide_step if exact else step, dist - travelled)
             c, s = math.cos(th), math.sin(th)
             twx, twy = sx + travelled * ux, sy + travelled * uy
             wx, wy = twx - x, twy - y
@@ -251,6 +253,23 @@ def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x,
                         modes[b, k] = STICKING
                     k += 1
                     continue
+            if exact and mode != STICKING:
+                # Sliding (exact mode): the midpoint rule, the twist of the half-way configuration.
+                gx, gy = x + c * cfx - s * cfy, y + s * cfx + c * cfy
+                ddx, ddy = _se2(0.5 * dx, 0.5 * dy, 0.5 * dth)
+                gx += c * ddx - s * ddy
+                gy += s * ddx + c * ddy
+                tm = th + 0.5 * dth
+                cm, sm = math.cos(tm), math.sin(tm)
+                xm, ym = gx - (cm * cfx - sm * cfy), gy - (sm * cfx + cm * cfy)
+                wx, wy = twx + 0.5 * h * ux - xm, twy + 0.5 * h * uy - ym
+                mlx, mly = cm * wx + sm * wy, -sm * wx + cm * wy
+                sdm, nmx, nmy = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, mlx, mly)
+                dmx, dmy = cm * ux + sm * uy, -sm * ux + cm * uy
+                mx, my, mth, mmode = contact_twist_scalar(mlx - r * nmx - cfx, mly - r * nmy - cfy, -nmx, -nmy,
+                                                          dmx * h, dmy * h, m, c2)
+                if mmode != NO_CONTACT:
+                    dx, dy, dth = mx, my, mth
             # One fixed step: the twist's exact SE(2) motion about the COF, then re-touch along the normal.
             gx, gy = x + c * cfx - s * cfy, y + s * cfx + c * cfy
             ddx, ddy = _se2(dx, dy, dth)
