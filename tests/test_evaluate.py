@@ -114,3 +114,51 @@ def test_text_table_and_fit_report_on_the_held_out_half(tmp_path, capsys):
     assert main(["evaluate", "--data", str(data), "--model", "limit-surface"]) == 0
     text = capsys.readouterr().out
     assert "rect3" in text and "no-motion" in text and "moved out" in text
+
+
+def test_mujoco_sample_is_seeded_sorted_and_capped():
+    from pushlab.evaluate import mujoco_sample
+
+    a = mujoco_sample(396, 50, 0, "abs/rect1/10")
+    np.testing.assert_array_equal(a, mujoco_sample(396, 50, 0, "abs/rect1/10"))
+    assert len(a) == 50 and np.all(np.diff(a) > 0) and a.max() < 396
+    assert not np.array_equal(a, mujoco_sample(396, 50, 0, "abs/rect2/10"))
+    assert len(mujoco_sample(7, 50, 0, "k")) == 7
+
+
+def test_mujoco_replay_takes_boxes_only():
+    from pushlab.errors import PushlabError
+    from pushlab.world.mit_replay import box_size_of
+
+    assert box_size_of(SQUARE) == pytest.approx((0.09, 0.09))
+    tri = np.array([[0.045, 0.045], [-0.1315, 0.045], [0.045, -0.08061]])
+    with pytest.raises(PushlabError, match="boxes only"):
+        box_size_of(tri)
+    with pytest.raises(PushlabError, match="boxes only"):
+        box_size_of(SQUARE + [0.01, 0.0])  # not centred on the object frame
+
+
+def test_mujoco_replay_of_a_centre_push_moves_the_box_straight_by_the_push_after_contact():
+    from pushlab.world.mit_replay import replay
+
+    # Tip 5 mm clear of the left face, 30 mm push through the centre: the box moves ~25 mm along x.
+    start = [-0.045 - MIT_TIP_RADIUS - 0.005, 0.0]
+    pose = [0.3, -0.2, 0.4]  # off the table's centre: the replay moves it to the origin and back
+    c, s = np.cos(pose[2]), np.sin(pose[2])
+    world_start = np.array(pose[:2]) + [c * start[0] - s * start[1], s * start[0] + c * start[1]]
+    out = replay(SQUARE, [pose], [world_start], [pose[2]], [0.03], 0.02)
+    moved = out[0, :2] - pose[:2]
+    along = moved @ [c, s]
+    assert along == pytest.approx(0.025, abs=0.002)
+    assert abs(moved @ [-s, c]) < 0.001 and abs(out[0, 2] - pose[2]) < np.radians(1.0)
+
+
+@needs_data
+def test_mujoco_rows_on_a_sample_beside_the_models(tmp_path, capsys):
+    data = _linked_data(tmp_path, ("rect1",))
+    assert main(["evaluate", "--data", str(data), "--model", "limit-surface,mujoco", "--mujoco-sample", "2",
+                 "--json"]) == 0
+    rows = {(r["model"], r["shape"]): r for r in json.loads(capsys.readouterr().out)["rows"]}
+    assert rows[("mujoco", "rect1")]["pushes"] == 2 and rows[("limit-surface", "rect1")]["pushes"] == 2
+    assert rows[("mujoco", "rect1")]["pos_mm"] < rows[("no-motion", "rect1")]["pos_mm"]
+    assert main(["evaluate", "--data", str(data), "--model", "mujoco", "--mujoco-sample", "0"]) == 2

@@ -11,6 +11,11 @@ not the centroid); torque from uniform pressure over the true outline, passed to
 models as tau = c / R (see `pushlab.params`; R the largest COF-to-vertex distance).
 mu_s and mass are irrelevant quasi-statically (they scale every force alike).
 
+`mujoco` (a predictor name beside the models): the MuJoCo world (`pushlab.world.mit_replay`)
+on a seeded sample of `mujoco_sample` pushes per (surface, shape, speed), boxes (rect1-3) only;
+with it every predictor is reported on that same sample (other shapes are skipped). It is not
+fitted: physics defaults (pusher friction the files' mu) also under `fit`.
+
 `fit`: per (surface, shape, speed), a seeded random half of the pushes is the training
 split; pusher friction and tau are grid-searched on it (minimising mean mm + mean deg)
 and every predictor, baselines included, is reported on the other half.
@@ -41,6 +46,8 @@ MU_GRID = np.linspace(0.05, 0.75, 8)
 TAU_SCALE_GRID = np.linspace(0.3, 1.6, 8)  # times the uniform-pressure tau
 FIT_MAX_TRAIN = 200  # pushes per group used for the grid search (keeps --fit fast)
 BASELINES = ("file-baseline-quadratic", "file-baseline-poly4", "no-motion")
+MUJOCO = "mujoco"
+DEFAULT_MUJOCO_SAMPLE = 50  # pushes per (surface, shape, speed) simulated in MuJoCo
 
 
 @dataclass(frozen=True)
@@ -181,14 +188,26 @@ def _row(model, group: PushGroup, shape: str, pos, ang) -> dict:
             "pushes": int(len(pos)), "pos_mm": float(np.mean(pos)), "angle_deg": float(np.mean(ang))}
 
 
-def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, progress: bool | None = None) -> dict:
+def mujoco_sample(n: int, size: int, seed: int, key: str) -> np.ndarray:
+    """Seeded sorted sample of min(size, n) of n push indices; `key` names the group."""
+    rng = np.random.default_rng([seed, 1, *key.encode()])
+    return np.sort(rng.permutation(n)[:min(size, n)])
+
+
+def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, progress: bool | None = None,
+             mujoco_pushes: int = DEFAULT_MUJOCO_SAMPLE) -> dict:
     """Replay every push in `data_dir` (the dataset root or its eval folder).
 
+    models: names from MODEL_NAMES and/or "mujoco" (see the module docstring; mujoco_pushes per group).
     Returns {"rows": [...], "moved_out": n, "fits": [...]} (rows as the CLI prints them).
     """
     for name in models:
-        if name not in MODEL_NAMES:
-            raise PushlabError(f"unknown model {name!r}: allowed {', '.join(MODEL_NAMES)} or all")
+        if name not in MODEL_NAMES and name != MUJOCO:
+            raise PushlabError(f"unknown model {name!r}: allowed {', '.join(MODEL_NAMES)}, {MUJOCO} or all")
+    use_mujoco = MUJOCO in models
+    models = [m for m in models if m != MUJOCO]
+    if use_mujoco and (int(mujoco_pushes) != mujoco_pushes or mujoco_pushes < 1):
+        raise PushlabError(f"the MuJoCo sample must be a whole number of pushes >= 1, got {mujoco_pushes}")
     from pathlib import Path
 
     root = Path(data_dir)
@@ -198,16 +217,31 @@ def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, p
     built = {name: _model(name) for name in models}
     per_push: dict[tuple, tuple] = {}  # (predictor, surface, vel) -> list of (shape, pos, ang)
     rows, fits, moved, backed = [], [], 0, 0
-    bar = tqdm(total=len(groups) * (len(models) + 1), desc="evaluate", unit="group", disable=progress is False
-               if progress is not None else None, leave=False)
+    if use_mujoco:
+        from pushlab.world.mit_replay import box_size_of
+
+        def _is_box(outline):
+            try:
+                box_size_of(outline)
+            except PushlabError:
+                return False
+            return True
+
+        groups = [g for g in groups if g.shape in outlines and _is_box(outlines[g.shape])]
+        if not groups:
+            raise PushlabError("the MuJoCo predictor replays boxes only (rect1-3): none in the data")
+    bar = tqdm(total=len(groups) * (len(models) + 1 + (mujoco_pushes if use_mujoco else 0)), desc="evaluate",
+               unit="step", disable=progress is False if progress is not None else None, leave=False)
     for group in groups:
         if group.shape not in outlines:
             raise PushlabError(f"shape {group.shape!r} of the eval files is not in {shapes_path}")
         replay = prepare(group, outlines[group.shape])
         moved += int(np.sum(replay.moved_out))
         backed += int(np.sum(replay.backed))
-        train, test = split(len(group), seed, f"{group.surface}/{group.shape}/{group.vel}") if do_fit else (
-            np.array([], int), np.arange(len(group)))
+        key = f"{group.surface}/{group.shape}/{group.vel}"
+        train, test = split(len(group), seed, key) if do_fit else (np.array([], int), np.arange(len(group)))
+        if use_mujoco:
+            test = test[mujoco_sample(len(test), int(mujoco_pushes), seed, key)]
         truth = group.final_pose[test]
         predictions = {f"file-baseline-{ls}": group.baselines[ls][test] for ls in ("quadratic", "poly4")
                        if ls in group.baselines}
@@ -221,6 +255,13 @@ def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, p
                              "mu_p": mu_p, "tau": tau, "tau_uniform": replay.tau, "train": int(len(train))})
             predictions[name] = predict(model, replay, mu_p, tau, test)
             bar.update(1)
+        if use_mujoco:
+            from pushlab.world.mit_replay import replay as mujoco_replay
+
+            predictions[MUJOCO] = mujoco_replay(outlines[group.shape], group.init_pose[test], replay.starts[test],
+                                                replay.directions[test], replay.distances[test],
+                                                group.vel / 1000.0, float(group.mu), MIT_TIP_RADIUS,
+                                                progress=lambda: bar.update(1))
         for name, pred in predictions.items():
             pos, ang = errors(pred, truth)
             rows.append(_row(name, group, group.shape, pos, ang))
@@ -231,7 +272,8 @@ def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, p
     for (name, _, _), (group, pos, ang) in per_push.items():
         rows.append(_row(name, group, "all", np.concatenate(pos), np.concatenate(ang)))
     return {"rows": rows, "moved_out": moved, "concavity_starts": backed, "fits": fits,
-            "split": "test half" if do_fit else "all pushes"}
+            "split": ("test half" if do_fit else "all pushes") + (
+                f", MuJoCo sample of {mujoco_pushes} per group" if use_mujoco else "")}
 
 
 def format_table(result: dict) -> str:

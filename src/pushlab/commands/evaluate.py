@@ -8,12 +8,19 @@ import sys
 from pushlab.errors import PushlabError
 from pushlab.models import MODEL_NAMES
 
+DEFAULT_MUJOCO_SAMPLE = 50  # = pushlab.evaluate.DEFAULT_MUJOCO_SAMPLE (not imported: keeps the CLI start light)
+
 HELP = "Replay real pushes (MIT push dataset) through the models; report final pose errors."
 
 
 def add_arguments(p) -> None:
     p.add_argument("--data", required=True, help="the MIT push data folder (holding eval/ and shapes.json)")
-    p.add_argument("--model", default="all", help=f"one of {', '.join(MODEL_NAMES)}, or all (default)")
+    p.add_argument("--model", default="all",
+                   help=f"one of {', '.join(MODEL_NAMES)}, mujoco (the MuJoCo world on a sample of the box pushes), "
+                        "a comma-separated list of them, or all (default: the models, not mujoco)")
+    p.add_argument("--mujoco-sample", type=int, default=DEFAULT_MUJOCO_SAMPLE,
+                   help=f"pushes per shape and speed simulated with --model mujoco (seeded; default "
+                        f"{DEFAULT_MUJOCO_SAMPLE})")
     p.add_argument("--fit", action="store_true",
                    help="fit pusher friction and torque ratio per shape and speed on a seeded half of the "
                         "pushes, report on the other half")
@@ -24,13 +31,15 @@ def add_arguments(p) -> None:
 def run(args) -> int:
     from pushlab.evaluate import evaluate, format_table
 
+    allowed = (*MODEL_NAMES, "mujoco")
     if args.model == "all":
         models = list(MODEL_NAMES)
-    elif args.model in MODEL_NAMES:
-        models = [args.model]
     else:
-        raise PushlabError(f"unknown model {args.model!r}: allowed {', '.join(MODEL_NAMES)}, all")
-    result = evaluate(args.data, models, do_fit=args.fit, seed=args.seed)
+        models = [m.strip() for m in args.model.split(",")]
+        for m in models:
+            if m not in allowed:
+                raise PushlabError(f"unknown model {m!r}: allowed {', '.join(allowed)}, all")
+    result = evaluate(args.data, models, do_fit=args.fit, seed=args.seed, mujoco_pushes=args.mujoco_sample)
     if args.json:
         json.dump(result, sys.stdout)
         print()
