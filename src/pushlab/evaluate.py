@@ -42,8 +42,9 @@ MIT_TIP_RADIUS = 0.00475  # m, the dataset's steel pusher
 DEFAULT_MU_S = 0.3  # box-table friction; drops out of quasi-static models
 DEFAULT_MASS = 1.0  # kg; drops out of quasi-static models
 TRAIN_FRACTION = 0.5
-MU_GRID = np.linspace(0.05, 0.75, 8)
-TAU_SCALE_GRID = np.linspace(0.3, 1.6, 8)  # times the uniform-pressure tau
+MU_GRID = np.linspace(0.0, 1.0, 11)
+TAU_SCALE_GRID = np.geomspace(0.05, 2.0, 11)  # times the uniform-pressure tau
+FIT_REFINEMENTS = 3  # coarse grid, then finer 5 x 5 grids around the best point
 FIT_MAX_TRAIN = 200  # pushes per group used for the grid search (keeps --fit fast)
 BASELINES = ("file-baseline-quadratic", "file-baseline-poly4", "no-motion")
 MUJOCO = "mujoco"
@@ -157,11 +158,14 @@ def predict(model, replay: Replay, mu_p, tau, index=None) -> np.ndarray:
 
 
 def fit(model, replay: Replay, train: np.ndarray) -> tuple[float, float]:
-    """Grid search of (mu_p, tau) minimising mean mm + mean deg on the training pushes."""
+    """Coarse-to-fine grid search of (mu_p, tau) minimising mean mm + mean deg on the training pushes:
+    the MU_GRID x TAU_SCALE_GRID grid, then FIT_REFINEMENTS - 1 grids of 5 x 5 spanning one coarse cell
+    each side of the best point so far (halved each time)."""
     truth = replay.group.final_pose[train]
     best = (np.inf, float(replay.group.mu), replay.tau)
     mu_grid, tau_grid = MU_GRID, TAU_SCALE_GRID * replay.tau
-    for _ in range(2):  # a coarse grid, then a finer one around its best point
+    dmu = np.diff(mu_grid[:2])[0]
+    for level in range(FIT_REFINEMENTS):
         mus, taus = (a.ravel() for a in np.meshgrid(mu_grid, tau_grid, indexing="ij"))
         poses = predict(model, replay, mus, taus, train).reshape(len(mus), len(train), 3)
         for k in range(len(mus)):
@@ -169,9 +173,11 @@ def fit(model, replay: Replay, train: np.ndarray) -> tuple[float, float]:
             score = float(pos.mean() + ang.mean())
             if score < best[0]:
                 best = (score, float(mus[k]), float(taus[k]))
-        dmu, dtau = np.diff(mu_grid[:2])[0], np.diff(tau_grid[:2])[0]
-        mu_grid = np.clip(np.linspace(best[1] - dmu, best[1] + dmu, 5), 0.0, None)
-        tau_grid = np.clip(np.linspace(best[2] - dtau, best[2] + dtau, 5), 1e-3, None)
+        mu_grid = np.unique(np.clip(np.linspace(best[1] - dmu, best[1] + dmu, 5), 0.0, None))
+        # tau around its best point, in ratio: the coarse grid is geometric.
+        ratio = (TAU_SCALE_GRID[1] / TAU_SCALE_GRID[0]) ** (0.5 ** level)
+        tau_grid = best[2] * ratio ** np.linspace(-1.0, 1.0, 5)
+        dmu /= 2.0
     return best[1], best[2]
 
 
