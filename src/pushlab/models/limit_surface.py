@@ -184,7 +184,9 @@ class LimitSurfaceModel:
             radius = np.max(np.linalg.norm(support[None] - cof[:, None], axis=-1), axis=1)
             return np.asarray(tau, float) * radius
         # The ratio depends only on the COF: compute it once per distinct COF.
-        unique, inverse = np.unique(cof, axis=0, return_inverse=True)
+        # (As complex numbers: a 1-D unique, several times faster than unique(axis=0), same groups.)
+        keys, inverse = np.unique(cof[:, 0] + 1j * cof[:, 1], return_inverse=True)
+        unique = np.stack([keys.real, keys.imag], axis=1)
         return torque_ratio(support, unique, self.pressure)[inverse.reshape(-1)]
 
     def _inputs(self, shape: Polygon, poses, starts, directions, distances, params: PhysicalParams,
