@@ -84,3 +84,12 @@ def test_tracker_follows_a_box_moved_farther_than_its_gate():
     world._estimate = Pose(0.0, 0.0, 0.0)  # the tracker's last estimate is still the start
     seen = world.observe()
     assert abs(seen.x - 0.21) < 0.03 and abs(seen.y - 0.01) < 0.03
+
+
+def test_a_pusher_object_can_be_passed_in():
+    from pushlab.world.pusher import TipPusher
+
+    world = World(material="paper", seed=0, pusher=TipPusher(speed=0.02), perception="perfect",
+                  actuation_noise=False)
+    assert world.execute(Push((-0.08, 0.0), 0.0, 0.05)) is None
+    assert world.true_pose().x > 0.005

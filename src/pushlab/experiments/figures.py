@@ -19,6 +19,7 @@ import numpy as np  # noqa: E402
 
 from pushlab.costs import SAFE_BAND_HALF_WIDTH, distance_cost, safety_cost  # noqa: E402
 from pushlab.experiments import stats  # noqa: E402
+from pushlab.experiments import thesis_numbers as tn  # noqa: E402
 from pushlab.experiments.outcomes import observations_outside  # noqa: E402
 from pushlab.experiments.tables import MATERIAL_ORDER, baseline, physics  # noqa: E402
 from pushlab.geometry import Polygon  # noqa: E402
@@ -98,18 +99,26 @@ def cost_surface(which: str, out: Path) -> Path:
 
 
 def _bars(ax, groups, series, colours, labels, ylabel):
-    """Grouped bars: series[k][g] = {"mean", "sd"}."""
+    """Grouped bars: series[k][g] = {"mean", "sd"}; a series labelled "thesis ..." is hatched and drawn
+    without error bars (its printed +- values are not standard deviations)."""
     width = 0.8 / len(series)
     x = np.arange(len(groups))
     for k, s in enumerate(series):
         means = [v["mean"] if v["mean"] is not None else 0.0 for v in s]
         sds = [v["sd"] if v["sd"] is not None else 0.0 for v in s]
-        ax.bar(x + (k - (len(series) - 1) / 2) * width, means, width, yerr=sds, capsize=3, color=colours[k],
-               label=labels[k], alpha=0.85)
+        thesis = labels[k].startswith("thesis")
+        ax.bar(x + (k - (len(series) - 1) / 2) * width, means, width, yerr=None if thesis else sds, capsize=3,
+               color=colours[k], label=labels[k], alpha=0.5 if thesis else 0.85, hatch="//" if thesis else None,
+               edgecolor="0.3" if thesis else None)
     ax.set_xticks(x, groups)
     ax.set_ylabel(ylabel)
     ax.legend(fontsize=8)
     ax.grid(True, axis="y", linewidth=0.3)
+
+
+def _thesis_series(table: dict, key: str, groups) -> list[dict]:
+    """The thesis's published value of `key` for each group, as bars without spread."""
+    return [{"mean": table[g][key][0], "sd": None} for g, _ in groups]
 
 
 def _by_material(trials):
@@ -121,8 +130,10 @@ def position_error_by_material(trials: list[dict], out: Path) -> Path:
     groups = _by_material(physics(trials))
     acc = [stats.accuracy(ts) for _, ts in groups]
     fig, ax = plt.subplots(figsize=(6.4, 4))
-    _bars(ax, [g for g, _ in groups], [[a["abs_x"] for a in acc], [a["abs_y"] for a in acc]],
-          ["#4c72b0", "#8fb0d8"], ["abs err x", "abs err y"], "absolute error (cm)")
+    _bars(ax, [g for g, _ in groups], [[a["abs_x"] for a in acc], _thesis_series(tn.TABLE_4_6, "abs_x", groups),
+                                       [a["abs_y"] for a in acc], _thesis_series(tn.TABLE_4_6, "abs_y", groups)],
+          ["#4c72b0", "#4c72b0", "#8fb0d8", "#8fb0d8"], ["abs err x", "thesis abs err x", "abs err y",
+                                                         "thesis abs err y"], "absolute error (cm)")
     ax.set_title("Fig 4-9: position error of different materials (mean ± sd)")
     return _save(fig, out / "fig4-9_position_error.png")
 
@@ -132,8 +143,9 @@ def rotation_error_by_material(trials: list[dict], out: Path) -> Path:
     groups = _by_material(physics(trials))
     acc = [stats.accuracy(ts) for _, ts in groups]
     fig, ax = plt.subplots(figsize=(6.4, 4))
-    _bars(ax, [g for g, _ in groups], [[a["abs_theta"] for a in acc]], ["#55a868"], ["abs err θ"],
-          "absolute error (deg)")
+    _bars(ax, [g for g, _ in groups], [[a["abs_theta"] for a in acc],
+                                       _thesis_series(tn.TABLE_4_6, "abs_theta", groups)],
+          ["#55a868", "#55a868"], ["abs err θ", "thesis abs err θ"], "absolute error (deg)")
     ax.set_title("Fig 4-10: rotation error of different materials (mean ± sd)")
     return _save(fig, out / "fig4-10_rotation_error.png")
 
@@ -153,9 +165,12 @@ def success_by_material(trials: list[dict], out: Path) -> Path:
     fig, ax = plt.subplots(figsize=(7, 4))
     _bars(ax, [g for g, _ in groups],
           [[_rate(s, "003") for s in sp], [_rate(s, "005") for s in sp], [_rate(s, "003") for s in st],
-           [_rate(s, "005") for s in st]],
-          ["#4c72b0", "#8fb0d8", "#c44e52", "#e8a0a2"],
-          ["≤ 0.03 perceived", "≤ 0.05 perceived", "≤ 0.03 true", "≤ 0.05 true"], "success rate")
+           [_rate(s, "005") for s in st],
+           [{"mean": tn.TABLE_4_10[g][2] / 100, "sd": None} for g, _ in groups],
+           [{"mean": tn.TABLE_4_10[g][4] / 100, "sd": None} for g, _ in groups]],
+          ["#4c72b0", "#8fb0d8", "#c44e52", "#e8a0a2", "0.45", "0.75"],
+          ["≤ 0.03 perceived", "≤ 0.05 perceived", "≤ 0.03 true", "≤ 0.05 true", "thesis ≤ 0.03",
+           "thesis ≤ 0.05"], "success rate")
     ax.set_ylim(0, 1.15)
     ax.set_title("Fig 4-11: success rate of different materials (± binomial standard error)")
     return _save(fig, out / "fig4-11_success.png")
@@ -167,8 +182,12 @@ def ours_vs_baseline(trials: list[dict], out: Path) -> Path:
     base = [stats.accuracy(ts) for _, ts in _by_material(baseline(trials))]
     fig, axes = plt.subplots(1, 2, figsize=(9, 4))
     for ax, axis in zip(axes, ("x", "y"), strict=True):
-        _bars(ax, list(MATERIAL_ORDER), [[a[f"abs_{axis}"] for a in ours], [a[f"abs_{axis}"] for a in base]],
-              [OURS, BASE], ["our method", "baseline"], f"abs err {axis} (cm)")
+        thesis_ours = [{"mean": tn.TABLE_4_6[m][f"abs_{axis}"][0], "sd": None} for m in MATERIAL_ORDER]
+        thesis_base = [{"mean": tn.TABLE_4_18[m][1 if axis == "x" else 2][0], "sd": None} for m in MATERIAL_ORDER]
+        _bars(ax, list(MATERIAL_ORDER), [[a[f"abs_{axis}"] for a in ours], thesis_ours,
+                                         [a[f"abs_{axis}"] for a in base], thesis_base],
+              [OURS, OURS, BASE, BASE], ["our method", "thesis, method", "baseline", "thesis, baseline"],
+              f"abs err {axis} (cm)")
     fig.suptitle("Fig 4-13: push position error of different materials, ours (blue) and baseline (red), ± sd")
     return _save(fig, out / "fig4-13_vs_baseline.png")
 

@@ -73,6 +73,7 @@ class TipPusher:
         self.radius, self.speed = float(radius), float(speed)
         self.box_height = 0.07
         self._target = np.array(PARK, float)
+        self._geom: int | None = None  # set by bind()
         self._velocity = np.zeros(3)
 
     def attach(self, spec: mujoco.MjSpec, config: SceneConfig) -> None:
@@ -99,7 +100,7 @@ class TipPusher:
 
     @property
     def contact_geoms(self) -> set[int]:
-        return {self._geom}
+        return set() if self._geom is None else {self._geom}
 
     def position(self, sim: Sim) -> np.ndarray:
         """The tip centre's world position (m)."""
