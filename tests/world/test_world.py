@@ -93,3 +93,21 @@ def test_a_pusher_object_can_be_passed_in():
                   actuation_noise=False)
     assert world.execute(Push((-0.08, 0.0), 0.0, 0.05)) is None
     assert world.true_pose().x > 0.005
+
+
+def test_the_pusher_plans_on_the_perceived_pose():
+    from pushlab.world.pusher import TipPusher
+
+    class RecordingTip(TipPusher):
+        def execute(self, sim, push, believed_box=None):
+            self.believed = believed_box
+            return super().execute(sim, push, believed_box)
+
+    tip = RecordingTip()
+    world = World(material="paper", seed=2, pusher=tip, actuation_noise=False)
+    seen = world.observe()
+    world.execute(Push((-0.08, 0.0), 0.0, 0.03))
+    assert tip.believed == seen and tip.believed != world.true_pose()
+    q = world.sim.qpos_with_box(Pose(0.1, 0.2, 0.3))
+    assert list(q[world.sim.box_qpos:world.sim.box_qpos + 4]) == [0.1, 0.2, 0.0, 0.3]
+    assert world.sim.box_pose() != Pose(0.1, 0.2, 0.3)

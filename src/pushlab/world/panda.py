@@ -31,6 +31,7 @@ import mujoco
 import numpy as np
 
 from pushlab.errors import PushlabError
+from pushlab.geometry import Pose
 from pushlab.push import Push
 from pushlab.world.arm_collision import ArmCollision
 from pushlab.world.arm_ik import PushPointIK
@@ -143,12 +144,13 @@ class PandaPusher:
         """World position (m) of the push point now."""
         return sim.data.site_xpos[self.index.site].copy()
 
-    def execute(self, sim: Sim, push: Push) -> str | None:
-        """Plan and carry out one push; None on success, else a one-line fault. The arm ends retracted."""
+    def execute(self, sim: Sim, push: Push, believed_box: Pose | None = None) -> str | None:
+        """Plan (against `believed_box`, the perceived pose, or the true one when None) and carry out
+        one push; None on success, else a one-line fault. The arm ends retracted."""
         record = {"push": push.to_dict()}
         self.log.append(record)
         try:
-            plan = self.plan(sim, push)
+            plan = self.plan(sim, push, believed_box)
         except PlanningFailure as err:
             record["fault"] = str(err)
             self._retract(sim)
@@ -162,12 +164,13 @@ class PandaPusher:
         return fault
 
     # -- planning (Alg 3.5) ------------------------------------------------------------
-    def plan(self, sim: Sim, push: Push) -> PushPlan:
-        """Plan approach and stroke for `push` from the arm's current state; raises PlanningFailure."""
+    def plan(self, sim: Sim, push: Push, believed_box: Pose | None = None) -> PushPlan:
+        """Plan approach and stroke for `push` from the arm's current state, collision-checked against the
+        box at `believed_box` (the true pose when None); raises PlanningFailure."""
         t0 = time.perf_counter()
         s = self.settings
         deadline = t0 + s.time_limit
-        self.checker.set_world(sim.data.qpos)
+        self.checker.set_world(sim.data.qpos if believed_box is None else sim.qpos_with_box(believed_box))
         q_now = self.arm_q(sim)
         z = self.box_height / 2
         unit = np.array([*push.unit, 0.0])

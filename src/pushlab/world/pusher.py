@@ -7,12 +7,14 @@ Panda arm in `pushlab.world.panda*` -- so `World` can drive any of them:
    uncompiled `mujoco.MjSpec` from `scene.build_scene` (before compiling).
    Geoms meant to touch the box use contype = conaffinity = `scene.PUSH_BITS`.
 2. ``bind(sim)`` runs once after compiling: resolve ids in `sim.model`, park.
-3. ``execute(sim, push)`` performs one push (world frame, m, rad): approach,
+3. ``execute(sim, push, believed_box=None)`` performs one push (world frame, m, rad): approach,
    the straight stroke at the pusher's speed, back-off and retract out of the
    scanner's way. Step time only through ``sim.step``/``sim.settle`` (so video
    frames are recorded). Return None on success or a one-line fault text
    ("unwanted contact", "no motion plan", ...); after a fault the pusher must
    still be retracted. The world lets the box settle after `execute` returns.
+   ``believed_box`` is the box pose the robot believes (its perception), which a
+   pusher that plans (the arm) must plan against; None means the true pose.
 4. ``park(sim)`` puts the pusher out of the way (used on reset).
 5. ``contact_geoms`` is the set of pusher geom ids that may touch the box.
 
@@ -30,6 +32,7 @@ import mujoco
 import numpy as np
 
 from pushlab.errors import PushlabError
+from pushlab.geometry import Pose
 from pushlab.push import DEFAULT_TIP_RADIUS, Push
 from pushlab.world.scene import PUSH_BITS, SceneConfig
 from pushlab.world.sim import Sim
@@ -54,7 +57,7 @@ class Pusher(Protocol):
 
     def park(self, sim: Sim) -> None: ...
 
-    def execute(self, sim: Sim, push: Push) -> str | None: ...
+    def execute(self, sim: Sim, push: Push, believed_box: Pose | None = None) -> str | None: ...
 
     @property
     def contact_geoms(self) -> set[int]: ...
@@ -132,8 +135,10 @@ class TipPusher:
         self._velocity = np.zeros(3)
         return touched
 
-    def execute(self, sim: Sim, push: Push) -> str | None:
-        """Descend beside the box at the push start, stroke along the push, back off, lift and park."""
+    def execute(self, sim: Sim, push: Push, believed_box: Pose | None = None) -> str | None:
+        """Descend beside the box at the push start, stroke along the push, back off, lift and park.
+
+        The tip plans nothing, so `believed_box` is not used."""
         s = np.asarray(push.start, float)
         top = self.box_height + HOVER
         self._target, self._velocity = np.array([s[0], s[1], top]), np.zeros(3)

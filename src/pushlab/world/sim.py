@@ -64,6 +64,12 @@ class Sim:
         self.data.qvel[self.box_dof:self.box_dof + 4] = 0.0
         mujoco.mj_forward(self.model, self.data)
 
+    def qpos_with_box(self, pose: Pose) -> np.ndarray:
+        """A copy of the world's joint positions with the box moved to `pose` (for planning on a belief)."""
+        q = self.data.qpos.copy()
+        q[self.box_qpos:self.box_qpos + 4] = [pose.x, pose.y, 0.0, pose.theta]
+        return q
+
     def box_speed(self) -> tuple[float, float]:
         """Linear (m/s) and angular (rad/s) speed of the box."""
         v = self.data.qvel[self.box_dof:self.box_dof + 4]

@@ -114,7 +114,8 @@ class World:
     def observe(self) -> Pose:
         """The perceived pose (world frame): 5 tracker fits averaged, or the true pose when perfect."""
         if self.perception == "perfect":
-            return self.true_pose()
+            self._estimate = self.true_pose()
+            return self._estimate
         m, d = self.sim.model, self.sim.data
         fits = [self.tracker.fit(self.scanner.scan(m, d, self.rng), self._estimate)
                 for _ in range(SCANS_PER_OBSERVATION)]
@@ -131,7 +132,8 @@ class World:
 
     def execute(self, push: Push) -> str | None:
         """Run one push, retract, let the box settle; a fault text or None."""
-        fault = self.pusher.execute(self.sim, self.noisy(push))
+        # The pusher plans on what the robot perceived last, as the PR2 did (3.3).
+        fault = self.pusher.execute(self.sim, self.noisy(push), believed_box=self._estimate)
         self.sim.settle()
         return fault
 
