@@ -40,13 +40,26 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 from pushlab.models.base import NO_CONTACT, SLIDING_LEFT, SLIDING_RIGHT, STICKING
-from pushlab.models.thesis_kernel import _first_touch, _nearest
+from pushlab.models.thesis_kernel import _first_touch, _nearest, polygon_edges
 
 MAX_STICK_TURN = math.radians(2.0)  # rad: the most a closed-form sticking segment turns the object
+
+
+@njit(cache=True)
+def _motion_cone(px, py, nx, ny, mu, c2):
+    """Edges of the motion cone at contact (px, py) from the COF with unit inward normal (nx, ny), object
+    frame (m), pusher friction mu, c2 = c^2 (m^2): the contact point's velocities (left, then right) under
+    the two friction-cone edge forces: (flx, fly, frx, fry) the edge forces, (vlx, vly, vrx, vry) the velocities."""
+    qx, qy = -py, px
+    tx, ty = -ny, nx
+    flx, fly = nx + mu * tx, ny + mu * ty
+    frx, fry = nx - mu * tx, ny - mu * ty
+    wl = (px * fly - py * flx) / c2
+    wr = (px * fry - py * frx) / c2
+    return flx, fly, frx, fry, flx + wl * qx, fly + wl * qy, frx + wr * qx, fry + wr * qy
 
 
 @njit(cache=True)
@@ -55,13 +68,7 @@ def contact_twist_scalar(px, py, nx, ny, ux, uy, mu, c2):
     (nx, ny), pusher displacement (ux, uy), all object frame (m); pusher friction mu; c2 = c^2 (m^2).
     Returns (dx, dy, dtheta, mode): the object's displacement (m, rad) and the mode code."""
     qx, qy = -py, px
-    tx, ty = -ny, nx
-    flx, fly = nx + mu * tx, ny + mu * ty
-    frx, fry = nx - mu * tx, ny - mu * ty
-    wl = (px * fly - py * flx) / c2
-    vlx, vly = flx + wl * qx, fly + wl * qy
-    wr = (px * fry - py * frx) / c2
-    vrx, vry = frx + wr * qx, fry + wr * qy
+    flx, fly, frx, fry, vlx, vly, vrx, vry = _motion_cone(px, py, nx, ny, mu, c2)
     un = ux * nx + uy * ny
     if not un > 0.0:
         return 0.0, 0.0, 0.0, NO_CONTACT
@@ -107,13 +114,7 @@ def sticking_segment(px, py, nx, ny, ulx, uly, mu, c2, theta, ux, uy, rem, max_t
     closed form does not apply (a cone that is not a proper wedge in front of the contact), so the
     caller takes a fixed step."""
     qx, qy = -py, px
-    tx, ty = -ny, nx
-    flx, fly = nx + mu * tx, ny + mu * ty
-    frx, fry = nx - mu * tx, ny - mu * ty
-    wl = (px * fly - py * flx) / c2
-    vlx, vly = flx + wl * qx, fly + wl * qy
-    wr = (px * fry - py * frx) / c2
-    vrx, vry = frx + wr * qx, fry + wr * qy
+    flx, fly, frx, fry, vlx, vly, vrx, vry = _motion_cone(px, py, nx, ny, mu, c2)
     if not (vlx * nx + vly * ny > 1e-12 and vrx * nx + vry * ny > 1e-12 and vrx * vly - vry * vlx > 0.0):
         return -1.0, 0.0
     r2 = px * px + py * py
@@ -160,22 +161,7 @@ def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x,
     modes (B, S) (pre-filled with -1; entries beyond S are counted in n_modes, not written).
     mu, ratio (c, m), cof_x, cof_y (object frame, m): (B,). Returns the number of pushes that did not finish
     within the iteration guard (0 normally)."""
-    nv = verts.shape[0]
-    vx = verts[:, 0].copy()
-    vy = verts[:, 1].copy()
-    ex = np.empty(nv)
-    ey = np.empty(nv)
-    enx = np.empty(nv)
-    eny = np.empty(nv)
-    inv_ll = np.empty(nv)
-    for i in range(nv):
-        j = (i + 1) % nv
-        ex[i] = vx[j] - vx[i]
-        ey[i] = vy[j] - vy[i]
-        ln = math.sqrt(ex[i] * ex[i] + ey[i] * ey[i])
-        enx[i] = ey[i] / ln
-        eny[i] = -ex[i] / ln
-        inv_ll[i] = 1.0 / (ex[i] * ex[i] + ey[i] * ey[i])
+    vx, vy, ex, ey, enx, eny, inv_ll = polygon_edges(verts)
     cap = modes.shape[1]
     unfinished = 0
     for b in range(poses.shape[0]):

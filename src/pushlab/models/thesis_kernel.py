@@ -120,6 +120,29 @@ def _len(a, b):
 
 
 @njit(cache=True)
+def polygon_edges(verts):
+    """A counter-clockwise polygon (V, 2), object frame (m), as the kernels use it: vertex x and y, edge
+    vectors, outward unit normals and 1 / |edge|^2, each (V,)."""
+    nv = verts.shape[0]
+    vx = verts[:, 0].copy()
+    vy = verts[:, 1].copy()
+    ex = np.empty(nv)
+    ey = np.empty(nv)
+    enx = np.empty(nv)
+    eny = np.empty(nv)
+    inv_ll = np.empty(nv)
+    for i in range(nv):
+        j = (i + 1) % nv
+        ex[i] = vx[j] - vx[i]
+        ey[i] = vy[j] - vy[i]
+        ln = _len(ex[i], ey[i])
+        enx[i] = ey[i] / ln
+        eny[i] = -ex[i] / ln
+        inv_ll[i] = 1.0 / (ex[i] * ex[i] + ey[i] * ey[i])
+    return vx, vy, ex, ey, enx, eny, inv_ll
+
+
+@njit(cache=True)
 def _sign(v):
     return 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
 
@@ -147,21 +170,7 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
     """Push every object of the batch; fills out_poses (B, 3), out_slips (B,) and, if record, modes (B, S)
     and n_modes (B,) (modes pre-filled with -1; steps beyond its S are counted in n_modes, not written)."""
     nv = verts.shape[0]
-    vx = verts[:, 0].copy()
-    vy = verts[:, 1].copy()
-    ex = np.empty(nv)
-    ey = np.empty(nv)
-    enx = np.empty(nv)
-    eny = np.empty(nv)
-    inv_ll = np.empty(nv)
-    for i in range(nv):
-        j = (i + 1) % nv
-        ex[i] = vx[j] - vx[i]
-        ey[i] = vy[j] - vy[i]
-        ln = _len(ex[i], ey[i])
-        enx[i] = ey[i] / ln
-        eny[i] = -ex[i] / ln
-        inv_ll[i] = 1.0 / (ex[i] * ex[i] + ey[i] * ey[i])
+    vx, vy, ex, ey, enx, eny, inv_ll = polygon_edges(verts)
     r_contact = r + contact_tol
     cap = modes.shape[1]
 
