@@ -1,0 +1,29 @@
+"""Test set-up: find the shared Panda model beside the checkout (as the Makefile does), and skip the
+arm's tests with the reason when it is not there."""
+
+import os
+from pathlib import Path
+
+import pytest
+
+SHARED = Path(__file__).resolve().parents[1].parent / "shared"
+
+if "MENAGERIE_ROOT" not in os.environ and (SHARED / "menagerie" / "franka_emika_panda").is_dir():
+    os.environ["MENAGERIE_ROOT"] = str(SHARED / "menagerie")
+
+
+def _panda_missing_reason() -> str | None:
+    root = os.environ.get("MENAGERIE_ROOT")
+    if root and (Path(root) / "franka_emika_panda" / "panda.xml").is_file():
+        return None
+    return (f"the Franka Panda model is not at MENAGERIE_ROOT={root!r} "
+            f"(expected ../shared/menagerie/franka_emika_panda beside the checkout)")
+
+
+def pytest_collection_modifyitems(config, items):
+    reason = _panda_missing_reason()
+    if reason is None:
+        return
+    for item in items:
+        if item.path.name.startswith("test_panda"):
+            item.add_marker(pytest.mark.skip(reason=reason))
