@@ -188,6 +188,9 @@ def ours_vs_baseline(trials: list[dict], out: Path) -> Path:
                                          [a[f"abs_{axis}"] for a in base], thesis_base],
               [OURS, OURS, BASE, BASE], ["our method", "thesis, method", "baseline", "thesis, baseline"],
               f"abs err {axis} (cm)")
+    for ax in axes:
+        ax.legend(fontsize=7, loc="upper left", ncol=2)
+        ax.set_ylim(top=ax.get_ylim()[1] * 1.25)  # room for the legend above the bars
     fig.suptitle("Fig 4-13: push position error of different materials, ours (blue) and baseline (red), ± sd")
     return _save(fig, out / "fig4-13_vs_baseline.png")
 

@@ -39,7 +39,8 @@ class Rollout:
     poses: (B, 3) final object poses (world frame; m, m, rad).
     slip_rule_steps: (B,) how many steps the no-penetration rule moved the box
         because the model's mode would have let the tip enter it.
-    modes: (B, S) mode codes per step (S steps, padded with -1) when recorded, else None.
+    modes: (B, S) mode codes, one per integration step or exact segment (padded with -1), when
+        recorded, else None; `mode_sequence` collapses repeats.
     """
 
     poses: np.ndarray
