@@ -49,21 +49,40 @@ def test_centre_of_friction_moves_with_offset():
     assert np.allclose(w.config.centre_of_friction(), [0.005, -0.004])
 
 
-def test_tracker_error_in_thesis_range():
-    # 100 random box poses, tracker started 1 cm / 3 deg off, 5 scans averaged (thesis 3.1: 1-2 cm, 1-5 deg).
+@pytest.fixture(scope="module")
+def tracker_errors():
+    """Signed errors (x, y m; theta rad) of World.observe over 100 random box poses, seed 1: the scanner's
+    defaults (range noise, per-sweep tilt and pan jitter, per-line jitter), tracker started 1 cm / 3 deg off,
+    5 scans averaged."""
     world = World("paper", seed=1, actuation_noise=False)
     rng = np.random.default_rng(1)
-    trans, rot = [], []
+    errors = []
     for _ in range(100):
         true = Pose(rng.uniform(-0.05, 0.3), rng.uniform(-0.1, 0.1), rng.uniform(-math.pi, math.pi))
         world.sim.set_box_pose(true)
         world._estimate = Pose(true.x + rng.normal(0, 0.01), true.y + rng.normal(0, 0.01),
                                true.theta + rng.normal(0, 0.05))
         est = world.observe()
-        trans.append(math.hypot(est.x - true.x, est.y - true.y))
-        rot.append(abs(float(wrap_angle(est.theta - true.theta))))
+        errors.append((est.x - true.x, est.y - true.y, float(wrap_angle(est.theta - true.theta))))
+    return np.array(errors)
+
+
+def test_tracker_error_in_thesis_range(tracker_errors):
+    # Thesis 3.1: 1-2 cm, 1-5 deg. Measured (MEASURED in tracker.py): 1.49 cm, 2.35 deg.
+    trans = np.hypot(tracker_errors[:, 0], tracker_errors[:, 1])
+    rot = np.abs(tracker_errors[:, 2])
     assert 0.01 <= np.mean(trans) <= 0.02
     assert 1.0 <= math.degrees(np.mean(rot)) <= 5.0
+
+
+def test_tracker_is_unbiased(tracker_errors):
+    # The mean signed error in x and in y is within 3 standard errors of zero over the poses (the old
+    # extents fit saw the box 1.5 cm nearer the scanner in x: side-face hits, sparse far-edge sampling).
+    n = len(tracker_errors)
+    for axis in (0, 1):
+        mean = tracker_errors[:, axis].mean()
+        se = tracker_errors[:, axis].std(ddof=1) / math.sqrt(n)
+        assert abs(mean) <= 3.0 * se, (axis, mean, se)
 
 
 def test_perfect_perception_is_true_pose():

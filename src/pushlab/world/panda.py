@@ -38,6 +38,7 @@ from pushlab.world.arm_ik import PushPointIK
 from pushlab.world.arm_model import RETRACT_Q, ArmIndex, PandaMount, add_panda
 from pushlab.world.arm_motion import plan_joint_path
 from pushlab.world.arm_push import StraightPushPlanner, point_line_distance
+from pushlab.world.pusher import DESCENT_BACK
 from pushlab.world.scene import SceneConfig
 from pushlab.world.sim import Sim
 
@@ -156,7 +157,8 @@ class PandaPusher:
             self._retract(sim)
             return str(err)
         record.update(plan_time=plan.plan_time, tries=plan.tries, box_collisions_off=plan.box_collisions_off)
-        fault = self._follow(sim, plan.approach, JOINT_SPEED, "on the approach")
+        # Before the stroke nothing may touch the box, the stylus included.
+        fault = self._follow(sim, plan.approach, JOINT_SPEED, "on the approach", stylus_too=True)
         if fault is None:
             fault = self._stroke(sim, plan, record)
         self._retract(sim, fault is None)
@@ -174,7 +176,9 @@ class PandaPusher:
         q_now = self.arm_q(sim)
         z = self.box_height / 2
         unit = np.array([*push.unit, 0.0])
-        start = np.array([push.start[0], push.start[1], z])
+        # The pre-push pose is DESCENT_BACK behind the push start, as the tip's descent: a box perceived
+        # 1-2 cm off is not landed on, and the extra stroke is free motion up to the planned start.
+        start = np.array([push.start[0], push.start[1], z]) - DESCENT_BACK * unit
         end = np.array([*push.end, z])
         approach, q_goal, tries, off = None, None, 0, False
         goal_start = start
@@ -220,17 +224,21 @@ class PandaPusher:
         sim.data.ctrl[self.index.actuators] = q
         sim.data.ctrl[self.index.gripper] = 0.0  # closed
 
-    def _unwanted(self, sim: Sim) -> str | None:
+    def _unwanted(self, sim: Sim, stylus_too: bool = False) -> str | None:
+        """The name of an arm geom touching the box that must not (the stylus too, before the stroke)."""
+        watched = self._arm_only | ({int(self.index.stylus)} if stylus_too else set())
         for i in range(sim.data.ncon):
             c = sim.data.contact[i]
             a, b = int(c.geom1), int(c.geom2)
             for mine, other in ((a, b), (b, a)):
-                if mine in self._arm_only and other in sim.box_geoms:
+                if mine in watched and other in sim.box_geoms:
                     return self.checker.name(mine)
         return None
 
-    def _run(self, sim: Sim, times, path, where: str, watch: bool = True, on_step=None) -> str | None:
-        """Track the joint path (N, 7) rad reached at `times` (s from now) with the actuators."""
+    def _run(self, sim: Sim, times, path, where: str, watch: bool = True, on_step=None,
+             stylus_too: bool = False) -> str | None:
+        """Track the joint path (N, 7) rad reached at `times` (s from now) with the actuators; with `watch`,
+        stop at an unwanted contact (with `stylus_too`, the stylus touching the box counts as one)."""
         t0 = sim.time
         total = float(times[-1])
         steps = max(1, int(np.ceil(total / sim.dt)))
@@ -241,19 +249,20 @@ class PandaPusher:
             if on_step is not None:
                 on_step()
             if watch:
-                geom = self._unwanted(sim)
+                geom = self._unwanted(sim, stylus_too)
                 if geom is not None:
                     return f"unwanted contact: arm geom {geom} touched the box {where} (t={sim.time - t0:.2f} s)"
         return None
 
-    def _follow(self, sim: Sim, path, speed: float, where: str, watch: bool = True) -> str | None:
+    def _follow(self, sim: Sim, path, speed: float, where: str, watch: bool = True,
+                stylus_too: bool = False) -> str | None:
         path = np.asarray(path, float)
         if len(path) < 2:
             return None
         dt = np.maximum(np.max(np.abs(np.diff(path, axis=0)), axis=1) / speed, 0.02)
         times = np.concatenate([[0.0], np.cumsum(dt)])
         times = np.append(times, times[-1] + 0.3)  # dwell: let the servos catch up
-        return self._run(sim, times, np.vstack([path, path[-1]]), where, watch)
+        return self._run(sim, times, np.vstack([path, path[-1]]), where, watch, stylus_too=stylus_too)
 
     def _stroke(self, sim: Sim, plan: PushPlan, record: dict) -> str | None:
         wp = plan.stroke

@@ -42,6 +42,9 @@ PUSH_HEIGHT = 0.02  # m, height of the tip's centre above the table: low, so the
 APPROACH_SPEED = 0.25  # m/s for the descent and the retraction
 HOVER = 0.05  # m above the box top for the approach
 BACK_OFF = 0.005  # m backed off along the push before lifting, so the lift does not drag the box
+# m: the tip descends this far behind the push start, on the push line, so that a box perceived 1-2 cm
+# off its true place is not landed on; the extra stroke is free motion up to the planned start.
+DESCENT_BACK = 0.03
 PARK = (-0.45, -0.45, 0.30)  # m, out of the scanner's view
 
 
@@ -136,10 +139,9 @@ class TipPusher:
         return touched
 
     def execute(self, sim: Sim, push: Push, believed_box: Pose | None = None) -> str | None:
-        """Descend beside the box at the push start, stroke along the push, back off, lift and park.
-
-        The tip plans nothing, so `believed_box` is not used."""
-        s = np.asarray(push.start, float)
+        """Descend DESCENT_BACK behind the push start, stroke along the push to its end, back off, lift
+        and park. The tip plans nothing, so `believed_box` is not used."""
+        s = np.asarray(push.start, float) - DESCENT_BACK * push.unit
         top = self.box_height + HOVER
         self._target, self._velocity = np.array([s[0], s[1], top]), np.zeros(3)
         self._write(sim)

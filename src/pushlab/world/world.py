@@ -1,6 +1,6 @@
 """`World`: the MuJoCo truth the feedback loop acts on (observe, execute, true_pose).
 
-Deterministic for a seed: every random draw (actuation noise, scan phase and range
+Deterministic for a seed: every random draw (actuation noise, scan phase, pointing jitter and range
 noise) comes from one `numpy.random.Generator` seeded by `seed`.
 
 Actuation noise (on by default as in the experiments, off in tests): the push
@@ -87,7 +87,7 @@ class World:
         self.sim = Sim(model, data)
         self.pusher.bind(self.sim)
         self.scanner = LaserScanner(range_noise)
-        self.tracker = TopFaceTracker(w, l, h)
+        self.tracker = TopFaceTracker(w, l, h, origin=self.scanner.position, range_noise=range_noise)
         self.frames: list[np.ndarray] = []
         self._renderer = None
         if video:
