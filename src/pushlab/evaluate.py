@@ -286,11 +286,12 @@ def format_table(result: dict) -> str:
     """A readable text table: one line per (surface, speed, shape), pos mm / angle deg per predictor."""
     rows = result["rows"]
     names = list(dict.fromkeys(r["model"] for r in rows))
+    short = {"file-baseline-quadratic": "file quadratic", "file-baseline-poly4": "file poly4"}
     width = 16
     lines = []
     for surface, vel in dict.fromkeys((r["surface"], r["vel"]) for r in rows):
         lines.append(f"surface {surface}, {vel} mm/s ({result['split']}): mean position error mm / angle error deg")
-        lines.append(f"{'shape':8} {'pushes':>6}  " + " ".join(f"{n[:width]:>{width}}" for n in names))
+        lines.append(f"{'shape':8} {'pushes':>6}  " + " ".join(f"{short.get(n, n)[:width]:>{width}}" for n in names))
         shapes = list(dict.fromkeys(r["shape"] for r in rows if (r["surface"], r["vel"]) == (surface, vel)))
         for shape in shapes:
             cells = {r["model"]: r for r in rows if (r["surface"], r["vel"], r["shape"]) == (surface, vel, shape)}
