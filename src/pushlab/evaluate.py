@@ -46,7 +46,6 @@ MU_GRID = np.linspace(0.0, 1.0, 11)
 TAU_SCALE_GRID = np.geomspace(0.05, 2.0, 11)  # times the uniform-pressure tau
 FIT_REFINEMENTS = 3  # coarse grid, then finer 5 x 5 grids around the best point
 FIT_MAX_TRAIN = 200  # pushes per group used for the grid search (keeps --fit fast)
-BASELINES = ("file-baseline-quadratic", "file-baseline-poly4", "no-motion")
 MUJOCO = "mujoco"
 DEFAULT_MUJOCO_SAMPLE = 50  # pushes per (surface, shape, speed) simulated in MuJoCo
 

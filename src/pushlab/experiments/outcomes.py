@@ -15,8 +15,6 @@ import numpy as np
 from pushlab.costs import SAFE_BAND_HALF_WIDTH, safety_cost
 from pushlab.geometry import pose_distance, wrap_angle
 
-SUCCESS_TOLERANCES = (0.03, 0.05)  # pose distance (4.3.2) of Tables 4.7-4.10 and 4.19
-
 
 def final_poses(record: dict) -> tuple[list, list]:
     """(perceived, true) final poses; before the faulted push when the trial was manually terminated."""

@@ -18,7 +18,6 @@ from pushlab.experiments import thesis_numbers as tn
 METHOD_ORDER = ("sampling", "mean")
 COST_ORDER = ("distance", "safety")
 MATERIAL_ORDER = ("paper", "acrylic", "cotton", "rubber")
-THESIS_GROUP = {"sampling": "sampling", "mean": "mean"}
 
 ACC_COLS = ["trials", "pushes", "abs err x (cm)", "abs err y (cm)", "abs err θ (deg)",
             "mean err x (cm)", "mean err y (cm)", "mean err θ (deg)"]

@@ -250,7 +250,7 @@ def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x,
                 xm, ym = gx - (cm * cfx - sm * cfy), gy - (sm * cfx + cm * cfy)
                 wx, wy = twx + 0.5 * h * ux - xm, twy + 0.5 * h * uy - ym
                 mlx, mly = cm * wx + sm * wy, -sm * wx + cm * wy
-                sdm, nmx, nmy = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, mlx, mly)
+                _, nmx, nmy = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, mlx, mly)
                 dmx, dmy = cm * ux + sm * uy, -sm * ux + cm * uy
                 mx, my, mth, mmode = contact_twist_scalar(mlx - r * nmx - cfx, mly - r * nmy - cfy, -nmx, -nmy,
                                                           dmx * h, dmy * h, m, c2)

@@ -49,11 +49,6 @@ class PushPointIK:
         self.pos_tol, self.tilt_tol, self.yaw_tol = pos_tol, tilt_tol, yaw_tol
         self._q = model.qpos0.copy()
 
-    def pose_error(self, q) -> tuple[float, float, float]:
-        """Position (m), tilt (rad) and yaw (rad) error of the push point at q to the current target."""
-        self._set(q)
-        return self._errors()
-
     def _set(self, q) -> None:
         full = self._q.copy()
         full[self.index.qpos] = q

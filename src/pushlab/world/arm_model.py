@@ -29,7 +29,6 @@ ARM_ACTUATORS = tuple(f"{PREFIX}actuator{i}" for i in range(1, 8))
 GRIPPER_ACTUATOR = f"{PREFIX}actuator8"
 PUSH_SITE = f"{PREFIX}push_point"
 STYLUS_GEOM = f"{PREFIX}stylus"
-HAND_BODY = f"{PREFIX}hand"
 
 # Collision bits of the arm's geoms: the scene's table (1) and box/pusher (2) bits.
 ARM_BITS = 1 | 2

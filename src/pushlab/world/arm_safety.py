@@ -68,14 +68,3 @@ class ArmSafetyFilter:
         if plan is None:
             return False
         return self.checker.path_is_free(plan.waypoints, step=0.005, with_box=True, stylus_box_ok=True)
-
-
-_DEFAULT: dict = {}
-
-
-def push_is_arm_safe(pose: Pose, push: Push, config: SceneConfig | None = None) -> bool:
-    """One-call form of `ArmSafetyFilter` (one filter kept per scene configuration)."""
-    key = config or SceneConfig.make()
-    if key not in _DEFAULT:
-        _DEFAULT[key] = ArmSafetyFilter(key)
-    return _DEFAULT[key].is_safe(pose, push)
