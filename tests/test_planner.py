@@ -43,7 +43,8 @@ def test_planned_push_starts_one_centimetre_clear_and_pushes_the_distance_after_
         contact = np.asarray(push.start) + 0.015 * push.unit
         assert abs(float(BOX.signed_distance(contact))) < 1e-12
         assert gap >= 0.005
-        assert push.distance == pytest.approx(0.04 + 0.015)
+        # The tip's surface touches after 1 cm of free motion, then pushes the planned 4 cm.
+        assert push.distance == pytest.approx(0.04 + 0.01)
 
 
 def test_plan_is_the_argmin_of_the_expected_cost():
@@ -71,7 +72,7 @@ def test_baseline_pushes_the_middle_of_the_far_edge_toward_the_goal():
     contact = np.asarray(plan.push.start) + 0.015 * plan.push.unit
     assert contact == pytest.approx([-0.05, 0.02])
     assert plan.push.direction == pytest.approx(math.atan2(-0.02, 0.2))
-    assert plan.push.distance == pytest.approx(math.hypot(0.2, 0.02) + 0.015)
+    assert plan.push.distance == pytest.approx(math.hypot(0.2, 0.02) + 0.01)
     assert plan.predicted.as_array() == pytest.approx([0.2, 0.0, 0.0])
 
 

@@ -44,16 +44,16 @@ class EdgePush:
 
 def edge_pushes_to_world(shape: Polygon, pose: Pose, pushes: list[EdgePush], tip_radius: float):
     """The thesis's planned pushes as tip motions, all at once: starts (N, 2) world m, directions (N,)
-    rad, distances (N,) m; each starts r + 1 cm back from its contact point (`Push.planned`)."""
+    rad, distances (N,) m; each starts r + 1 cm back from its contact point and pushes its distance
+    after contact (`Push.planned`)."""
     edges = np.array([p.edge for p in pushes])
     places = np.array([p.place for p in pushes])[:, None]
     a, b = shape.edge_starts[edges], shape.edge_ends[edges]
     contacts = pose.to_world(a + places * (b - a))
     n = shape.normals[edges]
     dirs = np.arctan2(-n[:, 1], -n[:, 0]) + pose.theta + np.array([p.angle for p in pushes])
-    back = tip_radius + APPROACH_CLEARANCE
-    starts = contacts - back * np.stack([np.cos(dirs), np.sin(dirs)], axis=1)
-    return starts, dirs, np.array([p.distance for p in pushes]) + back
+    starts = contacts - (tip_radius + APPROACH_CLEARANCE) * np.stack([np.cos(dirs), np.sin(dirs)], axis=1)
+    return starts, dirs, np.array([p.distance for p in pushes]) + APPROACH_CLEARANCE
 
 
 @dataclass

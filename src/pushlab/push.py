@@ -44,11 +44,12 @@ class Push:
 
     @classmethod
     def planned(cls, contact, direction: float, push_distance: float, tip_radius: float = DEFAULT_TIP_RADIUS) -> Push:
-        """The thesis's (pushPos, pushDir, pushDist): start 1 cm clear, push `push_distance` after contact."""
-        back = tip_radius + APPROACH_CLEARANCE
+        """The thesis's (pushPos, pushDir, pushDist): the tip's surface starts 1 cm clear of `contact`
+        (its centre r + 1 cm back along the push line) and pushes `push_distance` after contact, so the
+        stroke is push_distance + 1 cm (the first centimetre is free motion)."""
         c = np.asarray(contact, float)
-        start = c - back * np.array([math.cos(direction), math.sin(direction)])
-        return cls((float(start[0]), float(start[1])), float(direction), float(push_distance + back))
+        start = c - (tip_radius + APPROACH_CLEARANCE) * np.array([math.cos(direction), math.sin(direction)])
+        return cls((float(start[0]), float(start[1])), float(direction), float(push_distance + APPROACH_CLEARANCE))
 
     def to_dict(self) -> dict:
         return {"start": [float(self.start[0]), float(self.start[1])], "direction": float(self.direction),
