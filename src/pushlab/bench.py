@@ -138,7 +138,9 @@ def run_all(progress=None, mujoco_pushes: int = 5, reference_pushes: int = 300, 
     say = progress or (lambda msg: None)
     core = pin_one_core()
     say(f"pinned to core {core}" if core is not None else "could not pin to one core")
-    models = ("thesis", "limit-surface")
+    from pushlab.models import MODEL_NAMES
+
+    models = MODEL_NAMES
     notes: dict[str, str] = {}
     t0 = time.perf_counter()
     say("warm-up: compiling / loading the thesis kernel")
@@ -198,7 +200,7 @@ def table(res: dict) -> str:
              f"{'model':<15}{'plan 101x100 (ms)':>19}{'cpu (ms)':>10}{'rollouts/s':>14}{'x reference':>13}"
              f"{'x MuJoCo':>11}"]
     cpu = res.get("plan_cpu_ms", {})
-    for name in ("thesis", "limit-surface"):
+    for name in res["plan_ms"]:
         lines.append(f"{name:<15}{f(res['plan_ms'][name], '.1f'):>19}{f(cpu.get(name), '.1f'):>10}"
                      f"{f(res['rollouts_per_s'][name], ',.0f'):>14}"
                      f"{f(res['speedup_vs_scalar'][name], ',.0f'):>13}{f(res['speedup_vs_mujoco'][name], ',.0f'):>11}")

@@ -66,11 +66,11 @@ def _pushes(shape: Polygon, n: int, seed: int):
     return poses, starts, dirs, dists, params
 
 
-def _reference(shape, poses, starts, dirs, dists, params, step=None):
+def _reference(shape, poses, starts, dirs, dists, params, step=None, slip=True):
     out, modes, slips = [], [], []
     for i in range(len(poses)):
         p = params.take(i)
-        kw = {} if step is None else {"step": step}
+        kw = {"slip": slip} if step is None else {"step": step, "slip": slip}
         pose, m, k = rollout_one(shape.vertices, poses[i], starts[i], float(dirs[i]), float(dists[i]),
                                  float(p.mu_s), float(p.mu_p), float(p.tau), float(p.mass), float(p.cof_x),
                                  float(p.cof_y), TIP, **kw)
@@ -93,12 +93,13 @@ SHAPES = {
 }
 
 
+@pytest.mark.parametrize("slip", [True, False], ids=["thesis", "thesis-literal"])
 @pytest.mark.parametrize("name,n,seed", [("box", 240, 1), ("pentagon", 150, 2), ("triangle", 90, 3)])
-def test_batched_matches_reference(name, n, seed):
+def test_batched_matches_reference(name, n, seed, slip):
     shape = SHAPES[name]
     poses, starts, dirs, dists, params = _pushes(shape, n, seed)
-    out = ThesisModel().rollout(shape, poses, starts, dirs, dists, params, TIP, record_modes=True)
-    ref, ref_modes, ref_slips = _reference(shape, poses, starts, dirs, dists, params)
+    out = ThesisModel(slip=slip).rollout(shape, poses, starts, dirs, dists, params, TIP, record_modes=True)
+    ref, ref_modes, ref_slips = _reference(shape, poses, starts, dirs, dists, params, slip=slip)
     err = _pose_error(out.poses, ref)
     assert err.max() < TOL, f"push {int(np.argmax(err))} differs by {err.max():.3g}"
     np.testing.assert_array_equal(out.slip_rule_steps, ref_slips)
@@ -115,37 +116,54 @@ def test_batched_matches_reference(name, n, seed):
         assert TRANSLATION_ONLY in seen
 
 
-def test_batched_matches_reference_other_step():
+@pytest.mark.parametrize("slip", [True, False], ids=["thesis", "thesis-literal"])
+def test_batched_matches_reference_other_step(slip):
     shape = SHAPES["box"]
     poses, starts, dirs, dists, params = _pushes(shape, 60, 7)
-    out = ThesisModel(step=0.0025).rollout(shape, poses, starts, dirs, dists, params, TIP)
-    ref, _, ref_slips = _reference(shape, poses, starts, dirs, dists, params, step=0.0025)
+    out = ThesisModel(step=0.0025, slip=slip).rollout(shape, poses, starts, dirs, dists, params, TIP)
+    ref, _, ref_slips = _reference(shape, poses, starts, dirs, dists, params, step=0.0025, slip=slip)
     assert _pose_error(out.poses, ref).max() < TOL
     np.testing.assert_array_equal(out.slip_rule_steps, ref_slips)
 
 
-def test_comparison_is_sensitive():
+@pytest.mark.parametrize("slip", [True, False], ids=["thesis", "thesis-literal"])
+def test_comparison_is_sensitive(slip):
     """A 1% change of one parameter moves the result far beyond the tolerance: the agreement is not vacuous."""
     shape = SHAPES["box"]
     poses, starts, dirs, dists, params = _pushes(shape, 60, 4)
-    out = ThesisModel().rollout(shape, poses, starts, dirs, dists, params, TIP)
+    out = ThesisModel(slip=slip).rollout(shape, poses, starts, dirs, dists, params, TIP)
     bumped = params.with_values(cof_x=np.asarray(params.cof_x) + 0.001)
-    ref, _, _ = _reference(shape, poses, starts, dirs, dists, bumped)
+    ref, _, _ = _reference(shape, poses, starts, dirs, dists, bumped, slip=slip)
     assert _pose_error(out.poses, ref).max() > 1e3 * TOL
 
 
+def test_the_two_readings_differ_only_where_translation_only_occurs():
+    """The readings part exactly at TRANSLATION_ONLY: pushes that never reach it agree to round-off,
+    and most that do end elsewhere."""
+    shape = SHAPES["box"]
+    poses, starts, dirs, dists, params = _pushes(shape, 240, 1)
+    literal = ThesisModel(slip=False).rollout(shape, poses, starts, dirs, dists, params, TIP, record_modes=True)
+    slipping = ThesisModel(slip=True).rollout(shape, poses, starts, dirs, dists, params, TIP)
+    reached = np.any(literal.modes == TRANSLATION_ONLY, axis=1)
+    err = _pose_error(literal.poses, slipping.poses)
+    assert reached.sum() >= 5
+    assert err[~reached].max() < TOL
+    assert np.mean(err[reached] > 1e-4) > 0.5
+
+
 def test_translation_segment_records_one_mode_per_step():
-    """A push along +x 1 cm off G with all the torque it can oppose (tau = 1) translates: one exact
-    segment, still recorded as one TRANSLATION_ONLY per 1 mm step, and the reference agrees."""
+    """thesis-literal: a push along +x 1 cm off G with all the torque it can oppose (tau = 1) translates
+    stuck: one exact segment, still recorded as one TRANSLATION_ONLY per 1 mm step, and the reference agrees."""
     shape = SHAPES["box"]
     params = PhysicalParams(0.4, 0.6, 1.0, 0.2, 0.0, 0.0)
     start, dist = np.array([[-0.07, 0.01]]), np.full(1, 0.055)
-    out = ThesisModel().rollout(shape, np.zeros((1, 3)), start, np.zeros(1), dist, params.as_arrays(1), TIP,
-                                record_modes=True)
+    out = ThesisModel(slip=False).rollout(shape, np.zeros((1, 3)), start, np.zeros(1), dist, params.as_arrays(1),
+                                          TIP, record_modes=True)
     modes = out.modes[0].tolist()
     assert modes == [NO_CONTACT] + [TRANSLATION_ONLY] * 40  # 0.055 m minus the 0.015 m gap, in 1 mm steps
     np.testing.assert_allclose(out.poses[0], [0.04, 0.0, 0.0], atol=1e-12)
-    ref, ref_modes, _ = _reference(shape, np.zeros((1, 3)), start, np.zeros(1), dist, params.as_arrays(1))
+    ref, ref_modes, _ = _reference(shape, np.zeros((1, 3)), start, np.zeros(1), dist, params.as_arrays(1),
+                                   slip=False)
     assert ref_modes[0] == modes
     assert _pose_error(out.poses, ref).max() < TOL
 

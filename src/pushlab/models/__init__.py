@@ -1,19 +1,21 @@
-"""Push models: the thesis's (Chapter 2) and the ellipsoidal limit surface."""
+"""Push models: the thesis's (Chapter 2, two readings of its TRANSLATION_ONLY) and the ellipsoidal
+limit surface."""
 
 from __future__ import annotations
 
 from pushlab.errors import PushlabError
 from pushlab.models.base import PushModel, Rollout, predict
 
-MODEL_NAMES = ("thesis", "limit-surface")
+MODEL_NAMES = ("thesis", "thesis-literal", "limit-surface")
 
 
 def get_model(name: str) -> PushModel:
-    """The batched model called `name` ("thesis" or "limit-surface")."""
-    if name == "thesis":
+    """The batched model called `name`, one of MODEL_NAMES: "thesis" (the contact slips in
+    TRANSLATION_ONLY), "thesis-literal" (it sticks) or "limit-surface"."""
+    if name in ("thesis", "thesis-literal"):
         from pushlab.models.thesis import ThesisModel
 
-        return ThesisModel()
+        return ThesisModel(slip=name == "thesis")
     if name == "limit-surface":
         from pushlab.models.limit_surface import LimitSurfaceModel
 

@@ -1,8 +1,8 @@
 """The thesis model (Chapter 2) for one push, in plain scalar Python: the oracle.
 
 It follows Algorithm 2.1 and the kinematics of 2.1.2 line by line, with the
-readings documented in `pushlab.models.thesis` (which is the same model,
-batched with numpy). Tests check the batched model against this one to 1e-9;
+readings documented in `pushlab.models.thesis` (which is the same model, both
+readings of TRANSLATION_ONLY, batched in a compiled kernel). Tests check the batched model against this one to 1e-9;
 the benchmark uses it as the yardstick.
 """
 
@@ -158,8 +158,10 @@ def contact_force_state(f_sliding, f_rotating, cc, n_in, mu_p):
 
 
 def rollout_one(vertices, pose, start, direction, distance, mu_s, mu_p, tau, mass, cof_x, cof_y,
-                tip_radius, step=DEFAULT_STEP):
-    """One push: returns (final pose (x, y, theta), mode codes per step, slip-rule steps)."""
+                tip_radius, step=DEFAULT_STEP, slip=True):
+    """One push: returns (final pose (x, y, theta), mode codes per step, slip-rule steps).
+
+    slip: TRANSLATION_ONLY slips along the edge (`thesis`) or sticks (`thesis-literal`)."""
     vertices = [tuple(map(float, v)) for v in vertices]
     x, y, th = (float(v) for v in pose)
     p = (float(start[0]), float(start[1]))
@@ -224,6 +226,14 @@ def rollout_one(vertices, pose, start, direction, distance, mu_s, mu_p, tau, mas
             q = _sub(_add(p, cc), g)
             phi = math.atan2(_cross(n, q), _dot(n, q))
             ang = vote * abs(_wrap(phi - s0 * math.acos(min(h_line / _norm(q), 1.0))))
+        elif state == TRANSLATION_ONLY and slip:
+            # The force is outside the cone, so the contact slips along the edge (line 190): the box
+            # translates along CG, as far as keeps the tip on the edge (its advance along n_in).
+            cg_hat = _scale(g_hat, -1.0)
+            along = _dot(cg_hat, n_in)
+            advance = _dot(cc, n_in)
+            move = _scale(cg_hat, advance / along) if along > 1e-9 else _scale(n_in, advance)
+            g_new, ang = _add(g, move), 0.0
         elif state == TRANSLATION_ONLY:
             # The tip-box geometry stays as it is, so every later step would decide the same:
             # the rest of the push is one segment, recorded as one TRANSLATION_ONLY per step.

@@ -1,6 +1,22 @@
 """The thesis's quasi-static push model (Chapter 2), batched over pushes x parameters.
 
 Readings of the thesis where it is loose (each tested in tests/models):
+- TRANSLATION_ONLY, two readings. Alg 2.1 reaches it only with f_0 outside the
+  friction cone, and "When the contact force is outside the contact friction
+  cone, the contact slips along the box edge" (seed text line 190; also 194).
+  `thesis` (slip=True, the default) follows that rule: the box translates along
+  CG by as much as keeps the tip on the edge (its advance along the inward
+  normal), the tip sliding along the edge, and the state is re-decided every
+  step as the contact slides. Along CG because the model's own sliding friction
+  f_SLIDING lies along GC, and it opposes the translation (line 188: "When the
+  box translates, the sliding friction opposes the motion"; line 192: the force
+  component through the centre translates the box); Fig 2-9 translates along CG
+  too (lines 301, 327). (Moving along the contact normal instead scores 7.70 mm /
+  9.85 deg against 7.56 / 9.51 on the MIT abs pushes at 10 mm/s.) With G on the
+  contact's tangent line the box moves along the normal. `thesis-literal`
+  (slip=False) keeps the contact stuck as 2.1.2 prints it ("The box translates at
+  the same velocity as the contact", line 264; "No slipping on the box edge",
+  line 268).
 - A push is integrated in steps of DEFAULT_STEP (1 mm) of tip travel while in
   contact, re-deciding the state (Alg 2.1) at each. TRANSLATION_AND_ROTATION is
   integrated exactly: in the limit of small steps Fig 2-9's motion (G dragged
@@ -10,7 +26,7 @@ Readings of the thesis where it is loose (each tested in tests/models):
   0.01 degree integration of the 10100 pushes of one planning step, 1, 5 and 10 degrees all give
   0.03-0.04 mm and 0.04-0.06 degrees mean error (p99 0.67 mm, 1.0 degree, set by the 1 mm steps of
   the other states), and 10 degrees plans 3x faster than 1; free motion is one exact
-  jump to the moment of contact; a TRANSLATION_ONLY step leaves the tip-box
+  jump to the moment of contact; a stuck TRANSLATION_ONLY step (`thesis-literal`) leaves the tip-box
   geometry unchanged (every later step would decide the same), so the rest of
   the push is one exact segment, recorded as one TRANSLATION_ONLY per step; around a corner the contact follows the
   boundary offset by the tip radius; contact ends when the tip separates or
@@ -32,8 +48,12 @@ Readings of the thesis where it is loose (each tested in tests/models):
   voting theorem (2.1.3), a tie meaning no rotation.
 - No-penetration rule: when the state (RESTING above all) would leave the tip
   inside the box, the box is moved along the contact normal by the depth, so
-  the tip slips along the edge. `Rollout.slip_rule_steps` counts the steps where
-  this moved the box by more than PENETRATION_COUNT_TOL.
+  the tip slips along the edge. For RESTING this is an addition: line 202 says the
+  box does not move, which a tip that keeps moving into it cannot allow; the push-out
+  is the smallest motion that keeps the contact slipping along the edge, as in the
+  slip reading (moving it along CG as well scores worse: 7.78 mm against 7.56).
+  `Rollout.slip_rule_steps` counts the steps where this moved the box by more than
+  PENETRATION_COUNT_TOL.
 - tau is the fraction of mu_s m g R, R the largest distance from the centre of
   friction to a vertex (see pushlab.params).
 """
@@ -58,13 +78,15 @@ MAX_TURN = math.radians(10.0)  # rad: a TRANSLATION_AND_ROTATION segment turns t
 class ThesisModel:
     """Chapter 2's model: Alg 2.1 state per step, 2.1.2 kinematics, voting-theorem rotation sense.
 
-    The batch runs in one compiled, single-threaded loop (`pushlab.models.thesis_kernel`).
+    slip: TRANSLATION_ONLY slips along the edge (`thesis`, default) or sticks (`thesis-literal`);
+    see the module docstring. The batch runs in one compiled, single-threaded loop
+    (`pushlab.models.thesis_kernel`).
     """
 
-    name = "thesis"
-
-    def __init__(self, step: float = DEFAULT_STEP):
+    def __init__(self, step: float = DEFAULT_STEP, slip: bool = True):
         self.step = step
+        self.slip = bool(slip)
+        self.name = "thesis" if self.slip else "thesis-literal"
 
     def rollout(self, shape: Polygon, poses, starts, directions, distances, params: PhysicalParams,
                 tip_radius: float = DEFAULT_TIP_RADIUS, record_modes: bool = False) -> Rollout:
@@ -89,6 +111,7 @@ class ThesisModel:
             modes = np.full((n, 0), -1, dtype=np.int8)
         rollout_batch(np.ascontiguousarray(shape.vertices, dtype=float), pose, tip, dirs, dists, *cols,
                       float(tip_radius), float(self.step), MAX_TURN, CONTACT_TOL, PENETRATION_COUNT_TOL, GRAVITY,
+                      self.slip,
                       out, slips, modes, n_modes, record_modes)
         if record_modes:
             used = int(n_modes.max(initial=0))

@@ -10,9 +10,10 @@ rearranged for speed:
   (cos and sin of the turn come from the step's own geometry, no trig call);
 - the boundary query made after a step (no-penetration rule) is carried into
   the next step, where it is the same query of the same configuration;
-- a TRANSLATION_ONLY step leaves the tip-object geometry unchanged, so the state
-  would be re-decided the same way at every later step: the rest of the push is
-  one exact segment (the reference does the same, recording one mode per step);
+- with slip=False (`thesis-literal`) a TRANSLATION_ONLY step leaves the tip-object
+  geometry unchanged, so the state would be re-decided the same way at every later
+  step: the rest of the push is one exact segment (the reference does the same,
+  recording one mode per step); with slip=True the contact slides, one step at a time;
 - a TRANSLATION_AND_ROTATION segment follows the exact tractrix until the box has
   turned MAX_TURN (at least one step), and its rigid motion keeps the tip's place
   on the box, so the boundary query is carried over.
@@ -166,9 +167,10 @@ def _edge_force(fx, fy, e1x, e1y, e2x, e2y, ok1, ok2):
 
 @njit(cache=True)
 def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, mass, cof_x, cof_y, r, step,
-                  max_turn, contact_tol, count_tol, gravity, out_poses, out_slips, modes, n_modes, record):
+                  max_turn, contact_tol, count_tol, gravity, slip, out_poses, out_slips, modes, n_modes, record):
     """Push every object of the batch; fills out_poses (B, 3), out_slips (B,) and, if record, modes (B, S)
-    and n_modes (B,) (modes pre-filled with -1; steps beyond its S are counted in n_modes, not written)."""
+    and n_modes (B,) (modes pre-filled with -1; steps beyond its S are counted in n_modes, not written).
+    slip: TRANSLATION_ONLY slips along the edge (the `thesis` reading) instead of sticking (`thesis-literal`)."""
     nv = verts.shape[0]
     vx, vy, ex, ey, enx, eny, inv_ll = polygon_edges(verts)
     r_contact = r + contact_tol
@@ -260,7 +262,18 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                         state = TRANSLATION_ONLY
             n_rec = 1
             rigid = False
-            if state == TRANSLATION_ONLY:  # geometry unchanged: the rest of the push in one segment
+            if state == TRANSLATION_ONLY and slip:
+                # The contact slips (its force is outside the cone): the box translates along CG by
+                # as much as keeps the tip on the edge (see thesis.py); the state is re-decided next step.
+                along = -(ghx * nix + ghy * niy)  # CG . n_in
+                hn = ccx * nix + ccy * niy  # the tip's advance into the box
+                if along > 1e-9:
+                    x -= ghx * (hn / along)
+                    y -= ghy * (hn / along)
+                else:  # G on the contact's tangent: along the normal
+                    x += nix * hn
+                    y += niy * hn
+            elif state == TRANSLATION_ONLY:  # geometry unchanged: the rest of the push in one segment
                 n_rec = count_steps(rem, step)
                 h = rem
                 x += ux * h
