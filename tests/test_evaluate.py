@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 from pathlib import Path
@@ -11,7 +12,19 @@ import pytest
 
 from pushlab.cli import main
 from pushlab.data import PushGroup
-from pushlab.evaluate import MIT_TIP_RADIUS, errors, prepare, split
+from pushlab.evaluate import (
+    MIT_TIP_RADIUS,
+    OUTLINE_MODEL,
+    curve_subsets,
+    default_params,
+    errors,
+    fit,
+    predict,
+    prepare,
+    replay_model,
+    score,
+    split,
+)
 
 DATA = Path(os.environ.get("PUSHLAB_MIT_PUSH", Path(__file__).resolve().parents[1] / ".." / "shared" / "data"
                            / "mit-push"))
@@ -55,6 +68,61 @@ def test_a_tip_in_a_concavity_keeps_its_line_and_pushes_as_far_as_it_really_does
     np.testing.assert_allclose(replay.starts[0], [-0.045 - MIT_TIP_RADIUS, 0.0], atol=1e-9)
     # Real contact after 0.04 - 0.025 - r of free travel; the rest (50 mm minus that) is pushed.
     np.testing.assert_allclose(replay.distances[0], 0.05 - (0.015 - MIT_TIP_RADIUS), atol=1e-9)
+
+
+NOTCHED = np.array([[0.045, 0.045], [-0.045, 0.045], [-0.045, 0.01], [-0.025, 0.01], [-0.025, -0.01],
+                    [-0.045, -0.01], [-0.045, -0.045], [0.045, -0.045]])
+
+
+def test_the_outline_model_meets_the_notch_floor_where_the_hull_model_meets_its_mouth():
+    # A centre push along +x into the notch: against the true outline the box stays still until the
+    # tip touches the notch floor (x = -0.025 - r) and then moves by the rest of the stroke; the hull
+    # model's tip was moved back to the hull and pushes the same distance from there.
+    replay = prepare(_group([[-0.08, 0.0]], [[0.0, 0.0]]), NOTCHED)
+    assert not replay.backed[0]
+    np.testing.assert_allclose(replay.outline_starts[0], [-0.08, 0.0])
+    out = predict(replay_model(OUTLINE_MODEL), replay, {}, [0])
+    np.testing.assert_allclose(out[0], [0.025 + MIT_TIP_RADIUS, 0.0, 0.0], atol=1e-9)
+    hull = predict(replay_model("limit-surface"), replay, {}, [0])
+    np.testing.assert_allclose(hull[0], [0.045 + MIT_TIP_RADIUS, 0.0, 0.0], atol=1e-9)
+
+
+def test_a_tip_overlapping_a_concave_outline_is_moved_out_of_it_not_out_of_the_hull():
+    # The tip overlaps the notch floor by 1 mm: moved back along the floor's normal (-x) to touch it.
+    start = [-0.025 - MIT_TIP_RADIUS + 0.001, 0.0]
+    replay = prepare(_group([start], [[0.02, 0.0]]), NOTCHED)
+    np.testing.assert_allclose(replay.outline_starts[0], [-0.025 - MIT_TIP_RADIUS - 1e-7, 0.0], atol=1e-12)
+    np.testing.assert_allclose(replay.outline_distances[0], 0.02 - start[0])
+
+
+def test_fit_recovers_the_parameters_that_made_the_pushes():
+    # Pushes made by the model itself with mu_p 0.4, tau 0.3 and the COF 3 mm off the centroid:
+    # the fit brings the training error near zero, far below the physics defaults'.
+    rng = np.random.default_rng(3)
+    n = 40
+    y = rng.uniform(-0.03, 0.03, n)
+    tips = np.stack([np.full(n, -0.06), y], 1)
+    ends = tips + 0.05 * np.stack([np.cos(rng.uniform(-0.5, 0.5, n)), np.sin(rng.uniform(-0.5, 0.5, n))], 1)
+    group = _group(tips, ends)
+    replay = prepare(group, SQUARE)
+    model = replay_model("limit-surface")
+    truth = {"mu_p": 0.4, "tau": 0.3, "cof_x": 0.003, "cof_y": -0.002}
+    made = predict(model, replay, truth)
+    group = dataclasses.replace(group, final_pose=made)
+    replay = dataclasses.replace(replay, group=group)
+    every = np.arange(n)
+    fitted = fit(model, replay, every)
+    assert sum(score(model, replay, fitted, every)) < 0.1 * sum(score(model, replay, default_params(replay), every))
+    assert fitted["mu_p"] == pytest.approx(0.4, abs=0.1)
+
+
+def test_curve_subsets_are_seeded_nested_and_capped():
+    train = np.arange(0, 300, 2)
+    sets = curve_subsets(train, 0, "abs/rect1/10", (10, 25, 200))
+    assert [len(v) for v in sets.values()] == [10, 25, 150]
+    assert set(sets[10]) <= set(sets[25]) <= set(train)
+    assert np.array_equal(sets[25], curve_subsets(train, 0, "abs/rect1/10", (25,))[25])
+    assert not np.array_equal(sets[25], curve_subsets(train, 1, "abs/rect1/10", (25,))[25])
 
 
 def test_centre_of_friction_is_the_outline_centroid_in_the_pose_frame():

@@ -16,9 +16,17 @@ on a seeded sample of `mujoco_sample` pushes per (surface, shape, speed), boxes 
 with it every predictor is reported on that same sample (other shapes are skipped). It is not
 fitted: physics defaults (pusher friction the files' mu) also under `fit`.
 
+`limit-surface-outline` (a predictor name beside the models): the limit-surface model against
+the object's true outline instead of its convex hull (non-convex contact: butter's waist);
+tips that start overlapping it are moved out of the true outline, and no tip is moved back
+along its path. Physics-only like the others (uniform pressure, the files' mu).
+
 `fit`: per (surface, shape, speed), a seeded random half of the pushes is the training
-split; pusher friction and tau are grid-searched on it (minimising mean mm + mean deg)
-and every predictor, baselines included, is reported on the other half.
+split; pusher friction and tau are grid-searched on it (minimising mean mm + mean deg),
+then pusher friction, tau and the centre of friction are refined together (Nelder-Mead),
+and every predictor, baselines included, is reported on the other half. The learning
+curve refits on the first n of a seeded order of the training half (n in CURVE_SIZES)
+and reports on the same test half.
 """
 
 from __future__ import annotations
@@ -30,7 +38,14 @@ import numpy as np
 from tqdm import tqdm
 
 from pushlab.data import PushGroup, load_eval_dir, read_shapes
-from pushlab.data.shapes import outline_centroid, outline_signed_distance, shape_polygon
+from pushlab.data.shapes import (
+    TrueOutline,
+    move_out_of_outline,
+    outline_centroid,
+    outline_signed_distance,
+    shape_polygon,
+    signed_area,
+)
 from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon, wrap_angle
 from pushlab.models import MODEL_NAMES, get_model
@@ -45,7 +60,13 @@ TRAIN_FRACTION = 0.5
 MU_GRID = np.linspace(0.0, 1.0, 11)
 TAU_SCALE_GRID = np.geomspace(0.05, 2.0, 11)  # times the uniform-pressure tau
 FIT_REFINEMENTS = 3  # coarse grid, then finer 5 x 5 grids around the best point
-FIT_MAX_TRAIN = 200  # pushes per group used for the grid search (keeps --fit fast)
+FIT_MAX_TRAIN = 200  # pushes per group used for the fit (keeps --fit fast)
+FIT_NAMES = ("mu_p", "tau", "cof_x", "cof_y")  # the fitted parameters (PhysicalParams fields)
+REFINE_EVALUATIONS = 150  # Nelder-Mead evaluations of the joint refinement
+COF_SCALE = 0.002  # m: the refinement's unit step of the centre of friction
+CURVE_SIZES = (10, 25, 50, 100, 200)  # training pushes of the learning curve
+OUTLINE_MODEL = "limit-surface-outline"
+EVAL_MODELS = (*MODEL_NAMES, OUTLINE_MODEL)  # what evaluate and fit take besides mujoco
 MUJOCO = "mujoco"
 DEFAULT_MUJOCO_SAMPLE = 50  # pushes per (surface, shape, speed) simulated in MuJoCo
 
@@ -63,6 +84,9 @@ class Replay:
     distances: np.ndarray  # (N,)
     moved_out: np.ndarray  # (N,) bool: the tip started overlapping the outline and was moved out
     backed: np.ndarray  # (N,) bool: the tip started in a concavity and was moved back along its path
+    outline: TrueOutline  # the true outline, for OUTLINE_MODEL
+    outline_starts: np.ndarray  # (N, 2) the tips moved out of the true outline only (OUTLINE_MODEL)
+    outline_distances: np.ndarray  # (N,) the whole tip paths (OUTLINE_MODEL)
 
 
 def prepare(group: PushGroup, outline: np.ndarray) -> Replay:
@@ -74,9 +98,16 @@ def prepare(group: PushGroup, outline: np.ndarray) -> Replay:
     delta = group.final_tip - group.init_tip
     directions = np.arctan2(delta[:, 1], delta[:, 0])
     distances = np.hypot(delta[:, 0], delta[:, 1])
-    starts, distances, moved, backed = _move_tips_out(shape, outline, group.init_pose, group.init_tip, directions,
-                                                      distances, MIT_TIP_RADIUS)
-    return Replay(group, shape, cof, tau, starts, directions, distances, moved, backed)
+    starts, hull_distances, moved, backed = _move_tips_out(shape, outline, group.init_pose, group.init_tip,
+                                                           directions, distances, MIT_TIP_RADIUS)
+    pose = group.init_pose
+    c, s = np.cos(pose[:, 2]), np.sin(pose[:, 2])
+    rel = group.init_tip - pose[:, :2]
+    local = move_out_of_outline(outline, np.stack([c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]],
+                                                  axis=1), MIT_TIP_RADIUS)
+    outline_starts = pose[:, :2] + np.stack([c * local[:, 0] - s * local[:, 1], s * local[:, 0] + c * local[:, 1]], 1)
+    return Replay(group, shape, cof, tau, starts, directions, hull_distances, moved, backed,
+                  TrueOutline(outline, group.shape), outline_starts, distances)
 
 
 def _move_tips_out(shape: Polygon, outline: np.ndarray, poses, tips, directions, distances, radius: float):
@@ -112,18 +143,13 @@ def _move_tips_out(shape: Polygon, outline: np.ndarray, poses, tips, directions,
                                      radius)
         back[backed] = far - np.where(np.isfinite(hit), hit, far)
         # The real contact is further along the path: push only as far as the tip really pushes.
-        ccw = outline if _signed_area(outline) > 0 else outline[::-1]
+        ccw = outline if signed_area(outline) > 0 else outline[::-1]
         real = first_contact_distance(ccw, local[backed], d_local[backed], distances[backed], radius)
         distances = distances.copy()
         distances[backed] = np.where(np.isfinite(real), distances[backed] - real, 0.0)
         local = np.where(backed[:, None], local - back[:, None] * d_local, local)
     world = poses[:, :2] + np.stack([c * local[:, 0] - s * local[:, 1], s * local[:, 0] + c * local[:, 1]], 1)
     return world, distances, moved, backed
-
-
-def _signed_area(outline: np.ndarray) -> float:
-    v, w = outline, np.roll(outline, -1, axis=0)
-    return 0.5 * float(np.sum(v[:, 0] * w[:, 1] - v[:, 1] * w[:, 0]))
 
 
 def errors(pred: np.ndarray, truth: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -133,51 +159,101 @@ def errors(pred: np.ndarray, truth: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     return pos, ang
 
 
-def _model(name: str):
+def replay_model(name: str):
+    """The model `name` (one of EVAL_MODELS) as evaluate and fit run it: the limit-surface models read
+    their torque ratio from tau (c = tau R), so every model shares the same torque parameter."""
+    if name == OUTLINE_MODEL:
+        return dataclasses.replace(LimitSurfaceModel(), name=OUTLINE_MODEL, torque_from="tau")
     model = get_model(name)
     if isinstance(model, LimitSurfaceModel):
-        # Read the torque ratio from tau so both models share the same torque parameter.
         model = dataclasses.replace(model, torque_from="tau")
     return model
 
 
-def predict(model, replay: Replay, mu_p, tau, index=None) -> np.ndarray:
-    """Final poses (len(index) * K, 3) for K parameter pairs mu_p, tau (arrays (K,) or floats),
-    parameter-major: row k * len(index) + j is push index[j] under parameters k."""
+def default_params(replay: Replay) -> dict[str, float]:
+    """The physics defaults of the fitted parameters: the files' mu, uniform-pressure tau, the centroid."""
+    return {"mu_p": float(replay.group.mu), "tau": float(replay.tau), "cof_x": float(replay.cof[0]),
+            "cof_y": float(replay.cof[1])}
+
+
+def predict(model, replay: Replay, values: dict, index=None) -> np.ndarray:
+    """Final poses (len(index) * K, 3) for K parameter sets: `values` maps FIT_NAMES to arrays (K,) or
+    floats (a missing name takes its physics default), parameter-major: row k * len(index) + j is push
+    index[j] under set k."""
     g = replay.group
     idx = np.arange(len(g)) if index is None else np.asarray(index)
-    mu_p, tau = np.atleast_1d(mu_p).astype(float), np.atleast_1d(tau).astype(float)
-    k, n = len(mu_p), len(idx)
-    params = PhysicalParams(mu_s=DEFAULT_MU_S, mu_p=np.repeat(mu_p, n), tau=np.repeat(tau, n),
-                            mass=DEFAULT_MASS, cof_x=replay.cof[0], cof_y=replay.cof[1]).as_arrays(k * n)
-    out = model.rollout(replay.shape, np.tile(g.init_pose[idx], (k, 1)), np.tile(replay.starts[idx], (k, 1)),
-                        np.tile(replay.directions[idx], k), np.tile(replay.distances[idx], k), params,
-                        MIT_TIP_RADIUS)
+    full = {**default_params(replay), **values}
+    k = max(np.size(full[name]) for name in FIT_NAMES)
+    cols = {name: np.broadcast_to(np.asarray(full[name], float).reshape(-1), (k,)) for name in FIT_NAMES}
+    n = len(idx)
+    params = PhysicalParams(mu_s=DEFAULT_MU_S, mass=DEFAULT_MASS,
+                            **{name: np.repeat(col, n) for name, col in cols.items()}).as_arrays(k * n)
+    if getattr(model, "name", "") == OUTLINE_MODEL:
+        shape, starts, distances = replay.outline, replay.outline_starts, replay.outline_distances
+    else:
+        shape, starts, distances = replay.shape, replay.starts, replay.distances
+    out = model.rollout(shape, np.tile(g.init_pose[idx], (k, 1)), np.tile(starts[idx], (k, 1)),
+                        np.tile(replay.directions[idx], k), np.tile(distances[idx], k), params, MIT_TIP_RADIUS)
     return out.poses
 
 
-def fit(model, replay: Replay, train: np.ndarray) -> tuple[float, float]:
-    """Coarse-to-fine grid search of (mu_p, tau) minimising mean mm + mean deg on the training pushes:
-    the MU_GRID x TAU_SCALE_GRID grid, then FIT_REFINEMENTS - 1 grids of 5 x 5 spanning one coarse cell
-    each side of the best point so far (halved each time)."""
+def score(model, replay: Replay, values: dict, index) -> tuple[float, float]:
+    """Mean position (mm) and angle (deg) error over pushes `index` under one parameter set."""
+    pos, ang = errors(predict(model, replay, values, index), replay.group.final_pose[index])
+    return float(pos.mean()), float(ang.mean())
+
+
+def fit(model, replay: Replay, train: np.ndarray) -> dict[str, float]:
+    """Fitted FIT_NAMES minimising mean mm + mean deg on the training pushes.
+
+    First (mu_p, tau) by a coarse-to-fine grid: the MU_GRID x TAU_SCALE_GRID grid, then
+    FIT_REFINEMENTS - 1 grids of 5 x 5 spanning one coarse cell each side of the best point so far
+    (halved each time); then mu_p, tau and the centre of friction together by Nelder-Mead
+    (REFINE_EVALUATIONS evaluations, from the grid's best point, the centroid).
+    """
+    from scipy.optimize import minimize
+
     truth = replay.group.final_pose[train]
     best = (np.inf, float(replay.group.mu), replay.tau)
     mu_grid, tau_grid = MU_GRID, TAU_SCALE_GRID * replay.tau
     dmu = np.diff(mu_grid[:2])[0]
     for level in range(FIT_REFINEMENTS):
         mus, taus = (a.ravel() for a in np.meshgrid(mu_grid, tau_grid, indexing="ij"))
-        poses = predict(model, replay, mus, taus, train).reshape(len(mus), len(train), 3)
+        poses = predict(model, replay, {"mu_p": mus, "tau": taus}, train).reshape(len(mus), len(train), 3)
         for k in range(len(mus)):
             pos, ang = errors(poses[k], truth)
-            score = float(pos.mean() + ang.mean())
-            if score < best[0]:
-                best = (score, float(mus[k]), float(taus[k]))
+            value = float(pos.mean() + ang.mean())
+            if value < best[0]:
+                best = (value, float(mus[k]), float(taus[k]))
         mu_grid = np.unique(np.clip(np.linspace(best[1] - dmu, best[1] + dmu, 5), 0.0, None))
         # tau around its best point, in ratio: the coarse grid is geometric.
         ratio = (TAU_SCALE_GRID[1] / TAU_SCALE_GRID[0]) ** (0.5 ** level)
         tau_grid = best[2] * ratio ** np.linspace(-1.0, 1.0, 5)
         dmu /= 2.0
-    return best[1], best[2]
+    _, mu0, tau0 = best
+
+    def values(x):  # x: mu_p, log(tau / tau0), centre-of-friction offset in COF_SCALE units
+        return {"mu_p": float(x[0]), "tau": float(tau0 * np.exp(x[1])),
+                "cof_x": float(replay.cof[0] + COF_SCALE * x[2]), "cof_y": float(replay.cof[1] + COF_SCALE * x[3])}
+
+    def objective(x):
+        if x[0] < 0.0:
+            return np.inf
+        return sum(score(model, replay, values(x), train))
+
+    simplex = np.array([[mu0, 0, 0, 0], [mu0 + 0.05, 0, 0, 0], [mu0, 0.2, 0, 0], [mu0, 0, 1, 0], [mu0, 0, 0, 1]])
+    res = minimize(objective, simplex[0], method="Nelder-Mead",
+                   options={"initial_simplex": simplex, "maxfev": REFINE_EVALUATIONS, "xatol": 1e-3, "fatol": 1e-3})
+    x = res.x if res.fun <= best[0] else simplex[0]
+    return values(x)
+
+
+def curve_subsets(train: np.ndarray, seed: int, key: str, sizes=CURVE_SIZES) -> dict[int, np.ndarray]:
+    """The learning curve's training sets: the first min(n, len(train)) of a seeded order of `train`, for
+    each n in `sizes` (nested: a larger set holds every smaller one)."""
+    rng = np.random.default_rng([seed, 2, *key.encode()])
+    order = rng.permutation(train)
+    return {int(n): np.sort(order[:n]) for n in sizes}
 
 
 def split(n: int, seed: int, key: str) -> tuple[np.ndarray, np.ndarray]:
@@ -200,15 +276,17 @@ def mujoco_sample(n: int, size: int, seed: int, key: str) -> np.ndarray:
 
 
 def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, progress: bool | None = None,
-             mujoco_pushes: int = DEFAULT_MUJOCO_SAMPLE) -> dict:
+             mujoco_pushes: int = DEFAULT_MUJOCO_SAMPLE, curve_sizes=CURVE_SIZES) -> dict:
     """Replay every push in `data_dir` (the dataset root or its eval folder).
 
-    models: names from MODEL_NAMES and/or "mujoco" (see the module docstring; mujoco_pushes per group).
-    Returns {"rows": [...], "moved_out": n, "fits": [...]} (rows as the CLI prints them).
+    models: names from EVAL_MODELS and/or "mujoco" (see the module docstring; mujoco_pushes per group).
+    Returns {"rows": [...], "moved_out": n, "concavity_starts": n, "fits": [...], "split": str} (rows as the
+    CLI prints them) and, with do_fit, "learning_curve": {"sizes": [...], "rows": [...]}, one row per
+    (model, surface, speed, training pushes) over all shapes (each group trains on min(n, its training half)).
     """
     for name in models:
-        if name not in MODEL_NAMES and name != MUJOCO:
-            raise PushlabError(f"unknown model {name!r}: allowed {', '.join(MODEL_NAMES)}, {MUJOCO} or all")
+        if name not in EVAL_MODELS and name != MUJOCO:
+            raise PushlabError(f"unknown model {name!r}: allowed {', '.join(EVAL_MODELS)}, {MUJOCO} or all")
     use_mujoco = MUJOCO in models
     models = [m for m in models if m != MUJOCO]
     if use_mujoco and (int(mujoco_pushes) != mujoco_pushes or mujoco_pushes < 1):
@@ -219,8 +297,9 @@ def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, p
     groups = load_eval_dir(root)
     shapes_path = root / "shapes.json" if (root / "shapes.json").is_file() else root.parent / "shapes.json"
     outlines = read_shapes(shapes_path)
-    built = {name: _model(name) for name in models}
+    built = {name: replay_model(name) for name in models}
     per_push: dict[tuple, tuple] = {}  # (predictor, surface, vel) -> list of (shape, pos, ang)
+    curve: dict[tuple, list] = {}  # (model, surface, vel, n) -> [pos arrays, ang arrays]
     rows, fits, moved, backed = [], [], 0, 0
     if use_mujoco:
         from pushlab.world.mit_replay import box_size_of
@@ -235,7 +314,8 @@ def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, p
         groups = [g for g in groups if g.shape in outlines and _is_box(outlines[g.shape])]
         if not groups:
             raise PushlabError("the MuJoCo predictor replays boxes only (rect1-3): none in the data")
-    bar = tqdm(total=len(groups) * (len(models) + 1 + (mujoco_pushes if use_mujoco else 0)), desc="evaluate",
+    per_group = len(models) * (1 + (len(curve_sizes) if do_fit else 0))
+    bar = tqdm(total=len(groups) * (per_group + 1 + (mujoco_pushes if use_mujoco else 0)), desc="evaluate",
                unit="step", disable=progress is False if progress is not None else None, leave=False)
     for group in groups:
         if group.shape not in outlines:
@@ -253,12 +333,20 @@ def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, p
         predictions["no-motion"] = group.init_pose[test]
         bar.update(1)
         for name, model in built.items():
-            mu_p, tau = float(group.mu), replay.tau
+            values = default_params(replay)
             if do_fit:
-                mu_p, tau = fit(model, replay, train[:FIT_MAX_TRAIN])
+                used = train[:FIT_MAX_TRAIN]
+                values = fit(model, replay, used)
                 fits.append({"model": name, "surface": group.surface, "shape": group.shape, "vel": int(group.vel),
-                             "mu_p": mu_p, "tau": tau, "tau_uniform": replay.tau, "train": int(len(train))})
-            predictions[name] = predict(model, replay, mu_p, tau, test)
+                             **values, "tau_uniform": replay.tau, "train": int(len(used))})
+                for n, subset in curve_subsets(train, seed, key, curve_sizes).items():
+                    fitted = values if np.array_equal(subset, np.sort(used)) else fit(model, replay, subset)
+                    pos, ang = errors(predict(model, replay, fitted, test), truth)
+                    cell = curve.setdefault((name, group.surface, int(group.vel), n), [[], []])
+                    cell[0].append(pos)
+                    cell[1].append(ang)
+                    bar.update(1)
+            predictions[name] = predict(model, replay, values, test)
             bar.update(1)
         if use_mujoco:
             from pushlab.world.mit_replay import replay as mujoco_replay
@@ -276,9 +364,17 @@ def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, p
     bar.close()
     for (name, _, _), (group, pos, ang) in per_push.items():
         rows.append(_row(name, group, "all", np.concatenate(pos), np.concatenate(ang)))
-    return {"rows": rows, "moved_out": moved, "concavity_starts": backed, "fits": fits,
-            "split": ("test half" if do_fit else "all pushes") + (
-                f", MuJoCo sample of {mujoco_pushes} per group" if use_mujoco else "")}
+    result = {"rows": rows, "moved_out": moved, "concavity_starts": backed, "fits": fits,
+              "split": ("test half" if do_fit else "all pushes") + (
+                  f", MuJoCo sample of {mujoco_pushes} per group" if use_mujoco else "")}
+    if do_fit:
+        result["learning_curve"] = {
+            "sizes": [int(n) for n in curve_sizes],
+            "rows": [{"model": name, "surface": surface, "vel": vel, "train_pushes": n,
+                      "pushes": int(sum(len(p) for p in pos)), "pos_mm": float(np.mean(np.concatenate(pos))),
+                      "angle_deg": float(np.mean(np.concatenate(ang)))}
+                     for (name, surface, vel, n), (pos, ang) in curve.items()]}
+    return result
 
 
 def format_table(result: dict) -> str:
@@ -305,5 +401,13 @@ def format_table(result: dict) -> str:
                  f"{result['concavity_starts']}")
     for f in result["fits"]:
         lines.append(f"fit {f['model']} {f['surface']} {f['shape']} v{f['vel']}: mu_p {f['mu_p']:.3f}, "
-                     f"tau {f['tau']:.3f} (uniform {f['tau_uniform']:.3f}), on {f['train']} training pushes")
+                     f"tau {f['tau']:.3f} (uniform {f['tau_uniform']:.3f}), cof ({1000 * f['cof_x']:.1f}, "
+                     f"{1000 * f['cof_y']:.1f}) mm, on {f['train']} training pushes")
+    curve = result.get("learning_curve")
+    if curve:
+        lines.append("learning curve (test half, all shapes): training pushes per group -> pos mm / angle deg")
+        for (name, surface, vel) in dict.fromkeys((r["model"], r["surface"], r["vel"]) for r in curve["rows"]):
+            cells = [r for r in curve["rows"] if (r["model"], r["surface"], r["vel"]) == (name, surface, vel)]
+            lines.append(f"  {name} {surface} {vel} mm/s: " + ", ".join(
+                f"{r['train_pushes']}: {r['pos_mm']:.2f} / {r['angle_deg']:.2f}" for r in cells))
     return "\n".join(lines)

@@ -16,30 +16,38 @@ HELP = "Replay real pushes (MIT push dataset) through the models; report final p
 def add_arguments(p) -> None:
     p.add_argument("--data", required=True, help="the MIT push data folder (holding eval/ and shapes.json)")
     p.add_argument("--model", default="all",
-                   help=f"one of {', '.join(MODEL_NAMES)}, mujoco (the MuJoCo world on a sample of the box pushes), "
-                        "a comma-separated list of them, or all (default: the models, not mujoco)")
+                   help=f"one of {', '.join(MODEL_NAMES)}, limit-surface-outline (the limit surface against the "
+                        "true, possibly non-convex outline), mujoco (the MuJoCo world on a sample of the box "
+                        "pushes), a comma-separated list of them, or all (default: the models, not mujoco)")
     p.add_argument("--mujoco-sample", type=int, default=DEFAULT_MUJOCO_SAMPLE,
                    help=f"pushes per shape and speed simulated with --model mujoco (seeded; default "
                         f"{DEFAULT_MUJOCO_SAMPLE})")
     p.add_argument("--fit", action="store_true",
-                   help="fit pusher friction and torque ratio per shape and speed on a seeded half of the "
-                        "pushes, report on the other half")
+                   help="fit pusher friction, torque ratio and centre of friction per shape and speed on a seeded "
+                        "half of the pushes, report on the other half, with a learning curve (10-200 pushes)")
+    p.add_argument("--figure", help="with --fit: write the learning-curve figure to this PNG file")
     p.add_argument("--seed", type=int, default=0, help="seed of the --fit train/test split (default 0)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
 
 def run(args) -> int:
-    from pushlab.evaluate import evaluate, format_table
+    from pushlab.evaluate import EVAL_MODELS, evaluate, format_table
 
-    allowed = (*MODEL_NAMES, "mujoco")
+    if args.figure and not args.fit:
+        raise PushlabError("--figure draws the learning curve of --fit: add --fit")
+    allowed = (*EVAL_MODELS, "mujoco")
     if args.model == "all":
-        models = list(MODEL_NAMES)
+        models = list(EVAL_MODELS)
     else:
         models = [m.strip() for m in args.model.split(",")]
         for m in models:
             if m not in allowed:
                 raise PushlabError(f"unknown model {m!r}: allowed {', '.join(allowed)}, all")
     result = evaluate(args.data, models, do_fit=args.fit, seed=args.seed, mujoco_pushes=args.mujoco_sample)
+    if args.figure:
+        from pushlab.learning_curve import plot_learning_curve
+
+        plot_learning_curve(result, args.figure)
     if args.json:
         json.dump(result, sys.stdout)
         print()
