@@ -13,7 +13,7 @@ import sys
 
 from pushlab.errors import PushlabError
 
-COMMANDS = ("demo", "predict", "campaign", "report", "evaluate", "bench")
+COMMANDS = ("demo", "predict", "campaign", "report", "evaluate", "fit", "bench")
 
 
 class _Parser(argparse.ArgumentParser):

@@ -47,8 +47,9 @@ from pushlab.data.shapes import (
     signed_area,
 )
 from pushlab.errors import PushlabError
+from pushlab.fitted import FIT_NAMES, model_reading_tau
 from pushlab.geometry import Polygon, wrap_angle
-from pushlab.models import MODEL_NAMES, get_model
+from pushlab.models import MODEL_NAMES
 from pushlab.models.contact import first_contact_distance, nearest_boundary
 from pushlab.models.limit_surface import LimitSurfaceModel, torque_ratio
 from pushlab.params import PhysicalParams
@@ -61,7 +62,6 @@ MU_GRID = np.linspace(0.0, 1.0, 11)
 TAU_SCALE_GRID = np.geomspace(0.05, 2.0, 11)  # times the uniform-pressure tau
 FIT_REFINEMENTS = 3  # coarse grid, then finer 5 x 5 grids around the best point
 FIT_MAX_TRAIN = 200  # pushes per group used for the fit (keeps --fit fast)
-FIT_NAMES = ("mu_p", "tau", "cof_x", "cof_y")  # the fitted parameters (PhysicalParams fields)
 REFINE_EVALUATIONS = 150  # Nelder-Mead evaluations of the joint refinement
 COF_SCALE = 0.002  # m: the refinement's unit step of the centre of friction
 CURVE_SIZES = (10, 25, 50, 100, 200)  # training pushes of the learning curve
@@ -164,10 +164,7 @@ def replay_model(name: str):
     their torque ratio from tau (c = tau R), so every model shares the same torque parameter."""
     if name == OUTLINE_MODEL:
         return dataclasses.replace(LimitSurfaceModel(), name=OUTLINE_MODEL, torque_from="tau")
-    model = get_model(name)
-    if isinstance(model, LimitSurfaceModel):
-        model = dataclasses.replace(model, torque_from="tau")
-    return model
+    return model_reading_tau(name)
 
 
 def default_params(replay: Replay) -> dict[str, float]:

@@ -33,7 +33,8 @@ def add_arguments(p) -> None:
     p.add_argument("--from", dest="start", required=True, help="tip centre start X,Y (world, m)")
     p.add_argument("--to", dest="end", required=True, help="tip centre end X,Y (world, m)")
     p.add_argument("--params", default="mean",
-                   help="'mean' (the prior's mean) or some of mu_s=..,mu_p=..,tau=..,mass=..,cof_x=..,cof_y=..")
+                   help="'mean' (the prior's mean), some of mu_s=..,mu_p=..,tau=..,mass=..,cof_x=..,cof_y=.., "
+                        "or a fitted-object file OBJ.json from `pushlab fit` (its fitted values, the rest at the mean)")
     p.add_argument("--tip-radius", type=float, default=DEFAULT_TIP_RADIUS, help="tip radius in m (default 0.005)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
@@ -46,7 +47,13 @@ def run(args) -> int:
     push = Push.from_points(parse_numbers(args.start, 2, "--from"), parse_numbers(args.end, 2, "--to"))
     if not (args.tip_radius >= 0 and math.isfinite(args.tip_radius)):
         raise PushlabError(f"--tip-radius must be a finite number >= 0 m, got {args.tip_radius}")
-    params = parse_params(args.params, ParamPrior.table_4_2(shape.width))
+    prior = ParamPrior.table_4_2(shape.width)
+    if args.params.endswith(".json"):  # a fitted object: its parameters as the fit read them
+        from pushlab.fitted import fitted_params, model_reading_tau
+
+        model, params = model_reading_tau(args.model), fitted_params(args.params, prior.mean())
+    else:
+        params = parse_params(args.params, prior)
     final, modes = predict(model, shape, pose, push, params, args.tip_radius)
     if args.json:
         print(json.dumps({"pose": [final.x, final.y, final.theta], "modes": modes}))

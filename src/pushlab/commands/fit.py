@@ -1,0 +1,45 @@
+"""`pushlab fit`: one object's model fitted to its real pushes (MIT push dataset), written as OBJ.json."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from pushlab.errors import PushlabError
+from pushlab.fitted import DEFAULT_TRAIN_PUSHES
+from pushlab.models import MODEL_NAMES
+
+HELP = "Fit one object's push model (pusher friction, torque ratio, centre of friction) to real pushes."
+
+
+def add_arguments(p) -> None:
+    p.add_argument("--data", required=True, help="the MIT push data folder (holding eval/ and shapes.json)")
+    p.add_argument("--shape", required=True, help="the object's shape name in the data (e.g. rect1, butter)")
+    p.add_argument("--model", default="limit-surface",
+                   help=f"one of {', '.join(MODEL_NAMES)}, limit-surface-outline (default limit-surface)")
+    p.add_argument("--pushes", type=int, default=DEFAULT_TRAIN_PUSHES,
+                   help=f"training pushes, a seeded choice of the group's (default {DEFAULT_TRAIN_PUSHES}); "
+                        "the rest measure fit_error")
+    p.add_argument("--surface", help="the surface (default: the only one in the data)")
+    p.add_argument("--vel", type=int, default=10, help="push speed in mm/s (default 10)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the choice of training pushes (default 0)")
+    p.add_argument("--out", required=True, help="the fitted-object JSON file to write")
+    p.add_argument("--json", action="store_true", help="also print the written object")
+
+
+def run(args) -> int:
+    from pushlab.fitted import fit_object
+
+    out = Path(args.out)
+    if not out.parent.is_dir():
+        raise PushlabError(f"--out {args.out}: the folder {out.parent} does not exist")
+    doc = fit_object(args.data, args.shape, args.model, args.pushes, args.surface, args.vel, args.seed)
+    out.write_text(json.dumps(doc, indent=1) + "\n")
+    if args.json:
+        print(json.dumps(doc))
+    else:
+        p, e = doc["params"], doc["fit_error"]
+        print(f"{doc['model']} on {doc['shape']} ({doc['surface']}, {doc['vel']} mm/s), {doc['train_pushes']} pushes: "
+              f"mu_p {p['mu_p']:.3f}, tau {p['tau']:.3f}, cof ({1000 * p['cof_x']:.1f}, {1000 * p['cof_y']:.1f}) mm")
+        print(f"error on the other {e['pushes']} pushes: {e['pos_mm']:.2f} mm / {e['angle_deg']:.2f} deg; wrote {out}")
+    return 0
