@@ -20,6 +20,9 @@ fitted: physics defaults (pusher friction the files' mu) also under `fit`.
 the object's true outline instead of its convex hull (non-convex contact: butter's waist);
 tips that start overlapping it are moved out of the true outline, and no tip is moved back
 along its path. Physics-only like the others (uniform pressure, the files' mu).
+`limit-surface-exact`: the exact limit surface of uniform pressure over the true outline
+(`pushlab.models.exact_limit_surface`), against the true outline as above; it takes only mu_p
+and is slow (about 15 ms a push), so `fit` reports it with the physics defaults, unfitted.
 
 `fit`: per (surface, shape, speed), a seeded random half of the pushes is the training
 split; pusher friction and tau are grid-searched on it (minimising mean mm + mean deg),
@@ -66,7 +69,10 @@ REFINE_EVALUATIONS = 150  # Nelder-Mead evaluations of the joint refinement
 COF_SCALE = 0.002  # m: the refinement's unit step of the centre of friction
 CURVE_SIZES = (10, 25, 50, 100, 200)  # training pushes of the learning curve
 OUTLINE_MODEL = "limit-surface-outline"
-EVAL_MODELS = (*MODEL_NAMES, OUTLINE_MODEL)  # what evaluate and fit take besides mujoco
+EXACT_MODEL = "limit-surface-exact"
+EVAL_MODELS = (*MODEL_NAMES, OUTLINE_MODEL, EXACT_MODEL)  # what evaluate and fit take besides mujoco
+TRUE_OUTLINE_MODELS = (OUTLINE_MODEL, EXACT_MODEL)  # pushed against the true outline, not the hull
+PHYSICS_ONLY = (EXACT_MODEL,)  # not fitted under --fit: reported with the physics defaults
 MUJOCO = "mujoco"
 DEFAULT_MUJOCO_SAMPLE = 50  # pushes per (surface, shape, speed) simulated in MuJoCo
 
@@ -164,6 +170,10 @@ def replay_model(name: str):
     their torque ratio from tau (c = tau R), so every model shares the same torque parameter."""
     if name == OUTLINE_MODEL:
         return dataclasses.replace(LimitSurfaceModel(), name=OUTLINE_MODEL, torque_from="tau")
+    if name == EXACT_MODEL:
+        from pushlab.models.exact_limit_surface import ExactLimitSurfaceModel
+
+        return ExactLimitSurfaceModel()
     return model_reading_tau(name)
 
 
@@ -185,7 +195,7 @@ def predict(model, replay: Replay, values: dict, index=None) -> np.ndarray:
     n = len(idx)
     params = PhysicalParams(mu_s=DEFAULT_MU_S, mass=DEFAULT_MASS,
                             **{name: np.repeat(col, n) for name, col in cols.items()}).as_arrays(k * n)
-    if getattr(model, "name", "") == OUTLINE_MODEL:
+    if getattr(model, "name", "") in TRUE_OUTLINE_MODELS:
         shape, starts, distances = replay.outline, replay.outline_starts, replay.outline_distances
     else:
         shape, starts, distances = replay.shape, replay.starts, replay.distances
@@ -311,7 +321,7 @@ def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, p
         groups = [g for g in groups if g.shape in outlines and _is_box(outlines[g.shape])]
         if not groups:
             raise PushlabError("the MuJoCo predictor replays boxes only (rect1-3): none in the data")
-    per_group = len(models) * (1 + (len(curve_sizes) if do_fit else 0))
+    per_group = len(models) + (len(curve_sizes) * len([m for m in models if m not in PHYSICS_ONLY]) if do_fit else 0)
     bar = tqdm(total=len(groups) * (per_group + 1 + (mujoco_pushes if use_mujoco else 0)), desc="evaluate",
                unit="step", disable=progress is False if progress is not None else None, leave=False)
     for group in groups:
@@ -331,7 +341,7 @@ def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, p
         bar.update(1)
         for name, model in built.items():
             values = default_params(replay)
-            if do_fit:
+            if do_fit and name not in PHYSICS_ONLY:
                 used = train[:FIT_MAX_TRAIN]
                 values = fit(model, replay, used)
                 fits.append({"model": name, "surface": group.surface, "shape": group.shape, "vel": int(group.vel),

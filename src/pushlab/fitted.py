@@ -69,8 +69,9 @@ def fit_object(data_dir, shape: str, model: str = "limit-surface", pushes: int =
     from pushlab import evaluate as ev
     from pushlab.data import load_eval_dir, read_shapes
 
-    if model not in ev.EVAL_MODELS:
-        raise PushlabError(f"unknown model {model!r}: allowed {', '.join(ev.EVAL_MODELS)}")
+    fittable = [m for m in ev.EVAL_MODELS if m not in ev.PHYSICS_ONLY]
+    if model not in fittable:
+        raise PushlabError(f"unknown or unfittable model {model!r}: allowed {', '.join(fittable)}")
     root = Path(data_dir)
     groups = load_eval_dir(root)
     surfaces = sorted({g.surface for g in groups})

@@ -17,8 +17,10 @@ def add_arguments(p) -> None:
     p.add_argument("--data", required=True, help="the MIT push data folder (holding eval/ and shapes.json)")
     p.add_argument("--model", default="all",
                    help=f"one of {', '.join(MODEL_NAMES)}, limit-surface-outline (the limit surface against the "
-                        "true, possibly non-convex outline), mujoco (the MuJoCo world on a sample of the box "
-                        "pushes), a comma-separated list of them, or all (default: the models, not mujoco)")
+                        "true, possibly non-convex outline), limit-surface-exact (the exact limit surface of "
+                        "uniform pressure, true outline; physics-only, unfitted under --fit), mujoco (the MuJoCo "
+                        "world on a sample of the box pushes), a comma-separated list of them, or all (default: "
+                        "the models, not mujoco)")
     p.add_argument("--mujoco-sample", type=int, default=DEFAULT_MUJOCO_SAMPLE,
                    help=f"pushes per shape and speed simulated with --model mujoco (seeded; default "
                         f"{DEFAULT_MUJOCO_SAMPLE})")

@@ -1,0 +1,104 @@
+"""The exact limit surface of a pressure distribution (Goyal, Ruina and Papadopoulos 1991), for a disc
+pusher with Coulomb friction: the support's friction summed over points instead of the ellipsoid.
+
+The ellipsoidal model (`pushlab.models.limit_surface`) keeps one number of the pressure distribution,
+c = mean |r|; the exact surface keeps its whole shape. Near pure translation along v^, for example,
+the torque the support resists with per unit turn is integral p (r . v^)^2, not c^2: for a uniform
+disc of radius R a quarter of R^2 against the ellipsoid's 4/9 R^2, and for an elongated object it
+depends on the direction of motion, which the ellipsoid cannot express.
+
+Physics and numerics (`pushlab.models.exact_limit_surface_kernel`): uniform pressure over the
+support outline (default the pushed shape), sampled on a grid of about `support_points` cell centres
+of equal weight; the contact is decided every step (sticking or sliding on the friction cone's edge)
+by two monotone root solves; the pose follows by the midpoint rule in steps of `step` m of tip travel
+and the tip is re-touched along the normal after each step, as in the ellipsoidal model. Only mu_p
+of the parameters is used: the pressure fixes the centre of friction and the torque (tau, cof_x,
+cof_y are ignored), and mu_s and mass drop out quasi-statically.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from pushlab.data.shapes import outline_signed_distance, signed_area
+from pushlab.errors import PushlabError
+from pushlab.models.base import Rollout
+from pushlab.params import PhysicalParams
+from pushlab.push import DEFAULT_TIP_RADIUS
+
+CONTACT_TOL = 1e-7  # m: a tip this close to the offset boundary counts as touching
+SLIP_RULE_FRACTION = 0.05  # a re-touch larger than this fraction of the step counts as a correction
+
+
+def uniform_support(outline: np.ndarray, points: int) -> tuple[np.ndarray, np.ndarray]:
+    """About `points` cell centres (N, 2) of a square grid inside a simple outline (object frame, m; convex
+    or not), and their equal weights (N,) summing to 1: uniform pressure."""
+    outline = np.asarray(outline, float)
+    area = abs(signed_area(outline))
+    if not (area > 0 and points >= 1):
+        raise PushlabError(f"the support needs an outline with area and >= 1 point, got {points} points")
+    h = float(np.sqrt(area / points))
+    lo, hi = outline.min(axis=0), outline.max(axis=0)
+    xs = np.arange(lo[0] + 0.5 * h, hi[0], h)
+    ys = np.arange(lo[1] + 0.5 * h, hi[1], h)
+    grid = np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1).reshape(-1, 2)
+    inside = grid[outline_signed_distance(outline, grid) < 0.0]
+    if len(inside) == 0:
+        raise PushlabError("the support outline is too thin for its grid: raise support_points")
+    return inside, np.full(len(inside), 1.0 / len(inside))
+
+
+@dataclass(frozen=True)
+class ExactLimitSurfaceModel:
+    """Batched exact limit-surface model (see the module docstring).
+
+    step: tip travel per midpoint step in contact (m); support_points: grid points of the support;
+    support: optional (V, 2) outline carrying the pressure (object frame, m; default the shape's vertices).
+    """
+
+    name: str = "limit-surface-exact"
+    step: float = 0.002
+    support_points: int = 400
+    support: np.ndarray | None = None
+
+    def __post_init__(self):
+        if not (np.isfinite(self.step) and self.step > 0):
+            raise PushlabError(f"step must be a positive number of m, got {self.step}")
+        if not (int(self.support_points) == self.support_points and self.support_points >= 1):
+            raise PushlabError(f"support_points must be a whole number >= 1, got {self.support_points}")
+
+    def rollout(self, shape, poses, starts, directions, distances, params: PhysicalParams,
+                tip_radius: float = DEFAULT_TIP_RADIUS, record_modes: bool = False) -> Rollout:
+        """Push B objects: poses (B, 3) world (m, m, rad), tip starts (B, 2) world m, directions (B,) rad,
+        distances (B,) m, params arrays of shape (B,) (only mu_p is used). `shape` needs only `vertices`,
+        a counter-clockwise outline, convex or not."""
+        from pushlab.models.exact_limit_surface_kernel import rollout_batch
+
+        verts = np.ascontiguousarray(shape.vertices, dtype=float)
+        support = verts if self.support is None else np.asarray(self.support, float)
+        pts, weights = uniform_support(support, int(self.support_points))
+        poses = np.ascontiguousarray(np.array(poses, float, ndmin=2))
+        n = len(poses)
+        starts = np.ascontiguousarray(np.array(starts, float, ndmin=2).reshape(n, 2))
+        directions = np.ascontiguousarray(np.broadcast_to(np.asarray(directions, float).reshape(-1), (n,)))
+        distances = np.ascontiguousarray(np.broadcast_to(np.asarray(distances, float).reshape(-1), (n,)))
+        if not (np.all(np.isfinite(poses)) and np.all(np.isfinite(starts)) and np.all(np.isfinite(directions))
+                and np.all(np.isfinite(distances)) and np.all(distances >= 0)):
+            raise PushlabError("poses, starts, directions must be finite and distances finite and >= 0 m")
+        mu = np.ascontiguousarray(np.broadcast_to(np.asarray(params.mu_p, float), (n,)))
+        out = np.empty((n, 3))
+        slips = np.zeros(n, dtype=np.int64)
+        n_modes = np.zeros(n, dtype=np.int64)
+        cap = 2 * int(np.ceil(np.max(distances, initial=0.0) / self.step)) + 6 if record_modes else 0
+        modes = np.full((n, cap), -1, dtype=np.int64)
+        unfinished = rollout_batch(verts, np.ascontiguousarray(pts[:, 0]), np.ascontiguousarray(pts[:, 1]),
+                                   weights, poses, starts, directions, distances, mu, float(tip_radius),
+                                   float(self.step), CONTACT_TOL, SLIP_RULE_FRACTION, out, slips, modes, n_modes,
+                                   bool(record_modes))
+        if unfinished:
+            raise PushlabError("exact limit-surface integration did not finish: step too small for the push")
+        if record_modes:
+            modes = modes[:, :int(n_modes.max(initial=0))]
+        return Rollout(poses=out, slip_rule_steps=slips, modes=modes if record_modes else None)
