@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pushlab.data.shapes import outline_signed_distance, signed_area
+from pushlab.data.shapes import outline_centroid, outline_signed_distance, signed_area
 from pushlab.errors import PushlabError
 from pushlab.models.base import Rollout
 from pushlab.params import PhysicalParams
@@ -33,20 +33,25 @@ SLIP_RULE_FRACTION = 0.05  # a re-touch larger than this fraction of the step co
 
 
 def uniform_support(outline: np.ndarray, points: int) -> tuple[np.ndarray, np.ndarray]:
-    """About `points` cell centres (N, 2) of a square grid inside a simple outline (object frame, m; convex
-    or not), and their equal weights (N,) summing to 1: uniform pressure."""
+    """Uniform pressure over a simple outline (object frame, m; convex or not): the centres (N, 2) of a
+    grid of about `points` near-square cells tiling the outline's bounding box, kept where inside, and
+    equal weights (N,) summing to 1. The points are then shifted by the grid's sub-cell offset so that
+    their mean is the outline's area centroid (the centre of friction of uniform pressure) exactly."""
     outline = np.asarray(outline, float)
     area = abs(signed_area(outline))
     if not (area > 0 and points >= 1):
         raise PushlabError(f"the support needs an outline with area and >= 1 point, got {points} points")
     h = float(np.sqrt(area / points))
     lo, hi = outline.min(axis=0), outline.max(axis=0)
-    xs = np.arange(lo[0] + 0.5 * h, hi[0], h)
-    ys = np.arange(lo[1] + 0.5 * h, hi[1], h)
-    grid = np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1).reshape(-1, 2)
+    axes = []
+    for k in range(2):
+        count = max(int(round((hi[k] - lo[k]) / h)), 1)
+        axes.append(lo[k] + (np.arange(count) + 0.5) * (hi[k] - lo[k]) / count)
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 2)
     inside = grid[outline_signed_distance(outline, grid) < 0.0]
     if len(inside) == 0:
         raise PushlabError("the support outline is too thin for its grid: raise support_points")
+    inside = inside + (outline_centroid(outline) - inside.mean(axis=0))
     return inside, np.full(len(inside), 1.0 / len(inside))
 
 
