@@ -174,11 +174,25 @@ def test_limit_surface_is_near_the_file_baseline_on_the_rectangles(tmp_path, cap
 @needs_data
 def test_text_table_and_fit_report_on_the_held_out_half(tmp_path, capsys):
     data = _linked_data(tmp_path, ("rect3",))
-    assert main(["evaluate", "--data", str(data), "--model", "limit-surface", "--fit", "--json"]) == 0
+    figure = tmp_path / "curve.png"
+    assert main(["evaluate", "--data", str(data), "--model", "limit-surface", "--fit", "--json",
+                 "--figure", str(figure)]) == 0
     out = json.loads(capsys.readouterr().out)
     rows = {(r["model"], r["shape"]): r for r in out["rows"]}
     assert rows[("limit-surface", "rect3")]["pushes"] == 198  # the test half of 396
     assert len(out["fits"]) == 1 and 0.0 <= out["fits"][0]["mu_p"] <= 1.0
+    assert {"cof_x", "cof_y", "tau"} <= set(out["fits"][0])
+    # The learning curve: one row per training size, on the same test half; more pushes fit better.
+    curve = out["learning_curve"]
+    assert curve["sizes"] == [10, 25, 50, 100, 200]
+    assert [r["train_pushes"] for r in curve["rows"]] == curve["sizes"]
+    assert all(r["pushes"] == 198 for r in curve["rows"])
+    first, last = curve["rows"][0], curve["rows"][-1]
+    assert last["pos_mm"] + last["angle_deg"] < first["pos_mm"] + first["angle_deg"]
+    assert last["pos_mm"] == pytest.approx(rows[("limit-surface", "rect3")]["pos_mm"])  # 200 > 198: all of it
+    assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert main(["evaluate", "--data", str(data), "--figure", str(figure)]) == 2
+    assert "--fit" in capsys.readouterr().err
     assert main(["evaluate", "--data", str(data), "--model", "limit-surface"]) == 0
     text = capsys.readouterr().out
     assert "rect3" in text and "no-motion" in text and "moved out" in text
