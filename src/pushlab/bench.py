@@ -86,8 +86,8 @@ def planning_pushes(n_samples: int = 100, seed: int = 0):
     planner.plan(POSE, GOAL)
     cands = planner.candidates(POSE, GOAL)
     pushes = [c.to_world(planner.shape, POSE, planner.config.tip_radius) for c in cands]
-    samples = planner.parameter_samples()
-    return planner.rollout_batch(POSE, cands, samples) + (pushes, samples)
+    samples = planner.samples_for(POSE, None)
+    return planner.rollout_batch(POSE, cands, samples) + (pushes, samples.params)
 
 
 def model_rollouts_per_s(model_name: str, batch, repeats: int = 7) -> float:

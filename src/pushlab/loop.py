@@ -3,6 +3,14 @@
 Termination (4.1.2): machine termination when the perceived distance to the
 goal is below `tolerance` (0.03); a stop after `max_pushes` (15); manual
 termination when the world reports a fault (unwanted contact, no motion plan).
+
+With an estimator (`pushlab.estimation.ParticleFilter`) the loop keeps a belief:
+it starts from the first scan, and after each push runs the filter's motion update
+with the commanded push and its measurement update with the one new scan. The
+planner plans from the posterior mean (and, with method "belief", on posterior
+samples), and machine termination is by the posterior: the loop stops when
+P(pose distance to the goal < tolerance) >= the filter's `stop_probability`
+(0.85 by default); the rule is written into the record (`termination_rule`).
 """
 
 from __future__ import annotations
@@ -13,12 +21,13 @@ from typing import Protocol
 
 import numpy as np
 
+from pushlab.estimation import ParticleFilter
 from pushlab.geometry import Polygon, Pose, pose_distance
 from pushlab.models import PushModel, get_model, predict
 from pushlab.models.base import check_start_outside
 from pushlab.params import ParamPrior, PhysicalParams
 from pushlab.planner import Plan
-from pushlab.push import DEFAULT_TIP_RADIUS, Push
+from pushlab.push import DEFAULT_TIP_RADIUS, Push, check_calibration_offset
 
 GOAL = Pose(0.20, 0.0, 0.0)  # 4.1.2: 20 cm along x, no rotation
 GOAL_TOLERANCE = 0.03
@@ -40,7 +49,7 @@ class World(Protocol):
 
 
 class PushPlanner(Protocol):
-    def plan(self, pose: Pose, goal: Pose) -> Plan: ...
+    def plan(self, pose: Pose, goal: Pose, belief=None) -> Plan: ...
 
     def reset(self) -> None: ...
 
@@ -58,6 +67,7 @@ class PushRecord:
     states: list
     expected_cost: float
     fault: str | None = None
+    belief: dict | None = None  # the posterior after the push (ParticleFilter.summary), None without a filter
 
 
 @dataclass
@@ -69,6 +79,8 @@ class ExperimentRecord:
     start_true: list
     goal: list
     pushes: list[PushRecord] = field(default_factory=list)
+    termination_rule: str = ""
+    estimator: str = "none"
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -78,57 +90,87 @@ def _pose_list(p: Pose) -> list:
     return [float(p.x), float(p.y), float(p.theta)]
 
 
+def termination_rule(tolerance: float, estimator: ParticleFilter | None) -> str:
+    """Machine termination, in words: by the latest scan, or by the posterior."""
+    if estimator is None:
+        return f"perceived distance < {tolerance}"
+    return f"posterior P(distance < {tolerance}) >= {estimator.config.stop_probability}"
+
+
+def _arrived(q: Pose, goal: Pose, tolerance: float, estimator: ParticleFilter | None) -> bool:
+    if estimator is None:
+        return bool(pose_distance(q, goal) < tolerance)
+    return estimator.probability_within(goal, tolerance) >= estimator.config.stop_probability
+
+
 def run_experiment(world: World, planner: PushPlanner, goal: Pose = GOAL, *, mean_params: PhysicalParams,
                    state_model: PushModel | None = None, max_pushes: int = MAX_PUSHES,
                    tolerance: float = GOAL_TOLERANCE, tip_radius: float = DEFAULT_TIP_RADIUS,
-                   on_push: Callable[[int, PushRecord], None] | None = None) -> ExperimentRecord:
-    """Push until the perceived pose is within `tolerance` of the goal, a fault, or `max_pushes`.
+                   on_push: Callable[[int, PushRecord], None] | None = None,
+                   estimator: ParticleFilter | None = None) -> ExperimentRecord:
+    """Push until the robot's estimate is within `tolerance` of the goal, a fault, or `max_pushes`.
 
-    `states` of each record are the modes of the chosen push predicted with `mean_params`.
-    A push that ends in a fault is recorded with its fault and is the last one.
+    Without `estimator` the estimate is the latest scan (the thesis's loop); with one it is the
+    posterior (see the module docstring). `states` of each record are the modes of the chosen push
+    predicted with `mean_params` from the estimate. A push that ends in a fault is recorded with its
+    fault and is the last one. `final_perceived_distance` is the distance of the robot's final
+    estimate (the scan, or the posterior mean) to the goal.
     """
     state_model = state_model or get_model("thesis")
     planner.reset()
     start_true = world.true_pose()
     q = world.observe()
+    if estimator is not None:
+        estimator.initialize(q)
+        q = estimator.mean_pose()
     records: list[PushRecord] = []
     fault = None
-    while pose_distance(q, goal) >= tolerance and len(records) < max_pushes:
+    while not _arrived(q, goal, tolerance, estimator) and len(records) < max_pushes:
         true_before = world.true_pose()
-        plan = planner.plan(q, goal)
+        plan = planner.plan(q, goal, estimator)
         _, states = predict(state_model, world.shape, q, plan.push, mean_params, tip_radius)
         fault = world.execute(plan.push)
         perceived = world.observe() if fault is None else q
+        belief = None
+        if estimator is not None and fault is None:
+            estimator.predict(plan.push)
+            estimator.update(perceived)
+            belief = estimator.summary()
         record = PushRecord(_pose_list(q), _pose_list(true_before), plan.push.to_dict(), _pose_list(plan.predicted),
-                            _pose_list(perceived), _pose_list(world.true_pose()), states, plan.expected_cost, fault)
+                            _pose_list(perceived), _pose_list(world.true_pose()), states, plan.expected_cost, fault,
+                            belief)
         records.append(record)
         if on_push is not None:
             on_push(len(records), record)
         if fault is not None:
             break
-        q = perceived
+        q = perceived if estimator is None else estimator.mean_pose()
     final_true = world.true_pose()
     return ExperimentRecord(
-        reached=fault is None and bool(pose_distance(q, goal) < tolerance),
+        reached=fault is None and _arrived(q, goal, tolerance, estimator),
         fault=fault,
         final_true_distance=float(pose_distance(final_true, goal)),
         final_perceived_distance=float(pose_distance(q, goal)),
         start_true=_pose_list(start_true),
         goal=_pose_list(goal),
         pushes=records,
+        termination_rule=termination_rule(tolerance, estimator),
+        estimator="none" if estimator is None else "filter",
     )
 
 
 class ModelWorld:
     """A world whose truth is a push model with hidden true parameters, for tests and quick demos.
 
-    Observations add Gaussian noise (sigma_xy m, sigma_theta rad) to the true pose.
+    Observations add Gaussian noise (sigma_xy m, sigma_theta rad) to the true pose; every push lands
+    displaced by `calibration_offset` (m, world frame) from where it was commanded.
     """
 
     def __init__(self, shape: Polygon, start: Pose, true_params: PhysicalParams, rng: np.random.Generator,
                  model: PushModel | None = None, sigma_xy: float = 0.0, sigma_theta: float = 0.0,
-                 tip_radius: float = DEFAULT_TIP_RADIUS):
+                 tip_radius: float = DEFAULT_TIP_RADIUS, calibration_offset=(0.0, 0.0)):
         self.shape = shape
+        self.calibration_offset = check_calibration_offset(calibration_offset)
         self._pose = start
         self.true_params = true_params
         self.rng = rng
@@ -148,6 +190,8 @@ class ModelWorld:
         return Pose.from_array(self._pose.as_array() + noise)
 
     def execute(self, push: Push) -> str | None:
+        dx, dy = self.calibration_offset
+        push = Push((push.start[0] + dx, push.start[1] + dy), push.direction, push.distance)
         # A push planned on a noisy pose may start overlapping the true box: back it off along
         # the push, as the tip would first touch the box there.
         try:

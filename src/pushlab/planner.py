@@ -8,6 +8,12 @@ last best push (Alg 3.4) is kept in the object frame (edge, place along it,
 angle to the normal, distance) and joins the candidates; the first push has none.
 Each candidate is simulated with every parameter sample in one batched call, and
 the one with the lowest expected cost wins.
+
+Methods: "sampling" draws the parameter samples from the prior and simulates them from the given
+pose (thesis 3.2.3); "mean" uses the prior's mean alone; "belief" draws pose, parameters and the
+pusher's calibration offset jointly from a posterior (`pushlab.estimation.ParticleFilter`): the
+candidates are laid out on the posterior mean pose and each sample pushes its own object, displaced
+by its own offset.
 """
 
 from __future__ import annotations
@@ -20,12 +26,13 @@ import numpy as np
 
 from pushlab.costs import get_cost
 from pushlab.errors import PushlabError
+from pushlab.estimation import BeliefSamples, run_up_starts
 from pushlab.geometry import Polygon, Pose, wrap_angle
 from pushlab.models import PushModel, get_model
 from pushlab.params import ParamPrior, PhysicalParams
 from pushlab.push import APPROACH_CLEARANCE, DEFAULT_TIP_RADIUS, Push
 
-METHODS = ("sampling", "mean")
+METHODS = ("sampling", "mean", "belief")
 
 
 @dataclass(frozen=True)
@@ -126,9 +133,21 @@ class Planner:
         self.last_best: EdgePush | None = None
 
     def parameter_samples(self) -> PhysicalParams:
+        """The prior's samples ("sampling") or its mean ("mean")."""
         if self.config.method == "mean":
             return self.prior.mean().as_arrays(1)
         return self.prior.sample(self.rng, self.config.samples)
+
+    def samples_for(self, pose: Pose, belief) -> BeliefSamples:
+        """What each candidate is simulated with: the posterior's joint draws (method "belief", `belief`
+        a ParticleFilter), else the prior's parameters at `pose` with no offset."""
+        if self.config.method == "belief":
+            if belief is None:
+                raise PushlabError("method 'belief' plans on a posterior: run the loop with the particle filter")
+            return belief.sample(self.config.samples, self.rng)
+        params = self.parameter_samples()
+        n = len(params)
+        return BeliefSamples(np.tile(pose.as_array(), (n, 1)), params, np.zeros((n, 2)))
 
     def candidates(self, pose: Pose, goal: Pose) -> list[EdgePush]:
         cfg = self.config
@@ -145,18 +164,27 @@ class Planner:
             raise PushlabError("every candidate push was rejected by the candidate filter")
         return out
 
-    def rollout_batch(self, pose: Pose, cands: list[EdgePush], samples: PhysicalParams) -> tuple:
-        """Every (candidate, sample) pair, candidate-major, as the arguments of `PushModel.rollout`."""
+    def rollout_batch(self, pose: Pose, cands: list[EdgePush], samples: BeliefSamples) -> tuple:
+        """Every (candidate, sample) pair, candidate-major, as the arguments of `PushModel.rollout`.
+
+        Candidates are laid out on `pose`; each sample pushes from its own pose, its start displaced by
+        its own offset (and run up from behind when that start would lie inside its object)."""
         starts, dirs, dists = edge_pushes_to_world(self.shape, pose, cands, self.config.tip_radius)
-        n_c, n_s = len(cands), len(samples)
-        return (self.shape, np.tile(pose.as_array(), (n_c * n_s, 1)), np.repeat(starts, n_s, axis=0),
-                np.repeat(dirs, n_s), np.repeat(dists, n_s), PhysicalParams.tile(samples, n_c),
+        n_c, n_s = len(cands), len(samples.poses)
+        poses = np.tile(samples.poses, (n_c, 1))
+        starts = np.repeat(starts, n_s, axis=0) + np.tile(samples.offsets, (n_c, 1))
+        dirs, dists = np.repeat(dirs, n_s), np.repeat(dists, n_s)
+        if np.any(samples.offsets) or np.ptp(samples.poses, axis=0).any():
+            starts, dists = run_up_starts(self.shape, poses, starts, dirs, dists, self.config.tip_radius)
+        return (self.shape, poses, starts, dirs, dists, PhysicalParams.tile(samples.params, n_c),
                 self.config.tip_radius)
 
-    def plan(self, pose: Pose, goal: Pose) -> Plan:
+    def plan(self, pose: Pose, goal: Pose, belief=None) -> Plan:
+        """The best push from `pose` (world frame) toward `goal`; `belief` (a ParticleFilter) is needed by
+        the "belief" method, whose candidates are then laid out on `pose`, the posterior mean."""
         cands = self.candidates(pose, goal)
-        samples = self.parameter_samples()
-        n_c, n_s = len(cands), len(samples)
+        samples = self.samples_for(pose, belief)
+        n_c, n_s = len(cands), len(samples.poses)
         out = self.model.rollout(*self.rollout_batch(pose, cands, samples))
         finals = out.poses.reshape(n_c, n_s, 3)
         costs = self.cost(finals, goal.as_array()).mean(axis=1)
@@ -182,7 +210,8 @@ class BaselinePlanner:
         self.tip_radius = tip_radius
         self.cost = get_cost(cost)
 
-    def plan(self, pose: Pose, goal: Pose) -> Plan:
+    def plan(self, pose: Pose, goal: Pose, belief=None) -> Plan:
+        """The one long push from `pose` (world frame) to `goal`; a belief, if given, is not used."""
         edge = far_edge(self.shape, pose, goal)
         a, b = self.shape.edge_starts[edge], self.shape.edge_ends[edge]
         contact = pose.to_world(0.5 * (a + b))

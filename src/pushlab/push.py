@@ -12,6 +12,23 @@ from pushlab.errors import PushlabError
 # The tip starts this far clear of the contact (m), as the thesis's planned push does.
 APPROACH_CLEARANCE = 0.01
 DEFAULT_TIP_RADIUS = 0.005
+# Actuation noise of a real pusher (the world's, and what the belief filter expects): standard deviation
+# of the push start per axis (m) and of its direction (rad), the order of a PR2 arm's repeatability.
+START_NOISE = 0.002
+DIRECTION_NOISE = math.radians(1.0)
+MAX_CALIBRATION_OFFSET = 0.05  # m per axis: beyond this the robot would miss the object altogether
+
+
+def check_calibration_offset(offset) -> tuple[float, float]:
+    """A calibration offset (dx, dy): m, world frame, where the tip went minus where it was commanded;
+    each axis finite and within +-MAX_CALIBRATION_OFFSET."""
+    try:
+        dx, dy = (float(v) for v in offset)
+    except (TypeError, ValueError):
+        raise PushlabError(f"malformed calibration offset {offset!r}: expected DX,DY in m") from None
+    if not all(math.isfinite(v) and abs(v) <= MAX_CALIBRATION_OFFSET for v in (dx, dy)):
+        raise PushlabError(f"calibration offset {[dx, dy]} m: allowed |dx|, |dy| <= {MAX_CALIBRATION_OFFSET} m")
+    return dx, dy
 
 
 @dataclass(frozen=True)

@@ -50,3 +50,23 @@ def test_parsers():
         parse_push_distances("0.02,0.0x")
     with pytest.raises(PushlabError, match="push distances"):
         CampaignConfig(push_distance_sets=((-0.02,),))
+
+
+def test_common_random_numbers_across_methods_models_and_estimators():
+    plain = CampaignConfig(methods=("sampling", "mean", "baseline")).cells()
+    belief = CampaignConfig(methods=("belief",), estimator="filter", model="limit-surface").cells()
+    paper = [c for c in plain + belief if c.material == "paper"]
+    seeds = {tuple(c.trial_seed(2).generate_state(4)) for c in paper}
+    assert len(seeds) == 1  # every row of a comparison sees the same starts and noise
+    assert len({c.hash for c in paper}) == len(paper)  # while the cells stay distinct
+    moved = CampaignConfig(calibration_offsets=((0.01, 0.0),)).cells()[0]
+    assert tuple(moved.trial_seed(2).generate_state(4)) not in seeds
+
+
+def test_belief_method_needs_the_filter_and_offsets_are_bounded():
+    with pytest.raises(PushlabError, match="estimator filter"):
+        CampaignConfig(methods=("belief",))
+    with pytest.raises(PushlabError, match="calibration offset"):
+        CampaignConfig(calibration_offsets=((0.2, 0.0),))
+    with pytest.raises(PushlabError, match="estimator"):
+        CampaignConfig(estimator="kalman")

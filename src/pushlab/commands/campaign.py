@@ -9,15 +9,20 @@ import sys
 import time
 
 from pushlab.errors import PushlabError
+from pushlab.estimation import ESTIMATORS
 from pushlab.experiments.config import (
     COSTS,
+    DEFAULT_METHODS,
+    FILTER_DEFAULT_MODEL,
     MATERIALS,
     METHODS,
+    PLANNING_MODELS,
     PUSHERS,
     CampaignConfig,
     parse_cof_offset,
     parse_names,
     parse_push_distances,
+    planning_model,
 )
 from pushlab.experiments.runner import run_campaign
 from pushlab.experiments.store import ResultStore
@@ -33,11 +38,22 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--resume", action="store_true", help="continue an existing store, skipping finished trials")
     parser.add_argument("--seed", default="0", help="campaign seed (default 0)")
     parser.add_argument("--materials", default=",".join(MATERIALS), help=f"subset of {','.join(MATERIALS)}")
-    parser.add_argument("--methods", default=",".join(METHODS), help=f"subset of {','.join(METHODS)}")
+    parser.add_argument("--methods", default=",".join(DEFAULT_METHODS),
+                        help=f"subset of {','.join(METHODS)} (default {','.join(DEFAULT_METHODS)}; "
+                             "belief needs --estimator filter)")
     parser.add_argument("--costs", default=",".join(COSTS), help=f"subset of {','.join(COSTS)}")
     parser.add_argument("--pusher", default="tip", help=f"one of {', '.join(PUSHERS)} (default tip)")
     parser.add_argument("--cof-offset", action="append", default=None, metavar="DX,DY",
                         help="true centre-of-friction offset in m, box frame (5.2.1); repeat for a grid dimension")
+    parser.add_argument("--calibration-offset", action="append", default=None, metavar="DX,DY",
+                        help="the pusher lands this far (m, world frame) from where it was commanded, unknown to "
+                             "the planner (5.1.2; default 0,0); repeat for a grid dimension")
+    parser.add_argument("--estimator", default="none", choices=ESTIMATORS,
+                        help="none: the thesis's loop (plan from the latest scan, stop on one scan); filter: the "
+                             "particle-filter belief over pose, parameters and calibration offset (default none)")
+    parser.add_argument("--model", default=None, choices=PLANNING_MODELS,
+                        help=f"planning (and filtering) model (default thesis; {FILTER_DEFAULT_MODEL} with "
+                             "--estimator filter, the model the filter works best with)")
     parser.add_argument("--push-distances", default="0.04", metavar="D[,D...]",
                         help="push distances in m (5.2.2): one cell per item; '+' joins a candidate list")
     # Hidden: test and quick-run settings (they are part of the configuration hash).
@@ -61,6 +77,8 @@ def _int(text: str, what: str, low: int) -> int:
 def config_from_args(args) -> CampaignConfig:
     """The campaign configuration named by the arguments; bad input raises PushlabError naming it."""
     offsets = tuple(dict.fromkeys(parse_cof_offset(t) for t in (args.cof_offset or ["0,0"])))
+    calibration = tuple(dict.fromkeys(parse_cof_offset(t, "--calibration-offset")
+                                      for t in (args.calibration_offset or ["0,0"])))
     return CampaignConfig(
         materials=parse_names(args.materials, "material", MATERIALS),
         methods=parse_names(args.methods, "method", METHODS),
@@ -74,7 +92,11 @@ def config_from_args(args) -> CampaignConfig:
         perception=args.perception,
         samples=_int(args.samples, "--samples", 1),
         max_pushes=_int(args.max_pushes, "--max-pushes", 1),
+        calibration_offsets=calibration,
+        model=planning_model(args.model, args.estimator),
+        estimator=args.estimator,
     )
+
 
 
 def run(args) -> int:

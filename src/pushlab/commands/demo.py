@@ -10,12 +10,17 @@ from pathlib import Path
 import numpy as np
 
 from pushlab.errors import PushlabError
+from pushlab.estimation import ESTIMATORS, FilterConfig, ParticleFilter
+from pushlab.experiments.config import FILTER_DEFAULT_MODEL, PLANNING_MODELS, parse_cof_offset, planning_model
 from pushlab.experiments.trial import start_pose
 from pushlab.geometry import pose_distance
 from pushlab.loop import GOAL, PushRecord, run_experiment
+from pushlab.models import get_model
 from pushlab.params import ParamPrior
+from pushlab.planner import METHODS as PLANNER_METHODS
 from pushlab.planner import Planner, PlannerConfig
 from pushlab.plots import plot_experiment_log
+from pushlab.push import check_calibration_offset
 from pushlab.world.arm_safety import ArmSafetyFilter
 from pushlab.world.materials import MATERIALS
 from pushlab.world.world import World, video_available
@@ -45,6 +50,18 @@ def add_arguments(p) -> None:
     p.add_argument("--material", default="paper", help=f"box bottom: {', '.join(MATERIALS)} (default paper)")
     p.add_argument("--pusher", default="tip", choices=("tip", "panda"), help="kinematic tip or the Panda arm")
     p.add_argument("--video", action="store_true", help="also write experiment.gif (needs MUJOCO_GL=egl)")
+    p.add_argument("--method", default="sampling", choices=PLANNER_METHODS,
+                   help="sampling: parameter samples from the prior (thesis 3.2.3); mean: the prior's mean; "
+                        "belief: joint samples of the posterior, needs --estimator filter (default sampling)")
+    p.add_argument("--estimator", default="none", choices=ESTIMATORS,
+                   help="none: plan from the latest scan and stop on one scan (the thesis's loop); filter: a "
+                        "particle filter over pose, parameters and calibration offset (default none)")
+    p.add_argument("--model", default=None, choices=PLANNING_MODELS,
+                   help=f"planning (and filtering) model (default thesis; {FILTER_DEFAULT_MODEL} with --estimator "
+                        "filter, the model the filter works best with)")
+    p.add_argument("--calibration-offset", default="0,0", metavar="DX,DY",
+                   help="the pusher lands this far (m, world frame) from where it was commanded, unknown to the "
+                        "planner (5.1.2; default 0,0)")
     p.add_argument("--arm-safe", action="store_true",
                    help="with --pusher panda: reject candidate pushes whose arm motion would touch the box "
                         "elsewhere (5.1.3; about 40 ms per candidate)")
@@ -57,29 +74,43 @@ def run(args) -> int:
         video, reason = video_available()
         if not video:
             print(f"no video: {reason}", file=sys.stderr)
-    root = np.random.SeedSequence(args.seed)
-    start_seq, plan_seq, world_seq = root.spawn(3)
-    start = start_pose(np.random.default_rng(start_seq))
-    world = World(material=args.material, seed=int(world_seq.generate_state(1)[0]), start_pose=start,
-                  perception="laser", actuation_noise=True, pusher=args.pusher, video=video)
-    prior = ParamPrior.table_4_2(world.shape.width)
+    if args.method == "belief" and args.estimator != "filter":
+        raise PushlabError("--method belief plans on the posterior: it needs --estimator filter")
     if args.arm_safe and args.pusher != "panda":
         raise PushlabError("--arm-safe needs --pusher panda: the kinematic tip has no arm to check")
+    calibration = check_calibration_offset(parse_cof_offset(args.calibration_offset, "--calibration-offset"))
+    model = planning_model(args.model, args.estimator)
+    root = np.random.SeedSequence(args.seed)
+    start_seq, plan_seq, world_seq, filter_seq = root.spawn(4)
+    start = start_pose(np.random.default_rng(start_seq))
+    world = World(material=args.material, seed=int(world_seq.generate_state(1)[0]), start_pose=start,
+                  perception="laser", actuation_noise=True, pusher=args.pusher, video=video,
+                  calibration_offset=calibration)
+    prior = ParamPrior.table_4_2(world.shape.width)
     candidate_filter = ArmSafetyFilter(world.config) if args.arm_safe else None
-    planner = Planner(world.shape, prior, PlannerConfig(method="sampling", cost="distance"),
+    planner = Planner(world.shape, prior, PlannerConfig(method=args.method, cost="distance", model=model),
                       rng=np.random.default_rng(plan_seq), candidate_filter=candidate_filter)
+    estimator = None
+    if args.estimator == "filter":
+        estimator = ParticleFilter(world.shape, prior, get_model(model), FilterConfig(),
+                                   np.random.default_rng(filter_seq))
     print(f"pushlab demo: {args.material} box {world.shape.width:.2f} x {world.shape.length:.2f} m, "
-          f"pusher {args.pusher}, seed {args.seed}; start ({start.x:.3f}, {start.y:.3f}) m, goal (0.20, 0, 0)")
+          f"pusher {args.pusher}, seed {args.seed}; start ({start.x:.3f}, {start.y:.3f}) m, goal (0.20, 0, 0); "
+          f"model {model}, method {args.method}, estimator {args.estimator}")
     print(_HEADER)
-    record = run_experiment(world, planner, GOAL, mean_params=prior.mean(), on_push=_print_row)
+    record = run_experiment(world, planner, GOAL, mean_params=prior.mean(), on_push=_print_row, estimator=estimator,
+                            state_model=get_model(model))
     out.mkdir(parents=True, exist_ok=True)
     result = record.to_dict()
     (out / "experiment.json").write_text(json.dumps(result, indent=1))
     plot_experiment_log(result, world.shape, out / "experiment.png",
                         title=f"{args.material}, seed {args.seed}: {len(record.pushes)} pushes")
     verdict = "reached the goal" if record.reached else f"stopped ({record.fault or 'push limit'})"
-    print(f"{verdict} after {len(record.pushes)} pushes: perceived distance {record.final_perceived_distance:.3f}, "
-          f"true distance {record.final_true_distance:.3f}")
+    print(f"{verdict} after {len(record.pushes)} pushes ({record.termination_rule}): estimated distance "
+          f"{record.final_perceived_distance:.3f}, true distance {record.final_true_distance:.3f}")
+    if estimator is not None:
+        b = estimator.summary()["params"]
+        print("final belief: " + ", ".join(f"{k} {v:.3f}" for k, v in b.items()))
     print(f"wrote {out / 'experiment.json'} and {out / 'experiment.png'}")
     if video:
         world.save_gif(out / "experiment.gif")

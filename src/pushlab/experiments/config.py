@@ -1,12 +1,16 @@
 """The campaign of thesis Chapter 4: its configuration, its grid of cells, and each trial's seed.
 
 A *cell* is one combination of the grid (material x method x cost x centre-of-
-friction offset x push-distance set); the baseline (4.1.4) is one cell per
-material and offset, with no cost and no push distance. A trial is (cell,
-trial index); its seed is `SeedSequence([seed, cell code, trial index])`, the
-cell code a stable hash of the cell's grid values, so filtering the grid never
-changes any other cell's numbers. Worker and cluster settings are not part of
-the configuration and never enter a hash.
+friction offset x calibration offset x push-distance set); the baseline (4.1.4)
+is one cell per material and offsets, with no cost and no push distance. The
+planning model and the estimator are campaign-wide and hashed into every cell.
+A trial is (cell, trial index); its seed is `SeedSequence([seed, world code,
+trial index])`, the world code a stable hash of what the world is made of
+(material and the two offsets) only, not of the method, cost, push distances,
+model or estimator: common random numbers, so every row of a comparison sees the
+same start poses and the same world noise, and filtering the grid never changes
+any other cell's numbers. Worker and cluster settings are not part of the
+configuration and never enter a hash.
 
 Push distances (5.2.2): `--push-distances 0.02,0.04,0.08` is a grid dimension,
 one cell per comma-separated item, so the report can compare lengths and
@@ -25,13 +29,20 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from pushlab.errors import PushlabError
+from pushlab.estimation import ESTIMATORS
+from pushlab.push import check_calibration_offset
 
 MATERIALS = ("paper", "acrylic", "cotton", "rubber")
-METHODS = ("sampling", "mean", "baseline")
+METHODS = ("sampling", "mean", "belief", "baseline")
+DEFAULT_METHODS = ("sampling", "mean", "baseline")  # Chapter 4's protocol
 COSTS = ("distance", "safety")
 PUSHERS = ("tip", "panda")
 WORLDS = ("mujoco", "model")
 PERCEPTIONS = ("laser", "perfect")
+PLANNING_MODELS = ("thesis", "limit-surface")
+# The model the belief filter works best with (the planner's and the filter's motion model when
+# `--estimator filter` is given without `--model`); the thesis loop keeps the thesis model.
+FILTER_DEFAULT_MODEL = "limit-surface"
 DEFAULT_PUSH_DISTANCES = ((0.04,),)  # 4.1.3: one fixed 4 cm push
 
 
@@ -55,23 +66,33 @@ class Cell:
     samples: int = 100
     max_pushes: int = 15
     seed: int = 0
+    calibration_offset: tuple[float, float] = (0.0, 0.0)
+    model: str = "thesis"
+    estimator: str = "none"
 
     def grid_values(self) -> dict:
         """The values that name the cell within a campaign (no seed, no campaign-wide settings)."""
         return {"material": self.material, "method": self.method, "cost": self.cost,
-                "cof_offset": list(self.cof_offset), "push_distances": list(self.push_distances)}
+                "cof_offset": list(self.cof_offset), "calibration_offset": list(self.calibration_offset),
+                "push_distances": list(self.push_distances)}
+
+    def world_values(self) -> dict:
+        """What the trial's world is made of: the part of the grid values that seeds a trial."""
+        return {"material": self.material, "cof_offset": list(self.cof_offset),
+                "calibration_offset": list(self.calibration_offset)}
 
     def to_dict(self) -> dict:
         d = asdict(self)
-        d["cof_offset"] = list(self.cof_offset)
-        d["push_distances"] = list(self.push_distances)
+        for name in ("cof_offset", "calibration_offset", "push_distances"):
+            d[name] = list(getattr(self, name))
         return d
 
     @classmethod
     def from_dict(cls, d: dict) -> Cell:
         d = dict(d)
-        d["cof_offset"] = tuple(float(v) for v in d["cof_offset"])
-        d["push_distances"] = tuple(float(v) for v in d["push_distances"])
+        for name in ("cof_offset", "calibration_offset", "push_distances"):
+            if name in d:
+                d[name] = tuple(float(v) for v in d[name])
         return cls(**d)
 
     @property
@@ -80,9 +101,9 @@ class Cell:
         return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:16]
 
     @property
-    def code(self) -> int:
-        """A stable 32-bit code of the grid values, the cell's part of every trial seed."""
-        digest = hashlib.sha256(json.dumps(self.grid_values(), sort_keys=True).encode()).digest()
+    def world_code(self) -> int:
+        """A stable 32-bit code of the world values, the cell's part of every trial seed."""
+        digest = hashlib.sha256(json.dumps(self.world_values(), sort_keys=True).encode()).digest()
         return int.from_bytes(digest[:4], "little")
 
     def label(self) -> str:
@@ -91,13 +112,15 @@ class Cell:
             parts.append(self.cost)
         if self.cof_offset != (0.0, 0.0):
             parts.append(f"cof{self.cof_offset[0]:+.3f},{self.cof_offset[1]:+.3f}")
+        if self.calibration_offset != (0.0, 0.0):
+            parts.append(f"cal{self.calibration_offset[0]:+.3f},{self.calibration_offset[1]:+.3f}")
         if self.push_distances and self.push_distances != (0.04,):
             parts.append("d" + "+".join(f"{d:g}" for d in self.push_distances))
         return "/".join(parts)
 
     def trial_seed(self, index: int) -> np.random.SeedSequence:
-        """The seed of trial `index` of this cell: SeedSequence([seed, cell code, index])."""
-        return np.random.SeedSequence([self.seed, self.code, int(index)])
+        """The seed of trial `index` of this cell: SeedSequence([seed, world code, index])."""
+        return np.random.SeedSequence([self.seed, self.world_code, int(index)])
 
 
 @dataclass(frozen=True)
@@ -105,7 +128,7 @@ class CampaignConfig:
     """The whole campaign; `trials` is per cell (thesis: 152 physics-based and 40 baseline)."""
 
     materials: tuple[str, ...] = MATERIALS
-    methods: tuple[str, ...] = METHODS
+    methods: tuple[str, ...] = DEFAULT_METHODS
     costs: tuple[str, ...] = COSTS
     trials: int = 10
     seed: int = 0
@@ -116,6 +139,9 @@ class CampaignConfig:
     perception: str = "laser"
     samples: int = 100
     max_pushes: int = 15
+    calibration_offsets: tuple[tuple[float, float], ...] = ((0.0, 0.0),)
+    model: str = "thesis"
+    estimator: str = "none"
 
     def __post_init__(self):
         _check_names("material", self.materials, MATERIALS)
@@ -124,6 +150,12 @@ class CampaignConfig:
         _check_names("pusher", (self.pusher,), PUSHERS)
         _check_names("world", (self.world,), WORLDS)
         _check_names("perception", (self.perception,), PERCEPTIONS)
+        _check_names("model", (self.model,), PLANNING_MODELS)
+        _check_names("estimator", (self.estimator,), ESTIMATORS)
+        if "belief" in self.methods and self.estimator != "filter":
+            raise PushlabError("method 'belief' plans on the posterior: it needs --estimator filter")
+        for off in self.calibration_offsets:
+            check_calibration_offset(off)
         if self.trials < 1:
             raise PushlabError(f"--trials must be at least 1, got {self.trials}")
         if self.samples < 1 or self.max_pushes < 1:
@@ -138,26 +170,36 @@ class CampaignConfig:
     def cells(self) -> list[Cell]:
         """Every cell of the grid, physics-based cells first, then the baseline."""
         common = {"pusher": self.pusher, "world": self.world, "perception": self.perception,
-                  "samples": self.samples, "max_pushes": self.max_pushes, "seed": self.seed}
+                  "samples": self.samples, "max_pushes": self.max_pushes, "seed": self.seed,
+                  "model": self.model, "estimator": self.estimator}
         out = []
-        for off in self.cof_offsets:
-            for material in self.materials:
-                for method in self.methods:
-                    if method == "baseline":
-                        continue
-                    for cost in self.costs:
-                        for ds in self.push_distance_sets:
-                            out.append(Cell(material, method, cost, off, ds, **common))
-        if "baseline" in self.methods:
+        for cal in self.calibration_offsets:
             for off in self.cof_offsets:
                 for material in self.materials:
-                    out.append(Cell(material, "baseline", None, off, (), **common))
+                    for method in self.methods:
+                        if method == "baseline":
+                            continue
+                        for cost in self.costs:
+                            for ds in self.push_distance_sets:
+                                out.append(Cell(material, method, cost, off, ds, calibration_offset=cal, **common))
+        if "baseline" in self.methods:
+            for cal in self.calibration_offsets:
+                for off in self.cof_offsets:
+                    for material in self.materials:
+                        out.append(Cell(material, "baseline", None, off, (), calibration_offset=cal, **common))
         return out
 
     def trials_list(self) -> list[tuple[Cell, int]]:
         """Every (cell, trial index), interleaved over cells so partial results span the grid."""
         cells = self.cells()
         return [(c, i) for i in range(self.trials) for c in cells]
+
+
+def planning_model(model: str | None, estimator: str) -> str:
+    """The planning model: as given, else the thesis's model, or the filter's best with the filter."""
+    if model is not None:
+        return model
+    return FILTER_DEFAULT_MODEL if estimator == "filter" else "thesis"
 
 
 def _check_names(what: str, given, allowed) -> None:
@@ -185,12 +227,12 @@ def parse_float(text: str, what: str) -> float:
     return value
 
 
-def parse_cof_offset(text: str) -> tuple[float, float]:
-    """`DX,DY` in m (box frame), for example `0.005,0`."""
+def parse_cof_offset(text: str, flag: str = "--cof-offset") -> tuple[float, float]:
+    """`DX,DY` in m, for example `0.005,0` (`flag` names the option in messages)."""
     parts = text.split(",")
     if len(parts) != 2:
-        raise PushlabError(f"malformed --cof-offset {text!r}: expected DX,DY in m")
-    return (parse_float(parts[0], "--cof-offset"), parse_float(parts[1], "--cof-offset"))
+        raise PushlabError(f"malformed {flag} {text!r}: expected DX,DY in m")
+    return (parse_float(parts[0], flag), parse_float(parts[1], flag))
 
 
 def parse_push_distances(text: str) -> tuple[tuple[float, ...], ...]:

@@ -15,10 +15,12 @@ import time
 
 import numpy as np
 
+from pushlab.estimation import FilterConfig, ParticleFilter
 from pushlab.experiments.config import Cell
-from pushlab.experiments.worlds import make_world
+from pushlab.experiments.worlds import make_world, world_truth
 from pushlab.geometry import Pose
 from pushlab.loop import GOAL, GOAL_TOLERANCE, run_experiment
+from pushlab.models import get_model
 from pushlab.params import ParamPrior
 from pushlab.planner import BaselinePlanner, Planner, PlannerConfig
 
@@ -35,32 +37,42 @@ def make_planner(cell: Cell, shape, prior: ParamPrior, rng: np.random.Generator)
     if cell.method == "baseline":
         return BaselinePlanner(shape)
     config = PlannerConfig(method=cell.method, cost=cell.cost, push_distances=tuple(cell.push_distances),
-                           samples=cell.samples)
+                           samples=cell.samples, model=cell.model)
     return Planner(shape, prior, config, rng)
+
+
+def make_estimator(cell: Cell, shape, prior: ParamPrior, rng: np.random.Generator) -> ParticleFilter | None:
+    """The cell's belief filter (its motion model the planning model), or None for the thesis's loop.
+    The baseline never filters: it plans one long push from the scan."""
+    if cell.estimator == "none" or cell.method == "baseline":
+        return None
+    return ParticleFilter(shape, prior, get_model(cell.model), FilterConfig(), rng)
 
 
 def run_trial(cell_dict: dict, index: int) -> dict:
     """Run trial `index` of the cell given as `Cell.to_dict()`; returns a JSON-ready result.
 
     The result holds the cell hash, the trial index, the seed's entropy, the box outline
-    (object frame, m), the ExperimentRecord as a dict, and the wall time (s, not part of
-    the outcome).
+    (object frame, m), the ExperimentRecord as a dict, the world's true parameters and offsets
+    (`worlds.world_truth`), and the wall time (s, not part of the outcome).
     """
     t0 = time.perf_counter()
     cell = Cell.from_dict(cell_dict)
     seq = cell.trial_seed(index)
-    start_seq, planner_seq, world_seq = seq.spawn(3)
+    start_seq, planner_seq, world_seq, filter_seq = seq.spawn(4)
     start = start_pose(np.random.default_rng(start_seq))
     world, shape = make_world(cell, start, int(world_seq.generate_state(1)[0]))
     prior = ParamPrior.table_4_2(shape.width)
     planner = make_planner(cell, shape, prior, np.random.default_rng(planner_seq))
+    estimator = make_estimator(cell, shape, prior, np.random.default_rng(filter_seq))
     record = run_experiment(world, planner, GOAL, mean_params=prior.mean(), max_pushes=cell.max_pushes,
-                            tolerance=GOAL_TOLERANCE)
+                            tolerance=GOAL_TOLERANCE, estimator=estimator, state_model=get_model(cell.model))
     return {
         "cell_hash": cell.hash,
         "trial_index": int(index),
         "seed": [int(v) for v in seq.entropy],
         "shape": shape.vertices.tolist(),
         "record": record.to_dict(),
+        "truth": world_truth(cell),
         "wall_s": time.perf_counter() - t0,
     }

@@ -4,7 +4,7 @@
 truth is the thesis model itself with the material's friction and mass
 (pushlab.world.materials), tau 0.54 for a flat bottom and 1.0 for corner feet
 (the reading of params.py), the centre of friction at the cell's offset (m,
-box frame), and Gaussian perception noise of 5 mm and 2 deg ("laser") or none
+box frame), the cell's calibration offset, and Gaussian perception noise of 5 mm and 2 deg ("laser") or none
 ("perfect").
 """
 
@@ -19,7 +19,20 @@ from pushlab.geometry import Polygon, Pose
 
 MODEL_WORLD_BOX = (0.10, 0.15)  # m: footprint along the push (object x) and across (object y)
 MODEL_WORLD_NOISE = (0.005, math.radians(2.0))  # m, rad: perception noise of the "laser" ModelWorld
-TAU_BY_SUPPORT = {"grid": 0.54, "feet": 1.0}
+# tau of each support as measured in the MuJoCo world (tests/world: grid 0.549, corner feet 1.00 of R).
+TAU_BY_SUPPORT = {"grid": 0.549, "feet": 1.0}
+
+
+def world_truth(cell: Cell) -> dict:
+    """The world's true parameters and offsets by the filter's names (pushlab.estimation.STATE_NAMES):
+    the material's friction and mass, tau of its support as measured, the centre-of-friction offset
+    (m, box frame) and the calibration offset (m, world frame)."""
+    from pushlab.world.materials import get_material
+
+    m = get_material(cell.material)
+    return {"mu_s": m.mu_s, "mu_p": m.mu_p, "tau": TAU_BY_SUPPORT[m.support], "mass": m.mass,
+            "cof_x": cell.cof_offset[0], "cof_y": cell.cof_offset[1],
+            "offset_x": cell.calibration_offset[0], "offset_y": cell.calibration_offset[1]}
 
 
 def make_world(cell: Cell, start: Pose, seed: int):
@@ -29,7 +42,8 @@ def make_world(cell: Cell, start: Pose, seed: int):
     from pushlab.world import World  # imported late: MuJoCo is only needed here
 
     world = World(material=cell.material, seed=seed, start_pose=start, perception=cell.perception,
-                  actuation_noise=True, pusher=cell.pusher, cof_offset=tuple(cell.cof_offset))
+                  actuation_noise=True, pusher=cell.pusher, cof_offset=tuple(cell.cof_offset),
+                  calibration_offset=tuple(cell.calibration_offset))
     return world, world.shape
 
 
@@ -42,5 +56,6 @@ def _model_world(cell: Cell, start: Pose, seed: int):
     shape = Polygon.box(*MODEL_WORLD_BOX)
     truth = PhysicalParams(m.mu_s, m.mu_p, TAU_BY_SUPPORT[m.support], m.mass, cell.cof_offset[0], cell.cof_offset[1])
     sigma_xy, sigma_theta = MODEL_WORLD_NOISE if cell.perception == "laser" else (0.0, 0.0)
-    world = ModelWorld(shape, start, truth, np.random.default_rng(seed), sigma_xy=sigma_xy, sigma_theta=sigma_theta)
+    world = ModelWorld(shape, start, truth, np.random.default_rng(seed), sigma_xy=sigma_xy, sigma_theta=sigma_theta,
+                       calibration_offset=tuple(cell.calibration_offset))
     return world, shape

@@ -4,29 +4,26 @@ Deterministic for a seed: every random draw (actuation noise, scan phase, pointi
 noise) comes from one `numpy.random.Generator` seeded by `seed`.
 
 Actuation noise (on by default as in the experiments, off in tests): the push
-start gets Gaussian noise of `START_NOISE` m per axis and the direction
+start gets Gaussian noise of `pushlab.push.START_NOISE` m per axis and the direction
 `DIRECTION_NOISE` rad -- the order of a PR2 arm's repeatability under Cartesian
 control of the gripper knuckle.
 """
 
 from __future__ import annotations
 
-import math
 import os
 
 import numpy as np
 
 from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon, Pose
-from pushlab.push import DEFAULT_TIP_RADIUS, Push
+from pushlab.push import DEFAULT_TIP_RADIUS, DIRECTION_NOISE, START_NOISE, Push, check_calibration_offset
 from pushlab.world.pusher import Pusher, TipPusher
 from pushlab.world.scanner import DEFAULT_RANGE_NOISE, LaserScanner
 from pushlab.world.scene import DEFAULT_BOX_SIZE, SceneConfig, build_scene, compile_scene
 from pushlab.world.sim import Sim
 from pushlab.world.tracker import TopFaceTracker
 
-START_NOISE = 0.002  # m, standard deviation per axis of the push start
-DIRECTION_NOISE = math.radians(1.0)  # rad, standard deviation of the push direction
 SCANS_PER_OBSERVATION = 5  # thesis 4.2 averages five perceived poses
 PERCEPTIONS = ("laser", "perfect")
 ORIGIN = Pose(0.0, 0.0, 0.0)
@@ -57,17 +54,20 @@ class World:
     "perfect" (the true pose); actuation_noise: bool; tip_radius (m); box_size
     (width, length, height) in m; support: "grid" | "feet" | None (feet for rubber);
     cof_offset: centre of friction in the object frame (m); pusher: "tip" or a
-    `Pusher` object; video: record frames for `save_gif`.
+    `Pusher` object; video: record frames for `save_gif`; calibration_offset: (dx, dy) m,
+    world frame, a constant error of the robot's calibration: every push's whole path lands
+    displaced by it from where it was commanded, unknown to the planner (thesis 5.1.2).
     """
 
     def __init__(self, material: str = "paper", seed: int = 0, start_pose: Pose = ORIGIN,
                  perception: str = "laser", actuation_noise: bool = True, tip_radius: float = DEFAULT_TIP_RADIUS,
                  box_size=DEFAULT_BOX_SIZE, support: str | None = None, cof_offset=(0.0, 0.0),
                  pusher: str | Pusher = "tip", video: bool = False, range_noise: float = DEFAULT_RANGE_NOISE,
-                 grid_n: int = 6):
+                 grid_n: int = 6, calibration_offset=(0.0, 0.0)):
         if perception not in PERCEPTIONS:
             raise PushlabError(f"unknown perception {perception!r}: allowed {', '.join(PERCEPTIONS)}")
         self.config = SceneConfig.make(material, box_size, support, grid_n, cof_offset)
+        self.calibration_offset = check_calibration_offset(calibration_offset)
         if pusher == "tip":
             pusher = TipPusher(tip_radius)
         elif pusher == "panda":  # the Franka Panda arm (pushlab.world.panda), issue 5
@@ -123,11 +123,13 @@ class World:
         return self._estimate
 
     def noisy(self, push: Push) -> Push:
-        """The push the pusher really makes: start and direction perturbed when actuation noise is on."""
-        if not self.actuation_noise:
-            return push
-        dx, dy = self.rng.normal(0.0, START_NOISE, 2)
-        ddir = self.rng.normal(0.0, DIRECTION_NOISE)
+        """The push the pusher really makes: displaced by the calibration offset, and start and direction
+        perturbed when actuation noise is on."""
+        dx, dy = self.calibration_offset
+        ddir = 0.0
+        if self.actuation_noise:
+            nx, ny = self.rng.normal(0.0, START_NOISE, 2)
+            dx, dy, ddir = dx + nx, dy + ny, self.rng.normal(0.0, DIRECTION_NOISE)
         return Push((push.start[0] + dx, push.start[1] + dy), push.direction + ddir, push.distance)
 
     def execute(self, push: Push) -> str | None:
