@@ -2,11 +2,12 @@
 
 Protocol (thesis 4.1): the box starts at x ~ U(-1, 1) cm, y ~ U(-2, 2) cm,
 theta 0 (world frame); the goal is (0.20 m, 0, 0); the loop stops by machine
-termination (perceived distance < 0.03), by a fault (manual termination: an
+termination (perceived distance < 0.03, or with the particle filter the
+posterior's P(distance < 0.03) >= 0.85), by a fault (manual termination: an
 unwanted contact or a failed motion plan, the faulted push then being left out
 of the accuracy figures), or after `max_pushes`. The trial's SeedSequence is
-spawned into three streams: the start pose, the planner's parameter samples,
-and the world's own noise.
+spawned into four streams: the start pose, the planner's parameter samples,
+the world's own noise, and the filter's particles.
 """
 
 from __future__ import annotations
