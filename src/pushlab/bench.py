@@ -90,6 +90,30 @@ def planning_pushes(n_samples: int = 100, seed: int = 0):
     return planner.rollout_batch(POSE, cands, samples) + (pushes, samples.params)
 
 
+def filter_ms(model_name: str, particles: int = 1000, repeats: int = 15) -> float:
+    """Median time (ms) of one belief-filter update (motion update of every particle through the model,
+    then the measurement update) with `particles` particles from the same first-scan belief, after one
+    warm-up."""
+    from pushlab.estimation import FilterConfig, ParticleFilter
+    from pushlab.models import get_model
+    from pushlab.push import Push
+
+    est = ParticleFilter(Polygon.box(*BOX), ParamPrior.table_4_2(BOX[0]), get_model(model_name),
+                         FilterConfig(particles=particles), np.random.default_rng(0))
+    push = Push((POSE.x - BOX[0] / 2 - 0.015, POSE.y), 0.0, 0.05)
+
+    est.initialize(POSE)
+    start = (est.poses.copy(), est.states.copy(), est.weights.copy())
+
+    def step():
+        est.poses, est.states, est.weights = (a.copy() for a in start)  # every update from the same belief
+        est.predict(push)
+        est.update(Pose(POSE.x + 0.04, POSE.y, POSE.theta))
+
+    step()
+    return _median_ms(step, repeats)
+
+
 def model_rollouts_per_s(model_name: str, batch, repeats: int = 7) -> float:
     from pushlab.models import get_model
 
@@ -180,6 +204,8 @@ def run_all(progress=None, mujoco_pushes: int = 5, reference_pushes: int = 300, 
         scaling["candidates"][name] = {str(k * k + 1): plan_ms(name, 7, num_locations=k, num_angles=k)
                                        for k in (5, 10, 20) if base * (k * k + 1) / 101 < 3000}
     out["scaling"] = scaling
+    say("belief filter: one update of 1000 particles")
+    out["filter_ms"] = {name: filter_ms(name, 1000, repeats) for name in models if out["plan_ms"][name] is not None}
     out["warmup_s"] = warm_s
     out["machine"] = machine()
     out["notes"] = notes
@@ -209,6 +235,8 @@ def table(res: dict) -> str:
         for name, row in sc.get(axis, {}).items():
             cells = ", ".join(f"{k}: {v:.1f} ms" for k, v in row.items())
             lines.append(f"plan vs {label}, {name}: {cells}")
+    for name, ms in res.get("filter_ms", {}).items():
+        lines.append(f"belief filter, one update of 1000 particles, {name}: {ms:.1f} ms")
     for k, v in res.get("notes", {}).items():
         lines.append(f"note ({k}): {v}")
     return "\n".join(lines)

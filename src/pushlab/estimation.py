@@ -113,15 +113,15 @@ def run_up_starts(shape: Polygon, poses: np.ndarray, starts: np.ndarray, directi
     (B, 3)) moved back along its push line until clear, the stroke lengthened by as much: the real tip
     runs up to the object from behind its start, so the push still meets the object where it is."""
     starts, distances = starts.copy(), distances.copy()
-    unit = np.stack([np.cos(directions), np.sin(directions)], axis=1)
-    for _ in range(8):
-        gap = _gaps(shape, poses, starts) - tip_radius
+    idx = np.arange(len(starts))
+    for _ in range(8):  # each pass backs the still-overlapping tips off by their depth and 2 mm
+        gap = _gaps(shape, poses[idx], starts[idx]) - tip_radius
         short = gap < 1e-6
         if not np.any(short):
             break
-        back = np.where(short, -gap + 0.002, 0.0)
-        starts -= back[:, None] * unit
-        distances += back
+        idx, back = idx[short], -gap[short] + 0.002
+        starts[idx] -= back[:, None] * np.stack([np.cos(directions[idx]), np.sin(directions[idx])], axis=1)
+        distances[idx] += back
     return starts, distances
 
 
