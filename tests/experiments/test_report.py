@@ -67,3 +67,24 @@ def test_same_seed_same_numbers_other_seed_other_numbers(tmp_path):
 def test_report_of_a_missing_store_is_bad_input(tmp_path, capsys):
     assert run_cli("report", str(tmp_path / "none.sqlite"), "--out", str(tmp_path / "r")) == 2
     assert "no result store" in capsys.readouterr().err
+
+
+def test_belief_campaign_reports_what_the_filter_learned(tmp_path, capsys):
+    store, out = tmp_path / "belief.sqlite", tmp_path / "report"
+    assert run_cli("campaign", "--out", str(store), "--trials", "2", "--materials", "paper,rubber", "--methods",
+                   "belief", "--estimator", "filter", "--model", "thesis", "--costs", "distance", "--workers", "1",
+                   "--calibration-offset", "0.01,0", *FAST) == 0
+    capsys.readouterr()
+    assert run_cli("report", str(store), "--out", str(out), "--json") == 0
+    summary = json.loads(capsys.readouterr().out)
+    table = summary["tables"]["belief_parameters"]
+    assert [row[0] for row in table["rows"]] == ["overall", "paper", "rubber"]
+    assert table["rows"][0][2] == 4 and len(table["rows"][0]) == len(table["columns"])
+    for cell in table["rows"][0][3:]:
+        assert cell["mean"] >= 0 and cell["sd"] > 0
+    trials = build(store)["trials"]
+    assert all(t["truth"]["offset_x"] == 0.01 for t in trials)
+    assert all(p["belief"]["params"].keys() >= {"offset_x", "offset_y", "tau"} for t in trials
+               for p in t["record"]["pushes"])
+    assert "The belief: parameters over the pushes" in (out / "report.html").read_text()
+    assert (out / "figures" / "belief_parameters.png").stat().st_size > 10_000

@@ -12,6 +12,7 @@ import html
 import json
 from pathlib import Path
 
+from pushlab.experiments import belief_report as br
 from pushlab.experiments import tables as tb
 from pushlab.experiments.figures import all_figures
 from pushlab.experiments.store import ResultStore
@@ -48,6 +49,9 @@ def build(store_path) -> dict:
         store.close()
     tables = tb.build_tables(trials)
     effects = tb.effect_tables(trials)
+    belief = br.parameter_table(trials)
+    if belief is not None:
+        effects["belief_parameters"] = belief
     return {"meta": meta, "trials": trials, "overall": tb.overall(trials), "tables": tables, "effects": effects,
             "terminations": tb.termination_table(trials)}
 
@@ -102,6 +106,9 @@ def write_report(store_path, out_dir) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     data = build(store_path)
     figures = all_figures(data["trials"], figdir)
+    belief_fig = br.posterior_figure(data["trials"], figdir)
+    if belief_fig is not None:
+        figures.append(("The belief: parameters over the pushes, beside the truth", belief_fig))
     ov = data["overall"]
     intro = [f"Campaign: {_campaign_line(data)}.", f"Stored trials: {len(data['trials'])}.", SPREAD_NOTE,
              "Accuracy compares the predicted pose with the perceived one (as the thesis) and, in the "
