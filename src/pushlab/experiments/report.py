@@ -95,7 +95,8 @@ def _sections(data: dict):
 
 def _campaign_line(data: dict) -> str:
     c = data["meta"].get("campaign", {})
-    keys = ("world", "pusher", "perception", "seed", "trials", "samples", "cof_offsets", "push_distance_sets")
+    keys = ("world", "pusher", "perception", "model", "estimator", "seed", "trials", "samples", "cof_offsets",
+            "calibration_offsets", "push_distance_sets")
     return ", ".join(f"{k}={c[k]}" for k in keys if k in c)
 
 

@@ -40,6 +40,11 @@ def baseline(trials):
     return [t for t in trials if t["cell"]["method"] == "baseline"]
 
 
+def method_order(trials) -> tuple[str, ...]:
+    """The thesis's two methods, and the belief method when some trial used it."""
+    return METHOD_ORDER + (("belief",) if any(t["cell"]["method"] == "belief" for t in trials) else ())
+
+
 def by(trials, key: str, order) -> list[tuple[str, list]]:
     """Groups of trials by cell field `key`, in `order` (groups with no trials kept, empty)."""
     return [(g, [t for t in trials if t["cell"][key] == g]) for g in order]
@@ -117,7 +122,7 @@ def build_tables(trials: list[dict]) -> dict[str, dict]:
     t = {}
     acc_note = "Error = observed - predicted pose after each push; a faulted push is left out (4.1.2)."
     t["4.3"] = _grouped("4.3", ACC_COLS, overall, _acc_row, tn.TABLE_4_3, _thesis_acc, acc_note)
-    t["4.4"] = _grouped("4.4", ACC_COLS, by(phys, "method", METHOD_ORDER), _acc_row, tn.TABLE_4_4, _thesis_acc,
+    t["4.4"] = _grouped("4.4", ACC_COLS, by(phys, "method", method_order(phys)), _acc_row, tn.TABLE_4_4, _thesis_acc,
                         "sampling = the 'bad scenario' (every parameter sampled), mean = the 'good scenario'.")
     t["4.5"] = _grouped("4.5", ACC_COLS, by(phys, "cost", COST_ORDER), _acc_row, tn.TABLE_4_5, _thesis_acc)
     t["4.6"] = _grouped("4.6", ACC_COLS, by(phys, "material", MATERIAL_ORDER), _acc_row, tn.TABLE_4_6,
@@ -125,7 +130,7 @@ def build_tables(trials: list[dict]) -> dict[str, dict]:
     succ_note = ("Final pose: after the last push, or before the faulted push of a manually terminated trial "
                  "(4.1.2).")
     t["4.7"] = _grouped("4.7", SUCCESS_COLS, overall, _success_row, tn.TABLE_4_7, _thesis_success, succ_note)
-    t["4.8"] = _grouped("4.8", SUCCESS_COLS, by(phys, "method", METHOD_ORDER), _success_row, tn.TABLE_4_8,
+    t["4.8"] = _grouped("4.8", SUCCESS_COLS, by(phys, "method", method_order(phys)), _success_row, tn.TABLE_4_8,
                         _thesis_success)
     t["4.9"] = _grouped("4.9", SUCCESS_COLS, by(phys, "cost", COST_ORDER), _success_row, tn.TABLE_4_9,
                         _thesis_success)
@@ -134,7 +139,7 @@ def build_tables(trials: list[dict]) -> dict[str, dict]:
     len_note = ("ours: machine-terminated trials only (as the thesis); ours (true pose): pushes until the true "
                 "pose first came within 0.03, over the trials where it did.")
     t["4.11"] = _grouped("4.11", LENGTH_COLS, overall, _length_row, tn.TABLE_4_11, _thesis_length, len_note)
-    t["4.12"] = _grouped("4.12", LENGTH_COLS, by(phys, "method", METHOD_ORDER), _length_row, tn.TABLE_4_12,
+    t["4.12"] = _grouped("4.12", LENGTH_COLS, by(phys, "method", method_order(phys)), _length_row, tn.TABLE_4_12,
                          _thesis_length)
     t["4.13"] = _grouped("4.13", LENGTH_COLS, by(phys, "cost", COST_ORDER), _length_row, tn.TABLE_4_13,
                          _thesis_length)
@@ -143,9 +148,9 @@ def build_tables(trials: list[dict]) -> dict[str, dict]:
     cost_note = "Safety-cost trials only; cost = the safety cost (4.3.2) of the pose after each counted push."
     t["4.15"] = _grouped("4.15", COST_COLS, [("overall", safety)], _cost_row, tn.TABLE_4_15,
                          lambda g, d: [g, "thesis", d[0], d[1], d[2]], cost_note)
-    t["4.16"] = _grouped("4.16", COST_COLS, by(safety, "method", METHOD_ORDER), _cost_row, tn.TABLE_4_16,
+    t["4.16"] = _grouped("4.16", COST_COLS, by(safety, "method", method_order(safety)), _cost_row, tn.TABLE_4_16,
                          lambda g, d: [g, "thesis", d[0], d[1], d[2]], cost_note)
-    t["4.17"] = _grouped("4.17", OUTSIDE_COLS, by(safety, "method", METHOD_ORDER), _outside_row, tn.TABLE_4_17,
+    t["4.17"] = _grouped("4.17", OUTSIDE_COLS, by(safety, "method", method_order(safety)), _outside_row, tn.TABLE_4_17,
                          lambda g, d: [g, "thesis", d[0], d[1], d[2]],
                          "outside: trials with at least one observation (start or after a push) outside "
                          "|y| <= 0.02 m; length: their mean number of such observations.")
@@ -208,13 +213,14 @@ def _effect(title, groups):
 def termination_table(trials: list[dict]) -> dict:
     """How each method's trials ended: machine termination, manual termination (fault), push limit."""
     rows = []
-    for method in ("sampling", "mean", "baseline"):
+    for method in (*method_order(trials), "baseline"):
         ts = [t for t in trials if t["cell"]["method"] == method]
         if ts:
             k = stats.terminations(ts)
             rows.append([method, "ours", len(ts), k["machine"], k["manual"], k["limit"]])
     return {"title": "How the trials ended", "columns": ["group", "source", "trials", "machine", "manual", "limit"],
-            "rows": rows, "note": "machine: perceived distance < 0.03; manual: a fault (4.1.2); limit: 15 pushes."}
+            "rows": rows, "note": "machine: perceived distance < 0.03 (with the belief filter: posterior "
+                                  "P(distance < 0.03) >= 0.85); manual: a fault (4.1.2); limit: the push limit."}
 
 
 def overall(trials: list[dict]) -> dict:
