@@ -30,6 +30,7 @@ import numpy as np
 
 from pushlab.errors import PushlabError
 from pushlab.estimation import ESTIMATORS
+from pushlab.models import MODEL_NAMES
 from pushlab.push import check_calibration_offset
 
 MATERIALS = ("paper", "acrylic", "cotton", "rubber")
@@ -39,7 +40,7 @@ COSTS = ("distance", "safety")
 PUSHERS = ("tip", "panda")
 WORLDS = ("mujoco", "model")
 PERCEPTIONS = ("laser", "perfect")
-PLANNING_MODELS = ("thesis", "limit-surface")
+PLANNING_MODELS = MODEL_NAMES
 # The model the belief filter works best with (the planner's and the filter's motion model when
 # `--estimator filter` is given without `--model`); the thesis loop keeps the thesis model.
 FILTER_DEFAULT_MODEL = "limit-surface"
