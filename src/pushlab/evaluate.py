@@ -156,13 +156,18 @@ def predict(model, replay: Replay, mu_p, tau, index=None) -> np.ndarray:
     return out.poses
 
 
+def _tau_in_range(grid: np.ndarray) -> np.ndarray:
+    """A tau grid clipped to tau's range [0, 1] (a fraction, see `pushlab.params`), repeats dropped."""
+    return np.unique(np.clip(grid, 0.0, 1.0))
+
+
 def fit(model, replay: Replay, train: np.ndarray) -> tuple[float, float]:
     """Coarse-to-fine grid search of (mu_p, tau) minimising mean mm + mean deg on the training pushes:
     the MU_GRID x TAU_SCALE_GRID grid, then FIT_REFINEMENTS - 1 grids of 5 x 5 spanning one coarse cell
     each side of the best point so far (halved each time)."""
     truth = replay.group.final_pose[train]
     best = (np.inf, float(replay.group.mu), replay.tau)
-    mu_grid, tau_grid = MU_GRID, TAU_SCALE_GRID * replay.tau
+    mu_grid, tau_grid = MU_GRID, _tau_in_range(TAU_SCALE_GRID * replay.tau)
     dmu = np.diff(mu_grid[:2])[0]
     for level in range(FIT_REFINEMENTS):
         mus, taus = (a.ravel() for a in np.meshgrid(mu_grid, tau_grid, indexing="ij"))
@@ -175,7 +180,7 @@ def fit(model, replay: Replay, train: np.ndarray) -> tuple[float, float]:
         mu_grid = np.unique(np.clip(np.linspace(best[1] - dmu, best[1] + dmu, 5), 0.0, None))
         # tau around its best point, in ratio: the coarse grid is geometric.
         ratio = (TAU_SCALE_GRID[1] / TAU_SCALE_GRID[0]) ** (0.5 ** level)
-        tau_grid = best[2] * ratio ** np.linspace(-1.0, 1.0, 5)
+        tau_grid = _tau_in_range(best[2] * ratio ** np.linspace(-1.0, 1.0, 5))
         dmu /= 2.0
     return best[1], best[2]
 

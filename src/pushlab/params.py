@@ -21,6 +21,19 @@ GRAVITY = 9.81  # m/s^2
 
 PARAM_NAMES = ("mu_s", "mu_p", "tau", "mass", "cof_x", "cof_y")
 
+# (name, low, high, allowed) of the parameters with a physical range; tau is a fraction (module docstring).
+_BOUNDS = (("mu_s", 0.0, np.inf, "a finite friction coefficient >= 0"),
+           ("mu_p", 0.0, np.inf, "a finite friction coefficient >= 0"),
+           ("tau", 0.0, 1.0, "a fraction in [0, 1]"),
+           ("mass", 0.0, np.inf, "a finite mass > 0 kg"))
+
+
+def _shown(value: np.ndarray, bad: np.ndarray):
+    """A parameter's value for a message: the number, or the first offending entry of a batch."""
+    if value.ndim == 0:
+        return float(value)
+    return f"{float(value.reshape(-1)[int(np.argmax(bad.reshape(-1)))])} (one of {value.size})"
+
 
 @dataclass(frozen=True)
 class PhysicalParams:
@@ -40,14 +53,25 @@ class PhysicalParams:
     cof_y: float | np.ndarray
 
     def __post_init__(self):
-        for name, low in (("mu_s", 0.0), ("mu_p", 0.0), ("tau", 0.0), ("mass", 0.0)):
+        for name, low, high, allowed in _BOUNDS:
             value = np.asarray(getattr(self, name), float)
-            if not np.all(np.isfinite(value)) or np.any(value < low) or (name == "mass" and np.any(value <= 0)):
-                allowed = "> 0 kg" if name == "mass" else ">= 0"
-                raise PushlabError(f"{name} must be finite and {allowed}, got {value.tolist()}")
+            bad = ~np.isfinite(value) | (value < low) | (value > high) | ((value <= 0) if name == "mass" else False)
+            if np.any(bad):
+                raise PushlabError(f"{name} must be {allowed}, got {_shown(value, bad)}")
         for name in ("cof_x", "cof_y"):
-            if not np.all(np.isfinite(np.asarray(getattr(self, name), float))):
-                raise PushlabError(f"{name} must be finite")
+            value = np.asarray(getattr(self, name), float)
+            if not np.all(np.isfinite(value)):
+                raise PushlabError(f"{name} must be a finite number of m, got {_shown(value, ~np.isfinite(value))}")
+
+    def check_cof_inside(self, shape) -> None:
+        """Refuse a centre of friction outside `shape` (a Polygon, object frame): the support is the
+        object's bottom, so its centre of friction lies within the outline."""
+        cof = np.stack(np.broadcast_arrays(np.asarray(self.cof_x, float), np.asarray(self.cof_y, float)), axis=-1)
+        outside = np.asarray(shape.signed_distance(cof.reshape(-1, 2))) > 0
+        if np.any(outside):
+            x, y = cof.reshape(-1, 2)[int(np.argmax(outside))]
+            raise PushlabError(f"centre of friction cof_x={x:g}, cof_y={y:g} m lies outside the object "
+                               f"{shape.name}: it must be inside its outline (object frame)")
 
     def as_arrays(self, size: int) -> PhysicalParams:
         """The same parameters broadcast to arrays of shape (size,)."""

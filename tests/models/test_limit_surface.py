@@ -190,6 +190,14 @@ def test_tip_meets_the_contact_exactly_and_goes_round_a_corner():
     assert "SLIDING_RIGHT" in out.mode_sequence(0) or "SLIDING_LEFT" in out.mode_sequence(0)
 
 
+def _cof_inside(shape, rng, n):
+    """(n, 2) centres of friction within 5 mm of the origin, those outside the outline (refused) moved to the
+    centroid."""
+    cof = np.column_stack([rng.uniform(-0.005, 0.005, n), rng.uniform(-0.005, 0.005, n)])
+    cof[shape.signed_distance(cof) >= 0] = shape.centroid
+    return cof
+
+
 @settings(max_examples=30, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1))
 def test_random_valid_pushes_give_finite_poses_and_the_tip_never_ends_inside(seed):
@@ -204,8 +212,10 @@ def test_random_valid_pushes_give_finite_poses_and_the_tip_never_ends_inside(see
     starts = poses[:, :2] + 0.2 * np.column_stack([np.cos(bearing), np.sin(bearing)])
     dirs = bearing + np.pi + rng.uniform(-0.4, 0.4, n)
     dist = rng.uniform(0.0, 0.3, n)
-    params = PhysicalParams(rng.uniform(0.2, 0.5, n), rng.uniform(0.0, 1.0, n), rng.uniform(0.05, 1.0, n),
-                            rng.uniform(0.1, 0.5, n), rng.uniform(-0.005, 0.005, n), rng.uniform(-0.005, 0.005, n))
+    mu_s, mu_p, tau, mass = (rng.uniform(0.2, 0.5, n), rng.uniform(0.0, 1.0, n), rng.uniform(0.05, 1.0, n),
+                             rng.uniform(0.1, 0.5, n))
+    cof = _cof_inside(shape, rng, n)
+    params = PhysicalParams(mu_s, mu_p, tau, mass, cof[:, 0], cof[:, 1])
     model = LimitSurfaceModel(step=0.002, torque_from="tau" if seed % 2 else "pressure")
     out = model.rollout(shape, poses, starts, dirs, dist, params, R_TIP)
     assert np.all(np.isfinite(out.poses))
@@ -251,8 +261,9 @@ def _random_batch(seed, n=24):
     starts = poses[:, :2] + 0.12 * np.column_stack([np.cos(bearing), np.sin(bearing)])
     dirs = bearing + np.pi + rng.uniform(-0.4, 0.4, n)
     dist = rng.uniform(0.0, 0.12, n)
-    params = PhysicalParams(0.3, rng.uniform(0.0, 1.0, n), rng.uniform(0.05, 1.0, n), 0.2,
-                            rng.uniform(-0.005, 0.005, n), rng.uniform(-0.005, 0.005, n))
+    mu_p, tau = rng.uniform(0.0, 1.0, n), rng.uniform(0.05, 1.0, n)
+    cof = _cof_inside(shape, rng, n)
+    params = PhysicalParams(0.3, mu_p, tau, 0.2, cof[:, 0], cof[:, 1])
     return shape, poses, starts, dirs, dist, params
 
 

@@ -63,7 +63,10 @@ def _pushes(shape: Polygon, n: int, seed: int):
         mu_s=rng.uniform(0.1, 0.8, n), mu_p=rng.uniform(0.0, 1.2, n),
         tau=np.where(rng.random(n) < 0.1, 0.0, rng.uniform(0.0, 1.0, n)), mass=rng.uniform(0.1, 0.6, n),
         cof_x=rng.uniform(-0.02, 0.02, n), cof_y=rng.uniform(-0.02, 0.02, n))
-    return poses, starts, dirs, dists, params
+    # A centre of friction outside the outline is refused: those drawn outside move to the centroid.
+    cof = np.column_stack([params.cof_x, params.cof_y])
+    cof[shape.signed_distance(cof) >= 0] = shape.centroid
+    return poses, starts, dirs, dists, params.with_values(cof_x=cof[:, 0], cof_y=cof[:, 1])
 
 
 def _reference(shape, poses, starts, dirs, dists, params, step=None):

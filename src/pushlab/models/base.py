@@ -31,6 +31,12 @@ MODE_NAMES = (
 NO_CONTACT, TRANSLATION_AND_ROTATION, ROTATION_ONLY, TRANSLATION_ONLY, RESTING = range(5)
 STICKING, SLIDING_LEFT, SLIDING_RIGHT = range(5, 8)
 
+# Longest push a model accepts (m): a table-top push is centimetres; the bound keeps every compiled
+# loop and every mode record finite whatever the input.
+MAX_PUSH_DISTANCE = 1.0
+# A tip centre this much (m) closer to the outline than the tip radius counts as starting inside.
+START_INSIDE_TOL = 1e-9
+
 
 @dataclass
 class Rollout:
@@ -41,11 +47,14 @@ class Rollout:
         because the model's mode would have let the tip enter it.
     modes: (B, S) mode codes, one per integration step or exact segment (padded with -1), when
         recorded, else None; `mode_sequence` collapses repeats.
+    starts_inside: (B,) bool, the pushes whose tip disc started overlapping the object (their
+        result is the model's no-penetration rule shoving the box out, not a push), else None.
     """
 
     poses: np.ndarray
     slip_rule_steps: np.ndarray
     modes: np.ndarray | None = None
+    starts_inside: np.ndarray | None = None
 
     def mode_sequence(self, i: int = 0) -> list[str]:
         """Mode names pushed through by push i, in order, repeats collapsed."""
@@ -80,6 +89,47 @@ class PushModel(Protocol):
         """Push B objects: poses (B, 3), tip starts (B, 2) world m, directions (B,) rad,
         distances (B,) m, params arrays of shape (B,)."""
         ...
+
+
+def check_batch(shape: Polygon, poses, starts, directions, distances, params: PhysicalParams, tip_radius: float):
+    """Validated rollout inputs as float arrays poses (B, 3), starts (B, 2), directions (B,), distances (B,).
+
+    directions and distances may be one value for the whole batch; params must have 1 or B entries.
+    Refuses (PushlabError) non-finite values, mismatched shapes, negative distances or tip radius,
+    pushes longer than MAX_PUSH_DISTANCE, and a centre of friction outside the shape.
+    """
+    poses = np.array(poses, float, ndmin=2)
+    starts = np.array(starts, float, ndmin=2)
+    n = len(poses)
+    directions, distances = np.asarray(directions, float), np.asarray(distances, float)
+    for label, arr in (("directions", directions), ("distances", distances)):
+        if arr.size not in (1, n) or arr.ndim > 1:
+            raise PushlabError(f"{label} must have shape ({n},) (one per pose) or be one value, got {arr.shape}")
+    directions = np.broadcast_to(directions.reshape(-1), (n,))
+    distances = np.broadcast_to(distances.reshape(-1), (n,))
+    for label, arr, shp in (("poses", poses, (n, 3)), ("starts", starts, (n, 2))):
+        if arr.shape != shp:
+            raise PushlabError(f"{label} must have shape {shp}, got {arr.shape}")
+    for label, arr in (("poses", poses), ("starts", starts), ("directions", directions), ("distances", distances)):
+        if not np.all(np.isfinite(arr)):
+            raise PushlabError(f"{label} must be finite, got {arr[~np.isfinite(arr)].reshape(-1)[0]}")
+    if np.any(distances < 0) or np.any(distances > MAX_PUSH_DISTANCE):
+        bad = distances[(distances < 0) | (distances > MAX_PUSH_DISTANCE)][0]
+        raise PushlabError(f"push distance {bad:g} m is outside the allowed [0, {MAX_PUSH_DISTANCE:g}] m")
+    if not (np.isfinite(tip_radius) and tip_radius >= 0):
+        raise PushlabError(f"tip radius must be a finite number >= 0 m, got {tip_radius}")
+    if len(params) not in (1, n):
+        raise PushlabError(f"params must hold 1 or {n} parameter sets (one per pose), got {len(params)}")
+    params.check_cof_inside(shape)
+    return poses, starts, directions, distances
+
+
+def starts_inside(shape: Polygon, poses: np.ndarray, starts: np.ndarray, tip_radius: float) -> np.ndarray:
+    """(B,) bool: which tip discs (centres `starts`, world m) start overlapping the object at `poses` (B, 3)."""
+    c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+    d = starts - poses[:, :2]
+    local = np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], axis=1)
+    return np.asarray(shape.signed_distance(local)) < tip_radius - START_INSIDE_TOL
 
 
 def check_start_outside(shape: Polygon, pose: Pose, push: Push, tip_radius: float) -> None:

@@ -34,7 +34,15 @@ import numpy as np
 
 from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon
-from pushlab.models.base import NO_CONTACT, SLIDING_LEFT, SLIDING_RIGHT, STICKING, Rollout
+from pushlab.models.base import (
+    NO_CONTACT,
+    SLIDING_LEFT,
+    SLIDING_RIGHT,
+    STICKING,
+    Rollout,
+    check_batch,
+    starts_inside,
+)
 from pushlab.models.contact import first_contact_distance, nearest_boundary
 from pushlab.params import PhysicalParams
 from pushlab.push import DEFAULT_TIP_RADIUS
@@ -193,21 +201,9 @@ class LimitSurfaceModel:
                 tip_radius: float):
         """Validated inputs: poses (B, 3), starts (B, 2), directions (B,), distances (B,), cof (B, 2),
         c (B,) and mu_p (B,) as float arrays; raises PushlabError on bad input."""
-        poses = np.array(poses, float, ndmin=2)
-        starts = np.array(starts, float, ndmin=2)
-        directions = np.atleast_1d(np.asarray(directions, float))
-        distances = np.atleast_1d(np.asarray(distances, float))
+        poses, starts, directions, distances = check_batch(shape, poses, starts, directions, distances, params,
+                                                           tip_radius)
         n = len(poses)
-        for label, arr, shp in (("poses", poses, (n, 3)), ("starts", starts, (n, 2)),
-                                ("directions", directions, (n,)), ("distances", distances, (n,))):
-            if arr.shape != shp:
-                raise PushlabError(f"{label} must have shape {shp}, got {arr.shape}")
-            if not np.all(np.isfinite(arr)):
-                raise PushlabError(f"{label} must be finite")
-        if np.any(distances < 0):
-            raise PushlabError("push distances must be >= 0 m")
-        if not (np.isfinite(tip_radius) and tip_radius >= 0):
-            raise PushlabError(f"tip radius must be a finite number >= 0 m, got {tip_radius}")
         params = params.as_arrays(n) if len(params) != n else params
         cof = np.stack([np.broadcast_to(np.asarray(params.cof_x, float), (n,)),
                         np.broadcast_to(np.asarray(params.cof_y, float), (n,))], axis=1)
@@ -252,7 +248,8 @@ class LimitSurfaceModel:
             if used > cap:
                 raise RuntimeError(f"mode record overflow: {used} segments > {cap}")
             modes = modes[:, :used]
-        return Rollout(poses=out, slip_rule_steps=slips, modes=modes if record_modes else None)
+        return Rollout(poses=out, slip_rule_steps=slips, modes=modes if record_modes else None,
+                       starts_inside=starts_inside(shape, poses, starts, tip_radius))
 
     def rollout_numpy(self, shape: Polygon, poses, starts, directions, distances, params: PhysicalParams,
                       tip_radius: float = DEFAULT_TIP_RADIUS, record_modes: bool = False) -> Rollout:

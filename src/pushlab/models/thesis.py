@@ -44,8 +44,9 @@ import math
 
 import numpy as np
 
+from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon
-from pushlab.models.base import Rollout
+from pushlab.models.base import Rollout, check_batch, starts_inside
 from pushlab.params import GRAVITY, PhysicalParams
 from pushlab.push import DEFAULT_TIP_RADIUS
 
@@ -53,6 +54,7 @@ DEFAULT_STEP = 0.001  # m of tip travel per integration step in contact
 CONTACT_TOL = 1e-9  # m: a tip centre this close to the offset boundary is in contact
 PENETRATION_COUNT_TOL = 1e-9  # m: smaller corrections are round-off, not counted
 MAX_TURN = math.radians(10.0)  # rad: a TRANSLATION_AND_ROTATION segment turns the box at most this much
+STEP_RANGE = (1e-5, 0.01)  # m: allowed integration steps (the finest keeps a 1 m push at 10^5 steps)
 
 
 class ThesisModel:
@@ -64,6 +66,9 @@ class ThesisModel:
     name = "thesis"
 
     def __init__(self, step: float = DEFAULT_STEP):
+        low, high = STEP_RANGE
+        if not (math.isfinite(step) and low <= step <= high):
+            raise PushlabError(f"step must be in [{low:g}, {high:g}] m, got {step}")
         self.step = step
 
     def rollout(self, shape: Polygon, poses, starts, directions, distances, params: PhysicalParams,
@@ -71,11 +76,9 @@ class ThesisModel:
         """Push B objects; see `pushlab.models.base.PushModel.rollout` (SI units, world frame)."""
         from pushlab.models.thesis_kernel import rollout_batch
 
-        pose = np.ascontiguousarray(np.asarray(poses, dtype=float).reshape(-1, 3))
+        pose, tip, dirs, dists = (np.ascontiguousarray(a) for a in check_batch(
+            shape, poses, starts, directions, distances, params, tip_radius))
         n = len(pose)
-        tip = np.ascontiguousarray(np.asarray(starts, dtype=float).reshape(n, 2))
-        dirs = np.ascontiguousarray(np.broadcast_to(np.asarray(directions, dtype=float).reshape(-1), (n,)))
-        dists = np.ascontiguousarray(np.broadcast_to(np.asarray(distances, dtype=float).reshape(-1), (n,)))
         prm = params.as_arrays(n)
         cols = [np.ascontiguousarray(getattr(prm, f), dtype=float)
                 for f in ("mu_s", "mu_p", "tau", "mass", "cof_x", "cof_y")]
@@ -95,4 +98,5 @@ class ThesisModel:
             if used > modes.shape[1]:
                 raise RuntimeError(f"mode record overflow: {used} steps > {modes.shape[1]}")
             modes = modes[:, :used]
-        return Rollout(poses=out, slip_rule_steps=slips, modes=modes if record_modes else None)
+        return Rollout(poses=out, slip_rule_steps=slips, modes=modes if record_modes else None,
+                       starts_inside=starts_inside(shape, pose, tip, tip_radius))
