@@ -1,7 +1,7 @@
 """The `pushlab` command: one sub-command per module in `pushlab.commands`.
 
 Each command module defines HELP, `add_arguments(parser)` and `run(args) -> int`.
-Bad input (a PushlabError) prints one line on stderr and exits 2.
+Bad input (a PushlabError) prints one line on stderr and exits 2; `--help` shows every default.
 """
 
 from __future__ import annotations
@@ -10,6 +10,7 @@ import argparse
 import importlib
 import re
 import sys
+from importlib.metadata import version
 
 from pushlab.errors import PushlabError
 
@@ -17,14 +18,30 @@ COMMANDS = ("demo", "predict", "campaign", "report", "evaluate", "bench")
 
 
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("formatter_class", _DefaultsFormatter)
+        super().__init__(*args, **kwargs)
+
     def error(self, message):  # one line, exit 2, as for every other bad input
         print(f"pushlab: error: {message}", file=sys.stderr)
         raise SystemExit(2)
 
 
+class _DefaultsFormatter(argparse.HelpFormatter):
+    """Appends "(default: X)" to an option's help unless the help already names its default;
+    flags (default False) and options without a default are left as written."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if "default" in text or action.default in (None, False, argparse.SUPPRESS) or not action.option_strings:
+            return text
+        return f"{text} (default: %(default)s)"
+
+
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     """The parser; with `only`, just that command's module is imported (heavy modules load lazily)."""
     parser = _Parser(prog="pushlab", description="Planar pushing with a physics-based model.")
+    parser.add_argument("--version", action="version", version=f"pushlab {version('pushlab')}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     for name in COMMANDS:
         if only is not None and name != only:
@@ -52,6 +69,7 @@ def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     command = argv[0] if argv and argv[0] in COMMANDS else None
     args = build_parser(command).parse_args(_attach_negative_values(argv))
+    args.argv = list(argv)  # as typed, for messages that repeat the command (campaign's --resume hint)
     try:
         return int(args.run(args) or 0)
     except PushlabError as exc:

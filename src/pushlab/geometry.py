@@ -32,6 +32,10 @@ class Pose:
     y: float
     theta: float
 
+    def __post_init__(self):
+        if not all(math.isfinite(v) for v in (self.x, self.y, self.theta)):
+            raise PushlabError(f"pose must be finite, got ({self.x}, {self.y}, {self.theta})")
+
     def as_array(self) -> np.ndarray:
         return np.array([self.x, self.y, self.theta], dtype=float)
 

@@ -5,8 +5,10 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shlex
 import sys
 import time
+from pathlib import Path
 
 from pushlab.errors import PushlabError
 from pushlab.experiments.config import (
@@ -29,7 +31,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", required=True, help="result store (SQLite); refused if it exists, unless --resume")
     parser.add_argument("--trials", default="10", help="trials per cell (default 10)")
     parser.add_argument("--workers", default=None, help="local worker processes (default: the number of cores)")
-    parser.add_argument("--dask", default=None, metavar="ADDRESS", help="run on this Dask scheduler instead")
+    parser.add_argument("--dask", default=None, metavar="ADDRESS",
+                        help="run on this Dask scheduler instead (default: local processes)")
     parser.add_argument("--resume", action="store_true", help="continue an existing store, skipping finished trials")
     parser.add_argument("--seed", default="0", help="campaign seed (default 0)")
     parser.add_argument("--materials", default=",".join(MATERIALS), help=f"subset of {','.join(MATERIALS)}")
@@ -37,7 +40,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--costs", default=",".join(COSTS), help=f"subset of {','.join(COSTS)}")
     parser.add_argument("--pusher", default="tip", help=f"one of {', '.join(PUSHERS)} (default tip)")
     parser.add_argument("--cof-offset", action="append", default=None, metavar="DX,DY",
-                        help="true centre-of-friction offset in m, box frame (5.2.1); repeat for a grid dimension")
+                        help="true centre-of-friction offset in m, box frame (5.2.1); repeat for a grid dimension "
+                             "(default 0,0)")
     parser.add_argument("--push-distances", default="0.04", metavar="D[,D...]",
                         help="push distances in m (5.2.2): one cell per item; '+' joins a candidate list")
     # Hidden: test and quick-run settings (they are part of the configuration hash).
@@ -80,12 +84,26 @@ def config_from_args(args) -> CampaignConfig:
 def run(args) -> int:
     config = config_from_args(args)
     workers = _int(args.workers, "--workers", 1) if args.workers is not None else (os.cpu_count() or 1)
-    store = ResultStore.create(args.out, resume=args.resume)
+    argv = getattr(args, "argv", sys.argv[1:])
+    out = Path(args.out)
+    fresh = not out.exists()
+    store = ResultStore.create(out, resume=args.resume)
     try:
-        store.set_meta("campaign", {**config.__dict__, "argv": sys.argv[1:]})
+        store.claim_campaign({**config.__dict__, "argv": argv})
         t0 = time.perf_counter()
         counts = run_campaign(config, store, workers=workers, dask_address=args.dask, progress=not args.no_progress)
         wall = time.perf_counter() - t0
+    except KeyboardInterrupt:
+        stored = len(store.done_keys())
+        resume = shlex.join(["pushlab", *argv] + ([] if "--resume" in argv else ["--resume"]))
+        print(f"pushlab campaign: interrupted; {stored} of {len(config.trials_list())} trials are stored in "
+              f"{str(out)!r}. Continue with: {resume}", file=sys.stderr)
+        return 130
+    except PushlabError:
+        if fresh and not store.done_keys():  # a refused run leaves no store behind
+            store.close()
+            out.unlink(missing_ok=True)
+        raise
     finally:
         store.close()
     print(json.dumps({**counts, "wall_s": round(wall, 1), "out": str(args.out)}))

@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import math
 import sys
-from pathlib import Path
 
 import numpy as np
 
@@ -13,6 +12,7 @@ from pushlab.errors import PushlabError
 from pushlab.experiments.trial import start_pose
 from pushlab.geometry import pose_distance
 from pushlab.loop import GOAL, PushRecord, run_experiment
+from pushlab.outputs import check_output_folder
 from pushlab.params import ParamPrior
 from pushlab.planner import Planner, PlannerConfig
 from pushlab.plots import plot_experiment_log
@@ -51,7 +51,11 @@ def add_arguments(p) -> None:
 
 
 def run(args) -> int:
-    out = Path(args.out)
+    if args.seed < 0:
+        raise PushlabError(f"--seed must be an integer >= 0, got {args.seed}")
+    if args.arm_safe and args.pusher != "panda":
+        raise PushlabError("--arm-safe needs --pusher panda: the kinematic tip has no arm to check")
+    out = check_output_folder(args.out)  # before the experiment, not after it
     video = False
     if args.video:
         video, reason = video_available()
@@ -63,8 +67,6 @@ def run(args) -> int:
     world = World(material=args.material, seed=int(world_seq.generate_state(1)[0]), start_pose=start,
                   perception="laser", actuation_noise=True, pusher=args.pusher, video=video)
     prior = ParamPrior.table_4_2(world.shape.width)
-    if args.arm_safe and args.pusher != "panda":
-        raise PushlabError("--arm-safe needs --pusher panda: the kinematic tip has no arm to check")
     candidate_filter = ArmSafetyFilter(world.config) if args.arm_safe else None
     planner = Planner(world.shape, prior, PlannerConfig(method="sampling", cost="distance"),
                       rng=np.random.default_rng(plan_seq), candidate_filter=candidate_filter)

@@ -31,6 +31,10 @@ def add_arguments(p) -> None:
 def run(args) -> int:
     from pushlab.evaluate import evaluate, format_table
 
+    if args.seed < 0:
+        raise PushlabError(f"--seed must be an integer >= 0, got {args.seed}")
+    if args.mujoco_sample < 1:
+        raise PushlabError(f"--mujoco-sample must be at least 1, got {args.mujoco_sample}")
     allowed = (*MODEL_NAMES, "mujoco")
     if args.model == "all":
         models = list(MODEL_NAMES)

@@ -52,5 +52,8 @@ def run(args) -> int:
         print(json.dumps({"pose": [final.x, final.y, final.theta], "modes": modes}))
     else:
         print(f"final pose: x {final.x:.4f} m, y {final.y:.4f} m, theta {math.degrees(final.theta):.2f} deg")
-        print("modes: " + " -> ".join(modes))
+        if push.distance == 0:
+            print("modes: none: a zero-length push (--from equals --to) does not move the tip or the object")
+        else:
+            print("modes: " + " -> ".join(modes))
     return 0

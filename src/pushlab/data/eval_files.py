@@ -75,7 +75,7 @@ def read_eval(path) -> EvalFile:
         shape, surface = str(mat["shape_id"]), str(mat["surface_type"])
         vel, ls_type = int(round(float(mat["vel"]))), str(mat["ls_type"])
     except (OSError, ValueError, KeyError, TypeError, AttributeError, IndexError, NotImplementedError,
-            zlib.error) as exc:
+            zlib.error, scipy.io.matlab.MatReadError) as exc:
         raise corrupt(path, WHAT, f"{type(exc).__name__}: {exc}") from None
     if ls_type not in LS_TYPES:
         raise corrupt(path, WHAT, f"ls_type {ls_type!r} is not one of {', '.join(LS_TYPES)}")

@@ -10,11 +10,12 @@ from __future__ import annotations
 import base64
 import html
 import json
-from pathlib import Path
 
+from pushlab.errors import PushlabError
 from pushlab.experiments import tables as tb
 from pushlab.experiments.figures import all_figures
 from pushlab.experiments.store import ResultStore
+from pushlab.outputs import check_output_folder
 
 SPREAD_NOTE = ("Our ± is one sample standard deviation; the thesis's ± values are as printed "
                "(they look like variances, not standard deviations).")
@@ -46,6 +47,8 @@ def build(store_path) -> dict:
         trials, meta = store.trials(), store.meta()
     finally:
         store.close()
+    if not trials:
+        raise PushlabError(f"{str(store_path)!r} holds no trials yet: nothing to report")
     tables = tb.build_tables(trials)
     effects = tb.effect_tables(trials)
     return {"meta": meta, "trials": trials, "overall": tb.overall(trials), "tables": tables, "effects": effects,
@@ -97,10 +100,10 @@ def _campaign_line(data: dict) -> str:
 
 def write_report(store_path, out_dir) -> dict:
     """Write report.md, report.html and figures/*.png into `out_dir`; returns the built data."""
-    out = Path(out_dir)
+    data = build(store_path)  # a refused store creates nothing
+    out = check_output_folder(out_dir)
     figdir = out / "figures"
     out.mkdir(parents=True, exist_ok=True)
-    data = build(store_path)
     figures = all_figures(data["trials"], figdir)
     ov = data["overall"]
     intro = [f"Campaign: {_campaign_line(data)}.", f"Stored trials: {len(data['trials'])}.", SPREAD_NOTE,

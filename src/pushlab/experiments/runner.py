@@ -3,12 +3,18 @@
 Every trial is `run_trial(cell_dict, index)`, a pure function, so where it runs
 never changes its numbers. Results come back to this process, which alone
 writes them to the store, one transaction per trial, as they finish.
+
+Local workers die with this process: they ask Linux for SIGKILL when their
+parent dies (prctl PR_SET_PDEATHSIG), so a `kill -9` of the campaign leaves
+none behind; they ignore Ctrl-C, which this process handles (it stops them).
 """
 
 from __future__ import annotations
 
+import ctypes
 import multiprocessing
 import os
+import signal
 import sys
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -22,7 +28,8 @@ from pushlab.experiments.store import ResultStore
 from pushlab.experiments.trial import run_trial
 
 # One BLAS/OpenMP thread per worker: the pool is the parallelism (the machine is shared).
-DASK_CONNECT_TIMEOUT = 30.0  # s to reach the scheduler before giving up
+DASK_CONNECT_TIMEOUT = 5.0  # s to reach the scheduler before giving up
+_PR_SET_PDEATHSIG = 1  # from <linux/prctl.h>
 
 _THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS")
 
@@ -69,18 +76,32 @@ def run_campaign(config: CampaignConfig, store: ResultStore, workers: int = 1, d
     return {"total": len(everything), "skipped": len(everything) - len(pending), "ran": ok[1]}
 
 
+def _worker_init(parent_pid: int) -> None:
+    """In each pool worker: die with the parent (even on its kill -9), leave Ctrl-C to the parent."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if sys.platform.startswith("linux"):
+        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    if os.getppid() != parent_pid:  # the parent died before the request took effect
+        os._exit(1)
+
+
 def _run_pool(pending, workers: int, finish) -> None:
     _single_threaded()
     ctx = multiprocessing.get_context("spawn")  # no forked MuJoCo or thread state
-    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-        futures = [pool.submit(run_trial, cell_dict, index) for cell_dict, index in pending]
-        try:
-            for fut in as_completed(futures):
-                finish(fut.result())
-        except BaseException:
-            for fut in futures:
-                fut.cancel()
-            raise
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_worker_init,
+                               initargs=(os.getpid(),))
+    futures = [pool.submit(run_trial, cell_dict, index) for cell_dict, index in pending]
+    try:
+        for fut in as_completed(futures):
+            finish(fut.result())
+    except BaseException:
+        # Interrupted or failed: stop at once rather than wait for the running trials to finish.
+        running = list((getattr(pool, "_processes", None) or {}).values())  # no public way to stop them
+        for proc in running:
+            proc.kill()
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown()
 
 
 def _run_dask(pending, address: str, finish) -> None:

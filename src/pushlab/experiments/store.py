@@ -1,19 +1,33 @@
-"""The campaign's result store: one SQLite file (stdlib sqlite3, WAL), a row per finished trial.
+"""The campaign's result store: one SQLite file (stdlib sqlite3), a row per finished trial.
 
 Rows are keyed by (configuration hash, trial index) as the primary key and each
 is written in its own transaction as the trial finishes, so a run killed at any
 moment (kill -9) keeps every finished trial exactly once and loses at most the
 ones still running; `--resume` skips the keys present. Only the campaign's main
-process writes.
+process writes, and only one campaign at a time: the writer holds an exclusive
+flock on the file, which the kernel drops when the process dies, so a resume
+after kill -9 is never refused. The writer runs in WAL mode and turns the file
+back into a plain rollback-journal database when it closes, so a finished store
+is one file that `ResultStore.open` reads without write access (even in a
+read-only folder).
 """
 
 from __future__ import annotations
 
+import fcntl
 import json
+import math
+import os
 import sqlite3
 from pathlib import Path
+from urllib.parse import quote
 
 from pushlab.errors import PushlabError
+from pushlab.outputs import check_output_file
+
+# What every stored result holds (see `pushlab.experiments.trial.run_trial`) and its record.
+RESULT_KEYS = ("cell_hash", "trial_index", "record")
+RECORD_KEYS = ("reached", "fault", "final_true_distance", "final_perceived_distance", "start_true", "goal", "pushes")
 
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
@@ -37,46 +51,79 @@ def _connect(path: Path) -> sqlite3.Connection:
     return conn
 
 
+def _connect_readonly(path: Path) -> sqlite3.Connection:
+    """Read without write access: never changes the file's journal mode or creates files beside it."""
+    return sqlite3.connect(f"file:{quote(str(path.resolve()))}?mode=ro", uri=True, timeout=30.0)
+
+
 class ResultStore:
     """Open with `ResultStore.create(path, resume)` to run a campaign or `ResultStore.open(path)` to read."""
 
-    def __init__(self, conn: sqlite3.Connection, path: Path):
+    def __init__(self, conn: sqlite3.Connection, path: Path, lock_fd: int | None = None):
         self.conn = conn
         self.path = path
+        self._lock_fd = lock_fd
 
     @classmethod
     def create(cls, path, resume: bool) -> ResultStore:
-        """A store for writing; an existing file without `resume` is refused, never overwritten."""
+        """A store for writing; an existing file without `resume` is refused, never overwritten, and so
+        is a file another running campaign writes to, or (with `resume`) one that is not a pushlab store."""
         path = Path(path)
-        if path.exists() and not resume:
+        check_output_file(path)
+        existed = path.exists()
+        if existed and not resume:
             raise PushlabError(f"--out {str(path)!r} already exists: pass --resume to continue it, "
                                "or choose another file")
-        if path.exists():
+        if existed:
             _check_sqlite(path)
-        conn = _connect(path)
-        with conn:
-            conn.executescript(SCHEMA)
-        return cls(conn, path)
+            _check_pushlab_tables(path, allow_empty=True)
+        try:
+            conn = _connect(path)
+        except sqlite3.Error as exc:
+            raise PushlabError(f"--out {str(path)!r}: cannot open it as SQLite: {exc}") from None
+        lock_fd = _lock(path, conn)
+        try:
+            with conn:
+                conn.executescript(SCHEMA)
+        except sqlite3.Error as exc:
+            conn.close()
+            os.close(lock_fd)
+            raise PushlabError(f"--out {str(path)!r}: cannot write it: {exc}") from None
+        return cls(conn, path, lock_fd)
 
     @classmethod
     def open(cls, path) -> ResultStore:
-        """A store for reading; a missing or foreign file raises PushlabError."""
+        """A store for reading (no write access needed); a missing, foreign or damaged file raises PushlabError."""
         path = Path(path)
         if not path.is_file():
             raise PushlabError(f"no result store at {str(path)!r}")
         _check_sqlite(path)
-        conn = _connect(path)
-        tables = {r[0] for r in conn.execute("SELECT name FROM sqlite_master WHERE type='table'")}
-        if not {"cells", "trials"} <= tables:
-            raise PushlabError(f"{str(path)!r} is not a pushlab campaign store")
-        return cls(conn, path)
+        _check_pushlab_tables(path, allow_empty=False)
+        return cls(_connect_readonly(path), path)
 
     def set_meta(self, key: str, value) -> None:
         with self.conn:
             self.conn.execute("INSERT OR REPLACE INTO meta VALUES (?, ?)", (key, json.dumps(value)))
 
     def meta(self) -> dict:
-        return {k: json.loads(v) for k, v in self.conn.execute("SELECT key, value FROM meta")}
+        try:
+            return {k: json.loads(v) for k, v in self._rows("SELECT key, value FROM meta")}
+        except json.JSONDecodeError:
+            raise PushlabError(f"{str(self.path)!r}: a meta row is not valid JSON: the store is damaged") from None
+
+    def claim_campaign(self, config: dict) -> None:
+        """Record the campaign's configuration, or, resuming, refuse one that differs from the stored one
+        (naming each difference): trials of two configurations must never mix in one store."""
+        stored = self.meta().get("campaign")
+        given = json.loads(json.dumps(config))
+        if stored is not None:
+            keys = [k for k in dict.fromkeys([*given, *stored]) if k != "argv" and stored.get(k) != given.get(k)]
+            if keys:
+                diffs = "; ".join(f"{k} {_shown(given.get(k))} here, {_shown(stored.get(k))} in the store"
+                                  for k in keys)
+                raise PushlabError(f"--resume of {str(self.path)!r} with another configuration ({diffs}): "
+                                   "resume with the stored settings or choose another --out")
+        self.set_meta("campaign", given)
 
     def add_cells(self, cells) -> None:
         with self.conn:
@@ -84,7 +131,7 @@ class ResultStore:
                                   [(c.hash, json.dumps(c.to_dict(), sort_keys=True)) for c in cells])
 
     def done_keys(self) -> set[tuple[str, int]]:
-        return {(h, int(i)) for h, i in self.conn.execute("SELECT cell_hash, trial_index FROM trials")}
+        return {(h, int(i)) for h, i in self._rows("SELECT cell_hash, trial_index FROM trials")}
 
     def write_trial(self, result: dict) -> bool:
         """Write one finished trial in one transaction; False when its key was already there."""
@@ -96,20 +143,90 @@ class ResultStore:
         return cur.rowcount == 1
 
     def cells(self) -> dict[str, dict]:
-        return {h: json.loads(c) for h, c in self.conn.execute("SELECT hash, config FROM cells")}
+        try:
+            return {h: json.loads(c) for h, c in self._rows("SELECT hash, config FROM cells")}
+        except json.JSONDecodeError:
+            raise PushlabError(f"{str(self.path)!r}: a cell row is not valid JSON: the store is damaged") from None
 
     def trials(self) -> list[dict]:
-        """Every stored trial result, each with its cell's configuration under "cell", in key order."""
+        """Every stored trial result, each with its cell's configuration under "cell", in key order.
+
+        A row that is not a complete trial result (bad JSON, missing fields, an unknown cell, a
+        non-finite number) raises PushlabError naming it: a report must not average damaged rows."""
         cells = self.cells()
         out = []
-        for h, result in self.conn.execute("SELECT cell_hash, result FROM trials ORDER BY cell_hash, trial_index"):
-            r = json.loads(result)
+        for h, i, result in self._rows("SELECT cell_hash, trial_index, result FROM trials "
+                                       "ORDER BY cell_hash, trial_index"):
+            r = _parse_result(self.path, h, i, result)
+            if h not in cells:
+                raise PushlabError(f"{str(self.path)!r}: trial {i} names cell {h!r}, which the store does not hold")
             r["cell"] = cells[h]
             out.append(r)
         return out
 
+    def _rows(self, sql: str) -> list:
+        try:
+            return self.conn.execute(sql).fetchall()
+        except sqlite3.DatabaseError as exc:
+            raise PushlabError(f"{str(self.path)!r} cannot be read: {exc}") from None
+
     def close(self) -> None:
+        if self._lock_fd is not None:
+            # Back to a single self-contained file (no -wal/-shm), readable without write access.
+            try:
+                self.conn.execute("PRAGMA journal_mode=DELETE")
+            except sqlite3.OperationalError:  # another reader still has it open: it stays WAL
+                pass
         self.conn.close()
+        if self._lock_fd is not None:
+            os.close(self._lock_fd)
+            self._lock_fd = None
+
+
+def _lock(path: Path, conn: sqlite3.Connection) -> int:
+    """An exclusive flock on the store file, held while the writer lives (the kernel drops it on any exit)."""
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        os.close(fd)
+        conn.close()
+        raise PushlabError(f"--out {str(path)!r} is in use by another running campaign: wait for it to end, "
+                           "or choose another file") from None
+    return fd
+
+
+def _shown(value) -> str:
+    return "absent" if value is None else json.dumps(value)
+
+
+def _parse_result(path: Path, cell_hash: str, index: int, text: str) -> dict:
+    where = f"{str(path)!r}: trial {index} of cell {cell_hash!r}"
+    try:
+        r = json.loads(text)
+    except json.JSONDecodeError:
+        raise PushlabError(f"{where} is not valid JSON: the store is damaged") from None
+    record = r.get("record") if isinstance(r, dict) else None
+    missing = [k for k in RESULT_KEYS if not isinstance(r, dict) or k not in r] or [
+        f"record.{k}" for k in RECORD_KEYS if not isinstance(record, dict) or k not in record]
+    if missing:
+        raise PushlabError(f"{where} lacks {', '.join(missing)}: the store is damaged")
+    bad = _first_non_finite(record, "record")
+    if bad:
+        raise PushlabError(f"{where} holds a non-finite number at {bad}: it cannot be reported")
+    return r
+
+
+def _first_non_finite(value, where: str) -> str | None:
+    """The path of the first NaN or infinity in a JSON value, or None."""
+    if isinstance(value, float):
+        return None if math.isfinite(value) else where
+    items = value.items() if isinstance(value, dict) else enumerate(value) if isinstance(value, list) else ()
+    for key, item in items:
+        found = _first_non_finite(item, f"{where}.{key}" if isinstance(value, dict) else f"{where}[{key}]")
+        if found:
+            return found
+    return None
 
 
 def _check_sqlite(path: Path) -> None:
@@ -117,3 +234,17 @@ def _check_sqlite(path: Path) -> None:
         head = f.read(16)
     if head and head != b"SQLite format 3\x00":
         raise PushlabError(f"{str(path)!r} is not an SQLite file")
+
+
+def _check_pushlab_tables(path: Path, allow_empty: bool) -> None:
+    """Refuse an SQLite file that is damaged or holds other tables than a pushlab store's."""
+    try:
+        conn = _connect_readonly(path)
+        try:
+            tables = {r[0] for r in conn.execute("SELECT name FROM sqlite_master WHERE type='table'")}
+        finally:
+            conn.close()
+    except sqlite3.DatabaseError as exc:
+        raise PushlabError(f"{str(path)!r} cannot be read as SQLite: {exc}") from None
+    if (tables or not allow_empty) and not {"cells", "trials"} <= tables:
+        raise PushlabError(f"{str(path)!r} is not a pushlab campaign store")

@@ -1,0 +1,160 @@
+"""Bad input on the command line and through the Python API: one line naming the value, exit code 2,
+checked before any long work, nothing written."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from pushlab.cli import main
+from pushlab.errors import PushlabError
+from pushlab.geometry import Polygon, Pose
+from pushlab.models.limit_surface import LimitSurfaceModel
+from pushlab.models.thesis import ThesisModel
+from pushlab.params import ParamPrior, PhysicalParams
+
+PREDICT = ["predict", "--shape", "box:0.10x0.15", "--pose", "0,0,0", "--from", "-0.10,0"]
+BOX = Polygon.box(0.10, 0.15)
+MEAN = ParamPrior.table_4_2(0.10).mean()
+
+
+def _refused(capsys, argv, needle) -> str:
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert needle in err, err
+    assert len(err.strip().splitlines()) == 1, err
+    return err
+
+
+@pytest.mark.parametrize("model", ["thesis", "limit-surface"])
+@pytest.mark.parametrize("extra, needle", [
+    (["--to", "1e6,0"], "push distance 1e+06 m is outside the allowed [0, 1] m"),
+    (["--to", "-0.01,0", "--params", "tau=5"], "tau must be a fraction in [0, 1], got 5.0"),
+    (["--to", "-0.01,0", "--params", "mass=-0.2"], "mass must be a finite mass > 0 kg"),
+    (["--to", "-0.01,0", "--params", "mu_s=-1"], "mu_s must be a finite friction coefficient >= 0"),
+    (["--to", "-0.01,0", "--params", "mu_p=-1"], "mu_p must be"),
+    (["--to", "-0.01,0", "--params", "cof_y=10"], "cof_x=0, cof_y=10 m lies outside the object"),
+    (["--to", "-0.01,0", "--tip-radius", "-0.001"], "--tip-radius"),
+])
+def test_predict_refuses_long_pushes_and_unphysical_parameters(capsys, model, extra, needle):
+    _refused(capsys, [*PREDICT, "--model", model, *extra], needle)
+
+
+def test_predict_says_a_zero_length_push_moves_nothing(capsys):
+    assert main([*PREDICT, "--model", "thesis", "--to", "-0.10,0"]) == 0
+    out = capsys.readouterr().out
+    assert "zero-length push" in out and "modes: \n" not in out
+    assert "x 0.0000 m, y 0.0000 m, theta 0.00 deg" in out
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["demo", "--seed", "-1"], "--seed must be an integer >= 0, got -1"),
+    (["evaluate", "--data", "/nonexistent", "--fit", "--seed", "-1"], "--seed must be an integer >= 0, got -1"),
+    (["evaluate", "--data", "/nonexistent", "--model", "mujoco", "--mujoco-sample", "0"], "--mujoco-sample"),
+    (["demo", "--pusher", "tip", "--arm-safe"], "--arm-safe needs --pusher panda"),
+])
+def test_negative_seeds_and_bad_counts_are_refused(capsys, argv, needle):
+    _refused(capsys, argv, needle)
+
+
+def test_demo_refuses_an_existing_file_or_an_unwritable_out_before_running(tmp_path, capsys):
+    taken = tmp_path / "taken"
+    taken.write_text("precious")
+    _refused(capsys, ["demo", "--out", str(taken)], "is an existing file: expected a folder")
+    assert taken.read_text() == "precious"
+    _refused(capsys, ["demo", "--out", str(taken / "sub")], "cannot be created")
+    # Neither call ran the experiment: it prints its header on stdout first.
+    assert "pushlab demo:" not in capsys.readouterr().out
+
+
+def test_evaluate_refuses_empty_mat_files(tmp_path, capsys):
+    (tmp_path / "eval").mkdir()
+    for name in ("abs_rect1_quadratic_v10.mat", "abs_rect1_poly4_v10.mat"):
+        (tmp_path / "eval" / name).write_bytes(b"")
+    (tmp_path / "shapes.json").write_text("{}")
+    _refused(capsys, ["evaluate", "--data", str(tmp_path)], "not a valid MIT push eval .mat")
+
+
+def test_version_and_every_default_in_help(capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        main(["--version"])
+    assert exit_info.value.code == 0
+    assert capsys.readouterr().out.startswith("pushlab ")
+    with pytest.raises(SystemExit):
+        main(["campaign", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    for shown in ("trials per cell (default 10)", "(default: paper,acrylic,cotton,rubber)", "(default: 0.04)",
+                  "(default 0,0)", "(default: local processes)"):
+        assert shown in text
+
+
+# --- the Python API --------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("kwargs, needle", [
+    ({"tau": 1.5}, "tau must be a fraction in [0, 1]"),
+    ({"tau": np.array([0.2, -0.1])}, "tau must be a fraction in [0, 1], got -0.1 (one of 2)"),
+    ({"mass": 0.0}, "mass must be a finite mass > 0 kg"),
+    ({"mu_p": np.nan}, "mu_p must be"),
+    ({"cof_x": np.inf}, "cof_x must be a finite number of m"),
+])
+def test_physical_params_refuse_unphysical_values(kwargs, needle):
+    values = {"mu_s": 0.3, "mu_p": 0.5, "tau": 0.5, "mass": 0.2, "cof_x": 0.0, "cof_y": 0.0, **kwargs}
+    with pytest.raises(PushlabError, match=needle.replace("(", r"\(").replace(")", r"\)").replace("[", r"\[")):
+        PhysicalParams(**values)
+
+
+def test_pose_refuses_non_finite_values():
+    with pytest.raises(PushlabError, match="pose must be finite"):
+        Pose(0.0, math.nan, 0.0)
+
+
+def _batch(n=3):
+    poses = np.zeros((n, 3))
+    starts = np.column_stack([np.full(n, -0.10), np.linspace(-0.02, 0.02, n)])
+    return poses, starts, np.zeros(n), np.full(n, 0.05)
+
+
+@pytest.mark.parametrize("model", [ThesisModel(), LimitSurfaceModel()], ids=["thesis", "limit-surface"])
+@pytest.mark.parametrize("change, needle", [
+    (lambda b: (b[0] * np.nan, *b[1:]), "poses must be finite"),
+    (lambda b: (b[0], b[1] + np.inf, *b[2:]), "starts must be finite"),
+    (lambda b: (*b[:2], b[2] + np.nan, b[3]), "directions must be finite"),
+    (lambda b: (*b[:3], np.full(3, np.inf)), "distances must be finite"),
+    (lambda b: (*b[:3], np.full(3, -0.01)), "push distance -0.01 m is outside the allowed"),
+    (lambda b: (*b[:3], np.full(3, 2.0)), "push distance 2 m is outside the allowed [0, 1] m"),
+    (lambda b: (b[0], b[1][:2], *b[2:]), "starts must have shape (3, 2)"),
+    (lambda b: (*b[:3], np.full(2, 0.05)), "distances must have shape (3,)"),
+])
+def test_rollout_refuses_bad_batches(model, change, needle):
+    poses, starts, dirs, dists = change(_batch())
+    with pytest.raises(PushlabError) as info:
+        model.rollout(BOX, poses, starts, dirs, dists, MEAN)
+    assert needle in str(info.value)
+
+
+@pytest.mark.parametrize("model", [ThesisModel(), LimitSurfaceModel()], ids=["thesis", "limit-surface"])
+def test_rollout_refuses_negative_tip_radius_wrong_params_and_outside_cof(model):
+    poses, starts, dirs, dists = _batch()
+    with pytest.raises(PushlabError, match="tip radius must be a finite number >= 0"):
+        model.rollout(BOX, poses, starts, dirs, dists, MEAN, tip_radius=-0.005)
+    with pytest.raises(PushlabError, match="params must hold 1 or 3 parameter sets"):
+        model.rollout(BOX, poses, starts, dirs, dists, MEAN.as_arrays(2))
+    with pytest.raises(PushlabError, match="lies outside the object"):
+        model.rollout(BOX, poses, starts, dirs, dists, MEAN.with_values(cof_x=0.051))
+
+
+@pytest.mark.parametrize("step", [0.0, -0.001, math.nan, math.inf, 1e-300])
+def test_thesis_model_refuses_a_step_that_would_not_end(step):
+    with pytest.raises(PushlabError, match="step must be in"):
+        ThesisModel(step=step)
+
+
+@pytest.mark.parametrize("model", [ThesisModel(), LimitSurfaceModel()], ids=["thesis", "limit-surface"])
+def test_rollout_flags_pushes_that_start_inside(model):
+    poses = np.zeros((3, 3))
+    # Clear of the box; touching it exactly (tip radius 5 mm from the face at x = -0.05); 1 mm too deep.
+    starts = np.array([[-0.10, 0.0], [-0.055, 0.0], [-0.054, 0.0]])
+    out = model.rollout(BOX, poses, starts, np.zeros(3), np.full(3, 0.02), MEAN, tip_radius=0.005)
+    assert out.starts_inside.tolist() == [False, False, True]
