@@ -34,6 +34,8 @@ def check_output_file(path, flag: str = "--out") -> Path:
     if path.is_dir():
         raise PushlabError(f"{flag} {str(path)!r} is a folder: expected a file path")
     folder = path.parent
+    if folder.exists() and not folder.is_dir():
+        raise PushlabError(f"{flag} {str(path)!r} cannot be created: {str(folder)!r} is a file")
     if not folder.is_dir():
         raise PushlabError(f"{flag} {str(path)!r}: folder {str(folder)!r} does not exist")
     if not os.access(folder, os.W_OK | os.X_OK) or (path.exists() and not os.access(path, os.W_OK)):

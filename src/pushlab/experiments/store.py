@@ -95,7 +95,11 @@ class ResultStore:
     def open(cls, path) -> ResultStore:
         """A store for reading (no write access needed); a missing, foreign or damaged file raises PushlabError."""
         path = Path(path)
-        if not path.is_file():
+        try:
+            found = path.is_file()
+        except OSError as exc:
+            raise PushlabError(f"{str(path)!r} cannot be read: {exc.strerror}") from None
+        if not found:
             raise PushlabError(f"no result store at {str(path)!r}")
         _check_sqlite(path)
         _check_pushlab_tables(path, allow_empty=False)
@@ -230,8 +234,11 @@ def _first_non_finite(value, where: str) -> str | None:
 
 
 def _check_sqlite(path: Path) -> None:
-    with open(path, "rb") as f:
-        head = f.read(16)
+    try:
+        with open(path, "rb") as f:
+            head = f.read(16)
+    except OSError as exc:
+        raise PushlabError(f"{str(path)!r} cannot be read: {exc.strerror}") from None
     if head and head != b"SQLite format 3\x00":
         raise PushlabError(f"{str(path)!r} is not an SQLite file")
 
