@@ -23,6 +23,7 @@ from pushlab.push import DEFAULT_TIP_RADIUS, Push
 GOAL = Pose(0.20, 0.0, 0.0)  # 4.1.2: 20 cm along x, no rotation
 GOAL_TOLERANCE = 0.03
 MAX_PUSHES = 15
+OBJECT_LOST = "object lost"  # the fault when perception no longer sees the object (knocked out of view)
 
 
 class World(Protocol):
@@ -99,6 +100,8 @@ def run_experiment(world: World, planner: PushPlanner, goal: Pose = GOAL, *, mea
         _, states = predict(state_model, world.shape, q, plan.push, mean_params, tip_radius)
         fault = world.execute(plan.push)
         perceived = world.observe() if fault is None else q
+        if fault is None and getattr(world, "object_lost", bool)():  # worlds that can lose the object say so
+            fault, perceived = OBJECT_LOST, q
         record = PushRecord(_pose_list(q), _pose_list(true_before), plan.push.to_dict(), _pose_list(plan.predicted),
                             _pose_list(perceived), _pose_list(world.true_pose()), states, plan.expected_cost, fault)
         records.append(record)

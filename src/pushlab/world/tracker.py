@@ -55,6 +55,12 @@ MEASURED = ("mean translation error 0.0149 m (max 0.035), mean rotation error 2.
             "mean signed error x -0.0002 m, y -0.0005 m, theta +0.00 deg, seed 1")
 
 
+# A fit counts only if its beams are this much likelier (nats) with the box than with the table alone: a
+# box in view gains 180-370 nats, top-height table hits (3 cm range noise) with the box out of view lose.
+SEEN_NATS = 50.0
+_NO_BOX = np.array([10.0, 10.0, 0.0])  # m: the box moved far away, every beam on the table
+
+
 class TopFaceTracker:
     """Tracks a width x length (m) top face at `height` (m) above the table, seen from `origin` (m, world)."""
 
@@ -73,7 +79,8 @@ class TopFaceTracker:
         self.offsets = np.arange(-search, search + step / 2, step)
 
     def fit(self, points: np.ndarray, last: Pose) -> Pose | None:
-        """Fit one scan's points (N, 3; world, m) starting from `last`; None when too few top points.
+        """Fit one scan's points (N, 3; world, m) starting from `last`; None when too few top points or when
+        the best pose explains the beams no better than the table alone (SEEN_NATS): the box is out of view.
 
         After the median re-acquisition, the slide along the line of sight and the heading sweep, at
         most `max_moves` rounds evaluate the likelihood on a 3 x 3 x 3 grid of poses around the current
@@ -116,6 +123,8 @@ class TopFaceTracker:
             if step[0] <= self.tol:
                 break
             step = step * 0.4
+        if self._nll(p[None], beams)[0] > self._nll(p[None] + _NO_BOX, beams)[0] - SEEN_NATS:
+            return None  # the beams are no likelier with the box there than with no box: out of view
         return Pose(float(p[0]), float(p[1]), float(wrap_angle(p[2])))
 
     def _subset(self, beams, p: np.ndarray, margin: float):

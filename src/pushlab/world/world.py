@@ -106,6 +106,7 @@ class World:
         self.sim.set_box_pose(pose)
         self.sim.settle(max_time=0.3)
         self._estimate = pose
+        self._lost = False
 
     def true_pose(self) -> Pose:
         """The box's true planar pose (world frame, m, rad)."""
@@ -119,8 +120,14 @@ class World:
         m, d = self.sim.model, self.sim.data
         fits = [self.tracker.fit(self.scanner.scan(m, d, self.rng), self._estimate)
                 for _ in range(SCANS_PER_OBSERVATION)]
-        self._estimate = self.tracker.average([f for f in fits if f is not None], self._estimate)
+        found = [f for f in fits if f is not None]
+        self._lost = not found  # no scan saw enough of the top face: out of view, not a pose to fit
+        self._estimate = self.tracker.average(found, self._estimate)
         return self._estimate
+
+    def object_lost(self) -> bool:
+        """Whether the last observation lost the box (no scan saw its top face); the loop then stops."""
+        return self._lost
 
     def noisy(self, push: Push) -> Push:
         """The push the pusher really makes: start and direction perturbed when actuation noise is on."""
