@@ -15,7 +15,7 @@ from pushlab.loop import GOAL, PushRecord, run_experiment
 from pushlab.outputs import check_output_folder
 from pushlab.params import ParamPrior
 from pushlab.planner import Planner, PlannerConfig
-from pushlab.plots import plot_experiment_log
+from pushlab.plots import plot_demo
 from pushlab.world.arm_safety import ArmSafetyFilter
 from pushlab.world.materials import MATERIALS
 from pushlab.world.world import World, video_available
@@ -56,16 +56,16 @@ def run(args) -> int:
     if args.arm_safe and args.pusher != "panda":
         raise PushlabError("--arm-safe needs --pusher panda: the kinematic tip has no arm to check")
     out = check_output_folder(args.out)  # before the experiment, not after it
-    video = False
-    if args.video:
-        video, reason = video_available()
-        if not video:
-            print(f"no video: {reason}", file=sys.stderr)
+    can_render, render_note = video_available()
+    video = args.video and can_render
+    if args.video and not can_render:
+        print(f"no video: {render_note}", file=sys.stderr)
     root = np.random.SeedSequence(args.seed)
     start_seq, plan_seq, world_seq = root.spawn(3)
     start = start_pose(np.random.default_rng(start_seq))
     world = World(material=args.material, seed=int(world_seq.generate_state(1)[0]), start_pose=start,
-                  perception="laser", actuation_noise=True, pusher=args.pusher, video=video)
+                  perception="laser", actuation_noise=True, pusher=args.pusher, video=video, goal_marker=GOAL)
+    start_view = world.render_top() if can_render else None
     prior = ParamPrior.table_4_2(world.shape.width)
     candidate_filter = ArmSafetyFilter(world.config) if args.arm_safe else None
     planner = Planner(world.shape, prior, PlannerConfig(method="sampling", cost="distance"),
@@ -77,9 +77,13 @@ def run(args) -> int:
     out.mkdir(parents=True, exist_ok=True)
     result = record.to_dict()
     (out / "experiment.json").write_text(json.dumps(result, indent=1))
-    plot_experiment_log(result, world.shape, out / "experiment.png",
-                        title=f"{args.material}, seed {args.seed}: {len(record.pushes)} pushes")
     verdict = "reached the goal" if record.reached else f"stopped ({record.fault or 'push limit'})"
+    plot_demo(result, world.shape, out / "experiment.png",
+              title=f"{args.material} box, {args.pusher}, seed {args.seed}: {verdict} after {len(record.pushes)} "
+                    f"pushes (distance to the goal: perceived {record.final_perceived_distance:.3f}, "
+                    f"true {record.final_true_distance:.3f})",
+              views=(start_view, world.render_top()) if can_render else None,
+              note=f"No rendered view: {render_note}.")
     print(f"{verdict} after {len(record.pushes)} pushes: perceived distance {record.final_perceived_distance:.3f}, "
           f"true distance {record.final_true_distance:.3f}")
     print(f"wrote {out / 'experiment.json'} and {out / 'experiment.png'}")

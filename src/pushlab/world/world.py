@@ -24,6 +24,7 @@ from pushlab.world.scanner import DEFAULT_RANGE_NOISE, LaserScanner
 from pushlab.world.scene import DEFAULT_BOX_SIZE, SceneConfig, build_scene, compile_scene
 from pushlab.world.sim import Sim
 from pushlab.world.tracker import TopFaceTracker
+from pushlab.world.video import add_markers, render_top, with_caption
 
 START_NOISE = 0.002  # m, standard deviation per axis of the push start
 DIRECTION_NOISE = math.radians(1.0)  # rad, standard deviation of the push direction
@@ -57,14 +58,16 @@ class World:
     "perfect" (the true pose); actuation_noise: bool; tip_radius (m); box_size
     (width, length, height) in m; support: "grid" | "feet" | None (feet for rubber);
     cof_offset: centre of friction in the object frame (m); pusher: "tip" or a
-    `Pusher` object; video: record frames for `save_gif`.
+    `Pusher` object; video: record frames for `save_gif`, the push number over each;
+    goal_marker: a pose (world frame) to draw the box's outline at, flat on the table, with
+    lights for the camera (inert: `pushlab.world.video`).
     """
 
     def __init__(self, material: str = "paper", seed: int = 0, start_pose: Pose = ORIGIN,
                  perception: str = "laser", actuation_noise: bool = True, tip_radius: float = DEFAULT_TIP_RADIUS,
                  box_size=DEFAULT_BOX_SIZE, support: str | None = None, cof_offset=(0.0, 0.0),
                  pusher: str | Pusher = "tip", video: bool = False, range_noise: float = DEFAULT_RANGE_NOISE,
-                 grid_n: int = 6):
+                 grid_n: int = 6, goal_marker: Pose | None = None):
         if perception not in PERCEPTIONS:
             raise PushlabError(f"unknown perception {perception!r}: allowed {', '.join(PERCEPTIONS)}")
         self.config = SceneConfig.make(material, box_size, support, grid_n, cof_offset)
@@ -83,12 +86,15 @@ class World:
         self.shape = Polygon.box(w, l)
         self.spec = build_scene(self.config)
         self.pusher.attach(self.spec, self.config)
+        if goal_marker is not None:
+            add_markers(self.spec, self.shape, goal_marker)
         model, data = compile_scene(self.spec)
         self.sim = Sim(model, data)
         self.pusher.bind(self.sim)
         self.scanner = LaserScanner(range_noise)
         self.tracker = TopFaceTracker(w, l, h, origin=self.scanner.position, range_noise=range_noise)
         self.frames: list[np.ndarray] = []
+        self.pushes = 0  # pushes executed, shown over the video frames
         self._renderer = None
         if video:
             ok, reason = video_available()
@@ -139,6 +145,7 @@ class World:
 
     def execute(self, push: Push) -> str | None:
         """Run one push, retract, let the box settle; a fault text or None."""
+        self.pushes += 1
         # The pusher plans on what the robot perceived last, as the PR2 did (3.3).
         fault = self.pusher.execute(self.sim, self.noisy(push), believed_box=self._estimate)
         self.sim.settle()
@@ -152,7 +159,11 @@ class World:
 
     def _grab(self, sim: Sim) -> None:
         self._renderer.update_scene(sim.data, camera="overview")
-        self.frames.append(self._renderer.render().copy())
+        self.frames.append(with_caption(self._renderer.render(), f"push {self.pushes}"))
+
+    def render_top(self) -> np.ndarray:
+        """A top view of the table now (H, W, 3 uint8); needs `video_available()`."""
+        return render_top(self.sim.model, self.sim.data)
 
     def save_gif(self, path, fps: int = 25) -> None:
         """Write the recorded frames (World(video=True)) as a GIF at `path`."""
