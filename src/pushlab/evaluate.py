@@ -200,6 +200,11 @@ def score(model, replay: Replay, values: dict, index) -> tuple[float, float]:
     return float(pos.mean()), float(ang.mean())
 
 
+def _tau_in_range(grid: np.ndarray) -> np.ndarray:
+    """A tau grid clipped to tau's range [0, 1] (a fraction, see `pushlab.params`), repeats dropped."""
+    return np.unique(np.clip(grid, 0.0, 1.0))
+
+
 def fit(model, replay: Replay, train: np.ndarray) -> dict[str, float]:
     """Fitted FIT_NAMES minimising mean mm + mean deg on the training pushes.
 
@@ -212,7 +217,7 @@ def fit(model, replay: Replay, train: np.ndarray) -> dict[str, float]:
 
     truth = replay.group.final_pose[train]
     best = (np.inf, float(replay.group.mu), replay.tau)
-    mu_grid, tau_grid = MU_GRID, TAU_SCALE_GRID * replay.tau
+    mu_grid, tau_grid = MU_GRID, _tau_in_range(TAU_SCALE_GRID * replay.tau)
     dmu = np.diff(mu_grid[:2])[0]
     for level in range(FIT_REFINEMENTS):
         mus, taus = (a.ravel() for a in np.meshgrid(mu_grid, tau_grid, indexing="ij"))
@@ -225,12 +230,12 @@ def fit(model, replay: Replay, train: np.ndarray) -> dict[str, float]:
         mu_grid = np.unique(np.clip(np.linspace(best[1] - dmu, best[1] + dmu, 5), 0.0, None))
         # tau around its best point, in ratio: the coarse grid is geometric.
         ratio = (TAU_SCALE_GRID[1] / TAU_SCALE_GRID[0]) ** (0.5 ** level)
-        tau_grid = best[2] * ratio ** np.linspace(-1.0, 1.0, 5)
+        tau_grid = _tau_in_range(best[2] * ratio ** np.linspace(-1.0, 1.0, 5))
         dmu /= 2.0
     _, mu0, tau0 = best
 
     def values(x):  # x: mu_p, log(tau / tau0), centre-of-friction offset in COF_SCALE units
-        return {"mu_p": float(x[0]), "tau": float(tau0 * np.exp(x[1])),
+        return {"mu_p": float(x[0]), "tau": float(min(tau0 * np.exp(x[1]), 1.0)),  # tau is a fraction <= 1
                 "cof_x": float(replay.cof[0] + COF_SCALE * x[2]), "cof_y": float(replay.cof[1] + COF_SCALE * x[3])}
 
     def objective(x):

@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import math
 import sys
-from pathlib import Path
 
 import numpy as np
 
@@ -16,10 +15,11 @@ from pushlab.experiments.trial import start_pose
 from pushlab.geometry import pose_distance
 from pushlab.loop import GOAL, PushRecord, run_experiment
 from pushlab.models import get_model
+from pushlab.outputs import check_output_folder
 from pushlab.params import ParamPrior
 from pushlab.planner import METHODS as PLANNER_METHODS
 from pushlab.planner import Planner, PlannerConfig
-from pushlab.plots import plot_experiment_log
+from pushlab.plots import plot_demo
 from pushlab.push import check_calibration_offset
 from pushlab.world.arm_safety import ArmSafetyFilter
 from pushlab.world.materials import MATERIALS
@@ -68,24 +68,26 @@ def add_arguments(p) -> None:
 
 
 def run(args) -> int:
-    out = Path(args.out)
-    video = False
-    if args.video:
-        video, reason = video_available()
-        if not video:
-            print(f"no video: {reason}", file=sys.stderr)
+    if args.seed < 0:
+        raise PushlabError(f"--seed must be an integer >= 0, got {args.seed}")
     if args.method == "belief" and args.estimator != "filter":
         raise PushlabError("--method belief plans on the posterior: it needs --estimator filter")
     if args.arm_safe and args.pusher != "panda":
         raise PushlabError("--arm-safe needs --pusher panda: the kinematic tip has no arm to check")
     calibration = check_calibration_offset(parse_cof_offset(args.calibration_offset, "--calibration-offset"))
     model = planning_model(args.model, args.estimator)
+    out = check_output_folder(args.out)  # before the experiment, not after it
+    can_render, render_note = video_available()
+    video = args.video and can_render
+    if args.video and not can_render:
+        print(f"no video: {render_note}", file=sys.stderr)
     root = np.random.SeedSequence(args.seed)
     start_seq, plan_seq, world_seq, filter_seq = root.spawn(4)
     start = start_pose(np.random.default_rng(start_seq))
     world = World(material=args.material, seed=int(world_seq.generate_state(1)[0]), start_pose=start,
-                  perception="laser", actuation_noise=True, pusher=args.pusher, video=video,
+                  perception="laser", actuation_noise=True, pusher=args.pusher, video=video, goal_marker=GOAL,
                   calibration_offset=calibration)
+    start_view = world.render_top() if can_render else None
     prior = ParamPrior.table_4_2(world.shape.width)
     candidate_filter = ArmSafetyFilter(world.config) if args.arm_safe else None
     planner = Planner(world.shape, prior, PlannerConfig(method=args.method, cost="distance", model=model),
@@ -103,9 +105,13 @@ def run(args) -> int:
     out.mkdir(parents=True, exist_ok=True)
     result = record.to_dict()
     (out / "experiment.json").write_text(json.dumps(result, indent=1))
-    plot_experiment_log(result, world.shape, out / "experiment.png",
-                        title=f"{args.material}, seed {args.seed}: {len(record.pushes)} pushes")
     verdict = "reached the goal" if record.reached else f"stopped ({record.fault or 'push limit'})"
+    plot_demo(result, world.shape, out / "experiment.png",
+              title=f"{args.material} box, {args.pusher}, seed {args.seed}: {verdict} after {len(record.pushes)} "
+                    f"pushes (distance to the goal: perceived {record.final_perceived_distance:.3f}, "
+                    f"true {record.final_true_distance:.3f})",
+              views=(start_view, world.render_top()) if can_render else None,
+              note=f"No rendered view: {render_note}.")
     print(f"{verdict} after {len(record.pushes)} pushes ({record.termination_rule}): estimated distance "
           f"{record.final_perceived_distance:.3f}, true distance {record.final_true_distance:.3f}")
     if estimator is not None:

@@ -35,6 +35,10 @@ def run(args) -> int:
 
     if args.figure and not args.fit:
         raise PushlabError("--figure draws the learning curve of --fit: add --fit")
+    if args.seed < 0:
+        raise PushlabError(f"--seed must be an integer >= 0, got {args.seed}")
+    if args.mujoco_sample < 1:
+        raise PushlabError(f"--mujoco-sample must be at least 1, got {args.mujoco_sample}")
     allowed = (*EVAL_MODELS, "mujoco")
     if args.model == "all":
         models = list(EVAL_MODELS)

@@ -23,6 +23,7 @@ from pushlab.world.scanner import DEFAULT_RANGE_NOISE, LaserScanner
 from pushlab.world.scene import DEFAULT_BOX_SIZE, SceneConfig, build_scene, compile_scene
 from pushlab.world.sim import Sim
 from pushlab.world.tracker import TopFaceTracker
+from pushlab.world.video import add_markers, render_top, with_caption
 
 SCANS_PER_OBSERVATION = 5  # thesis 4.2 averages five perceived poses
 PERCEPTIONS = ("laser", "perfect")
@@ -57,13 +58,16 @@ class World:
     `Pusher` object; video: record frames for `save_gif`; calibration_offset: (dx, dy) m,
     world frame, a constant error of the robot's calibration: every push's whole path lands
     displaced by it from where it was commanded, unknown to the planner (thesis 5.1.2).
+    the push number over each video frame;
+    goal_marker: a pose (world frame) to draw the box's outline at, flat on the table, with
+    lights for the camera (inert: `pushlab.world.video`).
     """
 
     def __init__(self, material: str = "paper", seed: int = 0, start_pose: Pose = ORIGIN,
                  perception: str = "laser", actuation_noise: bool = True, tip_radius: float = DEFAULT_TIP_RADIUS,
                  box_size=DEFAULT_BOX_SIZE, support: str | None = None, cof_offset=(0.0, 0.0),
                  pusher: str | Pusher = "tip", video: bool = False, range_noise: float = DEFAULT_RANGE_NOISE,
-                 grid_n: int = 6, calibration_offset=(0.0, 0.0)):
+                 grid_n: int = 6, calibration_offset=(0.0, 0.0), goal_marker: Pose | None = None):
         if perception not in PERCEPTIONS:
             raise PushlabError(f"unknown perception {perception!r}: allowed {', '.join(PERCEPTIONS)}")
         self.config = SceneConfig.make(material, box_size, support, grid_n, cof_offset)
@@ -83,12 +87,15 @@ class World:
         self.shape = Polygon.box(w, l)
         self.spec = build_scene(self.config)
         self.pusher.attach(self.spec, self.config)
+        if goal_marker is not None:
+            add_markers(self.spec, self.shape, goal_marker)
         model, data = compile_scene(self.spec)
         self.sim = Sim(model, data)
         self.pusher.bind(self.sim)
         self.scanner = LaserScanner(range_noise)
         self.tracker = TopFaceTracker(w, l, h, origin=self.scanner.position, range_noise=range_noise)
         self.frames: list[np.ndarray] = []
+        self.pushes = 0  # pushes executed, shown over the video frames
         self._renderer = None
         if video:
             ok, reason = video_available()
@@ -106,6 +113,7 @@ class World:
         self.sim.set_box_pose(pose)
         self.sim.settle(max_time=0.3)
         self._estimate = pose
+        self._lost = False
 
     def true_pose(self) -> Pose:
         """The box's true planar pose (world frame, m, rad)."""
@@ -119,8 +127,14 @@ class World:
         m, d = self.sim.model, self.sim.data
         fits = [self.tracker.fit(self.scanner.scan(m, d, self.rng), self._estimate)
                 for _ in range(SCANS_PER_OBSERVATION)]
-        self._estimate = self.tracker.average([f for f in fits if f is not None], self._estimate)
+        found = [f for f in fits if f is not None]
+        self._lost = not found  # no scan saw enough of the top face: out of view, not a pose to fit
+        self._estimate = self.tracker.average(found, self._estimate)
         return self._estimate
+
+    def object_lost(self) -> bool:
+        """Whether the last observation lost the box (no scan saw its top face); the loop then stops."""
+        return self._lost
 
     def noisy(self, push: Push) -> Push:
         """The push the pusher really makes: displaced by the calibration offset, and start and direction
@@ -134,6 +148,7 @@ class World:
 
     def execute(self, push: Push) -> str | None:
         """Run one push, retract, let the box settle; a fault text or None."""
+        self.pushes += 1
         # The pusher plans on what the robot perceived last, as the PR2 did (3.3).
         fault = self.pusher.execute(self.sim, self.noisy(push), believed_box=self._estimate)
         self.sim.settle()
@@ -147,7 +162,11 @@ class World:
 
     def _grab(self, sim: Sim) -> None:
         self._renderer.update_scene(sim.data, camera="overview")
-        self.frames.append(self._renderer.render().copy())
+        self.frames.append(with_caption(self._renderer.render(), f"push {self.pushes}"))
+
+    def render_top(self) -> np.ndarray:
+        """A top view of the table now (H, W, 3 uint8); needs `video_available()`."""
+        return render_top(self.sim.model, self.sim.data)
 
     def save_gif(self, path, fps: int = 25) -> None:
         """Write the recorded frames (World(video=True)) as a GIF at `path`."""
