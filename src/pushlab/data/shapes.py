@@ -95,6 +95,10 @@ class TrueOutline:
         """Largest distance (m) from `about` (object frame) to a vertex."""
         return float(np.max(np.linalg.norm(self.vertices - np.asarray(about, float), axis=1)))
 
+    def signed_distance(self, points) -> np.ndarray:
+        """Signed distance (m) of object-frame points (N, 2) to the outline; negative inside."""
+        return outline_signed_distance(self.vertices, np.asarray(points, float).reshape(-1, 2))
+
 
 def move_out_of_outline(outline: np.ndarray, points: np.ndarray, clearance: float) -> np.ndarray:
     """Points (B, 2) closer than `clearance` (m) to a simple outline (or inside it) moved to `clearance`
