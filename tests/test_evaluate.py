@@ -45,16 +45,16 @@ def test_tips_starting_inside_are_moved_out_along_the_normal_and_counted():
     np.testing.assert_allclose(replay.distances, 0.05)
 
 
-def test_a_tip_in_a_concavity_keeps_its_line_and_pushes_as_far_as_it_really_does():
-    # A square with a 20 mm deep, 20 mm wide notch in its left side; the tip starts in the notch.
+def test_a_tip_in_a_concavity_stays_where_it_is():
+    # A square with a 20 mm deep, 20 mm wide notch in its left side; the tip starts in the notch, clear of
+    # the true outline: the models find contact on the notch's bottom themselves.
     notched = np.array([[0.045, 0.045], [-0.045, 0.045], [-0.045, 0.01], [-0.025, 0.01], [-0.025, -0.01],
                         [-0.045, -0.01], [-0.045, -0.045], [0.045, -0.045]])
     start = [-0.04, 0.0]
     replay = prepare(_group([start], [[0.01, 0.0]]), notched)
-    assert not replay.moved_out[0] and replay.backed[0]
-    np.testing.assert_allclose(replay.starts[0], [-0.045 - MIT_TIP_RADIUS, 0.0], atol=1e-9)
-    # Real contact after 0.04 - 0.025 - r of free travel; the rest (50 mm minus that) is pushed.
-    np.testing.assert_allclose(replay.distances[0], 0.05 - (0.015 - MIT_TIP_RADIUS), atol=1e-9)
+    assert not replay.moved_out[0]
+    np.testing.assert_allclose(replay.starts[0], start, atol=1e-12)
+    np.testing.assert_allclose(replay.distances[0], 0.05, atol=1e-12)
 
 
 def test_centre_of_friction_is_the_outline_centroid_in_the_pose_frame():

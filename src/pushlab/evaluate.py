@@ -30,11 +30,11 @@ import numpy as np
 from tqdm import tqdm
 
 from pushlab.data import PushGroup, load_eval_dir, read_shapes
-from pushlab.data.shapes import outline_centroid, outline_signed_distance, shape_polygon
+from pushlab.data.shapes import shape_polygon
 from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon, wrap_angle
 from pushlab.models import MODEL_NAMES, get_model
-from pushlab.models.contact import first_contact_distance, nearest_boundary
+from pushlab.models.contact import nearest_boundary
 from pushlab.models.limit_surface import LimitSurfaceModel, torque_ratio
 from pushlab.params import PhysicalParams
 
@@ -62,68 +62,40 @@ class Replay:
     directions: np.ndarray  # (N,)
     distances: np.ndarray  # (N,)
     moved_out: np.ndarray  # (N,) bool: the tip started overlapping the outline and was moved out
-    backed: np.ndarray  # (N,) bool: the tip started in a concavity and was moved back along its path
 
 
 def prepare(group: PushGroup, outline: np.ndarray) -> Replay:
     """Shape, centre of friction, default tau and the tip paths of one push group."""
-    shape = shape_polygon(group.shape, outline, quiet=True)
-    cof = outline_centroid(outline)
+    shape = shape_polygon(group.shape, outline)
+    cof = shape.centroid
     c = float(torque_ratio(outline, cof[None])[0])
     tau = c / shape.max_radius(about=cof)
     delta = group.final_tip - group.init_tip
     directions = np.arctan2(delta[:, 1], delta[:, 0])
     distances = np.hypot(delta[:, 0], delta[:, 1])
-    starts, distances, moved, backed = _move_tips_out(shape, outline, group.init_pose, group.init_tip, directions,
-                                                      distances, MIT_TIP_RADIUS)
-    return Replay(group, shape, cof, tau, starts, directions, distances, moved, backed)
+    starts, moved = _move_tips_out(shape, group.init_pose, group.init_tip, MIT_TIP_RADIUS)
+    return Replay(group, shape, cof, tau, starts, directions, distances, moved)
 
 
-def _move_tips_out(shape: Polygon, outline: np.ndarray, poses, tips, directions, distances, radius: float):
-    """Tip starts the models can take: (starts (N, 2), distances (N,), moved (N,), backed (N,)).
+def _move_tips_out(shape: Polygon, poses, tips, radius: float):
+    """Tip starts the models can take: (starts (N, 2), moved (N,)).
 
     A disc overlapping the true outline (measurement error, up to ~2 mm) is moved out along
-    the boundary normal (`moved`). A disc in a concavity of a non-convex outline (outside the
-    outline, inside its hull) is moved back along its own path until it touches the hull
-    (`backed`): the line of pushing is kept, and the tip then pushes the hull as far as it
-    pushes the real outline after reaching it (the disc travels free in the concavity first).
+    the boundary normal (`moved`). A disc in a concavity of a non-convex outline stays where it
+    is: both models find contact on the true outline.
     """
     c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
     rel = tips - poses[:, :2]
     local = np.stack([c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]], axis=1)
-    moved = outline_signed_distance(outline, local) < radius - 1e-9
+    moved = shape.signed_distance(local) < radius - 1e-9
     for _ in range(3):  # near a corner one move can bring the disc close to the next edge
         closest, sdist, normal, _ = nearest_boundary(shape.vertices, local)
         step_out = moved & (sdist < radius - 1e-9)
         if not np.any(step_out):
             break
         local = np.where(step_out[:, None], closest + (radius + 1e-7) * normal, local)
-    _, sdist, _, _ = nearest_boundary(shape.vertices, local)
-    backed = (sdist < radius - 1e-9) & ~moved
-    back = np.zeros(len(tips))
-    if np.any(backed):
-        d_local = np.stack([c * np.cos(directions) + s * np.sin(directions),
-                            -s * np.cos(directions) + c * np.sin(directions)], axis=1)
-        # Where the reversed path leaves the hull's offset: the first contact of the reversed ray
-        # from far behind, found as (far - hit distance of a ray coming back).
-        far = 2.0 * shape.max_radius() + 2.0 * radius
-        origin = local[backed] - far * d_local[backed]
-        hit = first_contact_distance(shape.vertices, origin, d_local[backed], np.full(int(backed.sum()), far),
-                                     radius)
-        back[backed] = far - np.where(np.isfinite(hit), hit, far)
-        # The real contact is further along the path: push only as far as the tip really pushes.
-        ccw = outline if _signed_area(outline) > 0 else outline[::-1]
-        real = first_contact_distance(ccw, local[backed], d_local[backed], distances[backed], radius)
-        distances = distances.copy()
-        distances[backed] = np.where(np.isfinite(real), distances[backed] - real, 0.0)
-        local = np.where(backed[:, None], local - back[:, None] * d_local, local)
     world = poses[:, :2] + np.stack([c * local[:, 0] - s * local[:, 1], s * local[:, 0] + c * local[:, 1]], 1)
-    return world, distances, moved, backed
-
-
-def _signed_area(outline: np.ndarray) -> float:
-    v, w = outline, np.roll(outline, -1, axis=0)
-    return 0.5 * float(np.sum(v[:, 0] * w[:, 1] - v[:, 1] * w[:, 0]))
+    return world, moved
 
 
 def errors(pred: np.ndarray, truth: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -221,7 +193,7 @@ def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, p
     outlines = read_shapes(shapes_path)
     built = {name: _model(name) for name in models}
     per_push: dict[tuple, tuple] = {}  # (predictor, surface, vel) -> list of (shape, pos, ang)
-    rows, fits, moved, backed = [], [], 0, 0
+    rows, fits, moved = [], [], 0
     if use_mujoco:
         from pushlab.world.mit_replay import box_size_of
 
@@ -242,7 +214,6 @@ def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, p
             raise PushlabError(f"shape {group.shape!r} of the eval files is not in {shapes_path}")
         replay = prepare(group, outlines[group.shape])
         moved += int(np.sum(replay.moved_out))
-        backed += int(np.sum(replay.backed))
         key = f"{group.surface}/{group.shape}/{group.vel}"
         train, test = split(len(group), seed, key) if do_fit else (np.array([], int), np.arange(len(group)))
         if use_mujoco:
@@ -276,7 +247,7 @@ def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, p
     bar.close()
     for (name, _, _), (group, pos, ang) in per_push.items():
         rows.append(_row(name, group, "all", np.concatenate(pos), np.concatenate(ang)))
-    return {"rows": rows, "moved_out": moved, "concavity_starts": backed, "fits": fits,
+    return {"rows": rows, "moved_out": moved, "fits": fits,
             "split": ("test half" if do_fit else "all pushes") + (
                 f", MuJoCo sample of {mujoco_pushes} per group" if use_mujoco else "")}
 
@@ -301,8 +272,6 @@ def format_table(result: dict) -> str:
         lines.append("")
     lines.append(f"pushes whose tip started overlapping the outline, moved out along the normal first: "
                  f"{result['moved_out']}")
-    lines.append(f"pushes whose tip started in a concavity (inside the hull), moved back along the path: "
-                 f"{result['concavity_starts']}")
     for f in result["fits"]:
         lines.append(f"fit {f['model']} {f['surface']} {f['shape']} v{f['vel']}: mu_p {f['mu_p']:.3f}, "
                      f"tau {f['tau']:.3f} (uniform {f['tau_uniform']:.3f}), on {f['train']} training pushes")

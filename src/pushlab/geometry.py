@@ -1,27 +1,46 @@
-"""Planar geometry: poses, convex polygons, and the pose distance of thesis 4.3.2.
+"""Planar geometry: poses, simple polygons (convex or not), rotational symmetry, and the pose
+distance of thesis 4.3.2.
 
 Frames: a `Pose` (x, y, theta) places the object frame in the world frame (m, rad).
-Polygon vertices are counter-clockwise in the object frame (m).
+Polygon vertices are counter-clockwise in the object frame (m). Validity, containment,
+distances, hulls and simplification come from shapely; the compiled kernels keep their
+own inner loops over the same edge list.
 """
 
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
+import shapely
 
 from pushlab.errors import PushlabError
 
 # 4.3.2: a rotation of 5 degrees counts as much as 1 cm of translation.
 ANGLE_WEIGHT_M_PER_RAD = 0.01 * 180.0 / 5.0 / math.pi
+# An outline that maps onto itself under a turn of 360/n degrees about its origin for some n >= DISC_ORDER
+# has no observable heading (a disc): only its position counts.
+DISC_ORDER = 16
+MAX_SYMMETRY_ORDER = 128
+SYMMETRY_TOLERANCE = 1e-3  # symmetric difference under this fraction of the area counts as the same outline
+MIN_AREA = 1e-6  # m^2 (1 cm^2): smaller outlines are degenerate
 
 
 def wrap_angle(angle):
     """Wrap an angle (rad, scalar or array) to [-pi, pi)."""
     return (np.asarray(angle) + np.pi) % (2.0 * np.pi) - np.pi
+
+
+def angle_difference(dtheta, order: int = 1):
+    """An angle difference (rad, scalar or array) modulo an n-fold symmetry (`order` n), wrapped to
+    [-pi/n, pi/n); zero for a disc (n >= DISC_ORDER), whose heading is not observable."""
+    order = int(order)
+    if order >= DISC_ORDER:
+        return np.zeros_like(np.asarray(dtheta, float))
+    period = 2.0 * np.pi / max(order, 1)
+    return (np.asarray(dtheta, float) + period / 2.0) % period - period / 2.0
 
 
 @dataclass(frozen=True)
@@ -53,15 +72,16 @@ class Pose:
         return (np.asarray(points_world, float) - [self.x, self.y]) @ self.rotation()
 
 
-def pose_distance(a, b):
+def pose_distance(a, b, order: int = 1):
     """Distance of 4.3.2 between poses (x, y, theta) given as arrays (..., 3) or Poses.
 
-    sqrt(dx^2 + dy^2 + (dtheta * 0.01 * 180 / 5 / pi)^2), dtheta wrapped to [-pi, pi].
+    sqrt(dx^2 + dy^2 + (dtheta * 0.01 * 180 / 5 / pi)^2), dtheta wrapped to [-pi, pi], or modulo the
+    object's n-fold rotational symmetry (`order` n, see `Polygon.symmetry_order`; a disc: position only).
     """
     a = a.as_array() if isinstance(a, Pose) else np.asarray(a, float)
     b = b.as_array() if isinstance(b, Pose) else np.asarray(b, float)
     d = a - b
-    dtheta = wrap_angle(d[..., 2]) * ANGLE_WEIGHT_M_PER_RAD
+    dtheta = angle_difference(d[..., 2], order) * ANGLE_WEIGHT_M_PER_RAD
     return np.sqrt(d[..., 0] ** 2 + d[..., 1] ** 2 + dtheta**2)
 
 
@@ -70,50 +90,40 @@ def _cross(a, b):
 
 
 def convex_hull(points: np.ndarray) -> np.ndarray:
-    """Counter-clockwise convex hull (Andrew's monotone chain), collinear points dropped."""
-    pts = sorted(set(map(tuple, np.asarray(points, float))))
-    if len(pts) < 3:
-        raise PushlabError(f"a polygon needs at least 3 distinct vertices, got {len(pts)}")
-
-    def half(seq):
-        out: list = []
-        for p in seq:
-            while len(out) >= 2 and _cross(
-                np.subtract(out[-1], out[-2]), np.subtract(p, out[-2])
-            ) <= 0.0:
-                out.pop()
-            out.append(p)
-        return out
-
-    lower, upper = half(pts), half(reversed(pts))
-    hull = np.array(lower[:-1] + upper[:-1])
-    if len(hull) < 3:
+    """Counter-clockwise convex hull (N, 2) of points (m), collinear points dropped (shapely)."""
+    pts = np.asarray(points, float)
+    hull = shapely.convex_hull(shapely.multipoints(pts))
+    if not isinstance(hull, shapely.Polygon) or hull.area <= 0.0:
         raise PushlabError("polygon vertices are collinear: the outline has no area")
-    return hull
+    return np.asarray(shapely.orient_polygons(hull).exterior.coords)[:-1]
 
 
 class Polygon:
-    """A convex polygon in the object frame (m), vertices counter-clockwise; treat it as immutable
-    (edges, normals, area and centroid are computed once).
+    """A simple polygon (convex or not) in the object frame (m), vertices counter-clockwise; treat it as
+    immutable (edges, normals, area, centroid, hull and symmetry are computed once).
 
-    A non-convex or clockwise outline is replaced by its convex hull (a point
-    pusher only ever meets the hull), with a warning when vertices are dropped.
+    A clockwise outline is reversed; a self-intersecting or degenerate one (fewer than 3 distinct
+    vertices, an area under 1 cm^2) is refused with a PushlabError naming it.
     """
 
     def __init__(self, vertices, name: str = "polygon"):
         given = np.asarray(vertices, dtype=float)
         if given.ndim != 2 or given.shape[1] != 2 or not np.all(np.isfinite(given)):
-            raise PushlabError(f"polygon vertices must be a finite (N, 2) array, got {given.shape}")
-        hull = convex_hull(given)
-        if len(hull) < len(_dedupe(given)):
-            warnings.warn(
-                f"{name}: outline is not convex; using its convex hull "
-                f"({len(hull)} of {len(given)} vertices)",
-                stacklevel=2,
-            )
-        # Keep the caller's starting vertex where it survived, so edge indices stay meaningful.
-        start = _index_of_first(given, hull)
-        self.vertices = np.roll(hull, -start, axis=0)
+            raise PushlabError(f"{name}: polygon vertices must be a finite (N, 2) array, got shape {given.shape}")
+        verts = _dedupe(given)
+        if len(verts) < 3:
+            raise PushlabError(f"{name}: a polygon needs at least 3 distinct vertices, got {len(verts)}")
+        poly = shapely.Polygon(verts)
+        if max(poly.area, poly.convex_hull.area) < MIN_AREA:  # collinear or tiny (a bow tie has zero area)
+            raise PushlabError(f"{name}: the outline is degenerate (area {poly.area:.2e} m^2, at least "
+                               f"{MIN_AREA:g} m^2 allowed)")
+        if not poly.is_valid:
+            reason = shapely.is_valid_reason(poly)
+            raise PushlabError(f"{name}: the outline is not a simple polygon ({reason}); give the vertices in order "
+                               "around an outline that does not cross itself")
+        if not shapely.is_ccw(poly.exterior):
+            verts = np.roll(verts[::-1], 1, axis=0)  # counter-clockwise, same starting vertex
+        self.vertices = verts
         self.name = name
 
     @classmethod
@@ -129,6 +139,19 @@ class Polygon:
 
     def __repr__(self) -> str:
         return f"Polygon({self.name}, {len(self)} vertices)"
+
+    @cached_property
+    def shapely(self) -> shapely.Polygon:
+        """The outline as a (prepared) shapely polygon, object frame (m)."""
+        poly = shapely.Polygon(self.vertices)
+        shapely.prepare(poly)
+        return poly
+
+    @cached_property
+    def _boundary(self):
+        ring = self.shapely.exterior
+        shapely.prepare(ring)
+        return ring
 
     @property
     def edge_starts(self) -> np.ndarray:
@@ -146,15 +169,31 @@ class Polygon:
         return n / np.linalg.norm(n, axis=1, keepdims=True)
 
     @cached_property
+    def edge_lengths(self) -> np.ndarray:
+        return np.linalg.norm(self.edge_ends - self.edge_starts, axis=1)
+
+    @cached_property
     def area(self) -> float:
         v, w = self.edge_starts, self.edge_ends
         return 0.5 * float(np.sum(_cross(v, w)))
 
     @cached_property
     def centroid(self) -> np.ndarray:
+        """Area centroid (m, object frame): where the prior and the world put the centre of friction."""
         v, w = self.edge_starts, self.edge_ends
         c = _cross(v, w)
         return np.sum((v + w) * c[:, None], axis=0) / (3.0 * np.sum(c))
+
+    @cached_property
+    def second_moments(self) -> np.ndarray:
+        """Area moments about the centroid (m^4): [integral y^2 dA, integral x^2 dA, integral x y dA]."""
+        v = self.vertices - self.centroid
+        w = np.roll(v, -1, axis=0)
+        c = _cross(v, w)
+        ixx = np.sum(c * (v[:, 1] ** 2 + v[:, 1] * w[:, 1] + w[:, 1] ** 2)) / 12.0
+        iyy = np.sum(c * (v[:, 0] ** 2 + v[:, 0] * w[:, 0] + w[:, 0] ** 2)) / 12.0
+        ixy = np.sum(c * (v[:, 0] * w[:, 1] + 2 * v[:, 0] * v[:, 1] + 2 * w[:, 0] * w[:, 1] + w[:, 0] * v[:, 1])) / 24
+        return np.array([ixx, iyy, ixy])
 
     @property
     def width(self) -> float:
@@ -166,29 +205,85 @@ class Polygon:
         """Extent along the object's y axis (m)."""
         return float(np.ptp(self.vertices[:, 1]))
 
+    @cached_property
+    def is_convex(self) -> bool:
+        return bool(self.shapely.convex_hull.area <= self.area * (1.0 + 1e-9))
+
+    @cached_property
+    def hull(self) -> Polygon:
+        """The convex hull as a Polygon (itself when convex)."""
+        return self if self.is_convex else Polygon(convex_hull(self.vertices), name=f"hull of {self.name}")
+
+    @cached_property
+    def is_box(self) -> bool:
+        """An axis-aligned rectangle centred on the origin (the thesis's box)."""
+        half = np.abs(self.vertices).max(axis=0)
+        return len(self) == 4 and bool(np.allclose(np.abs(self.vertices), half, atol=1e-9))
+
+    def convex_parts(self, tolerance: float = 2e-4) -> list[np.ndarray]:
+        """A decomposition into convex pieces (each (N, 2), counter-clockwise, object frame m) covering the
+        outline to within `tolerance` (m; the outline is simplified by it first, so a densely sampled
+        outline makes a few pieces quickly): the constrained Delaunay triangles (shapely) merged greedily
+        while the union stays convex (Hertel-Mehlhorn). [vertices] when convex."""
+        if self.is_convex:
+            return [self.vertices.copy()]
+        outline = shapely.simplify(self.shapely, tolerance, preserve_topology=True)
+        parts = [t for t in shapely.get_parts(shapely.constrained_delaunay_triangles(outline)) if t.area > 0]
+        merged = True
+        while merged:
+            merged = False
+            for i in range(len(parts)):
+                for j in range(i + 1, len(parts)):
+                    shared = parts[i].boundary.intersection(parts[j].boundary).length
+                    if shared <= 1e-12:
+                        continue
+                    union = shapely.union(parts[i], parts[j])
+                    if isinstance(union, shapely.Polygon) and union.convex_hull.area <= union.area * (1 + 1e-9):
+                        parts[i] = shapely.simplify(union, 0.0)
+                        del parts[j]
+                        merged = True
+                        break
+                if merged:
+                    break
+        return [np.asarray(shapely.orient_polygons(p).exterior.coords)[:-1] for p in parts]
+
+    def simplified(self, tolerance: float) -> Polygon:
+        """The outline with vertices dropped while it stays within `tolerance` (m) of this one
+        (Douglas-Peucker, topology kept): fewer edges for the tracker's inner loop."""
+        poly = shapely.simplify(self.shapely, tolerance, preserve_topology=True)
+        return Polygon(np.asarray(poly.exterior.coords)[:-1], name=self.name)
+
+    @cached_property
+    def symmetry_order(self) -> int:
+        """n of the outline's n-fold rotational symmetry about the object origin (1 for none): the largest n
+        <= MAX_SYMMETRY_ORDER whose turn by 360/n degrees maps the outline onto itself (symmetric difference
+        under SYMMETRY_TOLERANCE of the area). n >= DISC_ORDER is a disc (`angle_difference`)."""
+        for n in range(MAX_SYMMETRY_ORDER, 1, -1):
+            turned = shapely.affinity.rotate(self.shapely, 360.0 / n, origin=(0.0, 0.0))
+            if shapely.symmetric_difference(self.shapely, turned).area < SYMMETRY_TOLERANCE * self.area:
+                return n
+        return 1
+
     def signed_distance(self, points) -> np.ndarray:
         """Signed distance (m) of object-frame points (..., 2) to the boundary; negative inside."""
-        p = np.asarray(points, float)[..., None, :]
-        a, b = self.edge_starts, self.edge_ends
-        ab = b - a
-        t = np.clip(np.sum((p - a) * ab, -1) / np.sum(ab * ab, -1), 0.0, 1.0)
-        nearest = a + t[..., None] * ab
-        dist = np.min(np.linalg.norm(p - nearest, axis=-1), axis=-1)
-        inside = np.all(np.sum((p - a) * self.normals, -1) <= 0.0, axis=-1)
-        return np.where(inside, -dist, dist)
+        p = np.asarray(points, float)
+        flat = p.reshape(-1, 2)
+        dist = shapely.distance(self._boundary, shapely.points(flat))
+        inside = shapely.contains_xy(self.shapely, flat[:, 0], flat[:, 1])
+        return np.where(inside, -dist, dist).reshape(p.shape[:-1])
 
     def contains(self, points) -> np.ndarray:
         return self.signed_distance(points) < 0.0
 
     def ray_exit(self, origin, direction) -> tuple[np.ndarray, int]:
-        """Where a ray from a point inside leaves the polygon: (point, edge index)."""
+        """Where a ray from a point inside finally leaves the polygon: (point, edge index)."""
         o = np.asarray(origin, float)
         d = np.asarray(direction, float)
         a, b = self.edge_starts, self.edge_ends
-        best_t, best_edge = np.inf, -1
+        best_t, best_edge = -np.inf, -1
         for i in range(len(self)):
             hit = _ray_segment(o, d, a[i], b[i])
-            if hit is not None and hit < best_t:
+            if hit is not None and hit > best_t:
                 best_t, best_edge = hit, i
         if best_edge < 0:
             raise PushlabError(f"ray from {o.tolist()} along {d.tolist()} does not leave {self.name}")
@@ -223,6 +318,7 @@ def _ray_segment(o, d, a, b):
 
 
 def _dedupe(points: np.ndarray) -> np.ndarray:
+    """Consecutive repeated vertices (and a closing copy of the first) dropped."""
     keep = [points[0]]
     for p in points[1:]:
         if np.linalg.norm(p - keep[-1]) > 1e-12:
@@ -232,21 +328,31 @@ def _dedupe(points: np.ndarray) -> np.ndarray:
     return np.array(keep)
 
 
-def _index_of_first(given: np.ndarray, hull: np.ndarray) -> int:
-    for p in given:
-        match = np.where(np.all(np.abs(hull - p) < 1e-12, axis=1))[0]
-        if len(match):
-            return int(match[0])
-    return 0
+SHAPE_FORMS = "box:WxL, polygon:X1,Y1,X2,Y2,... (m, object frame, in order around the outline) or a shape name"
 
 
-def parse_shape(text: str) -> Polygon:
-    """Parse a shape argument: `box:WxL` (m), W along the object's x and L along its y."""
-    kind, _, size = text.partition(":")
-    if kind != "box":
-        raise PushlabError(f"unknown shape {text!r}: expected box:WxL, for example box:0.10x0.15")
-    try:
-        width, length = (float(v) for v in size.lower().split("x"))
-    except ValueError:
-        raise PushlabError(f"malformed box size {size!r}: expected WxL in m, for example 0.10x0.15") from None
-    return Polygon.box(width, length)
+def parse_shape(text: str, shapes_file=None) -> Polygon:
+    """Parse a shape argument: `box:WxL` (m, W along the object's x and L along its y),
+    `polygon:X1,Y1,X2,Y2,...` (object frame, m, in order around the outline) or NAME, one of the
+    MIT push dataset's outlines (rect1-3, tri1-3, ellip1-3, hex, butter) read from `shapes_file`
+    (default: `pushlab.data.shapes.default_shapes_file()`)."""
+    kind, sep, rest = text.partition(":")
+    if kind == "box" and sep:
+        try:
+            width, length = (float(v) for v in rest.lower().split("x"))
+        except ValueError:
+            raise PushlabError(f"malformed box size {rest!r}: expected WxL in m, for example 0.10x0.15") from None
+        return Polygon.box(width, length)
+    if kind == "polygon" and sep:
+        try:
+            values = [float(v) for v in rest.split(",")]
+        except ValueError:
+            raise PushlabError(f"malformed polygon {rest!r}: expected X1,Y1,X2,Y2,... in m") from None
+        if len(values) < 6 or len(values) % 2:
+            raise PushlabError(f"malformed polygon {rest!r}: expected an even number (at least 6) of coordinates")
+        return Polygon(np.reshape(values, (-1, 2)), name=text)
+    if sep:
+        raise PushlabError(f"unknown shape {text!r}: expected {SHAPE_FORMS}")
+    from pushlab.data.shapes import named_shape  # the dataset reader imports this module
+
+    return named_shape(text, shapes_file)

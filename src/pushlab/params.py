@@ -97,10 +97,18 @@ class ParamPrior:
                 raise PushlabError(f"prior bounds of {name} are reversed")
 
     @classmethod
-    def table_4_2(cls, box_width: float, kind: str = "uniform") -> ParamPrior:
-        """Bounds of Table 4.2; centre of friction within +-REC_W/20 (m) of the centre."""
+    def table_4_2(cls, box_width: float, kind: str = "uniform", centre=(0.0, 0.0)) -> ParamPrior:
+        """Bounds of Table 4.2; centre of friction within +-REC_W/20 (m) of `centre` (object frame, m)."""
         c = box_width / 20.0
-        return cls(PhysicalParams(0.2, 0.4, 0.0, 0.1, -c, -c), PhysicalParams(0.5, 0.8, 1.0, 0.5, c, c), kind)
+        cx, cy = (float(v) for v in centre)
+        return cls(PhysicalParams(0.2, 0.4, 0.0, 0.1, cx - c, cy - c),
+                   PhysicalParams(0.5, 0.8, 1.0, 0.5, cx + c, cy + c), kind)
+
+    @classmethod
+    def for_shape(cls, shape, kind: str = "uniform") -> ParamPrior:
+        """Table 4.2 for any outline (a `pushlab.geometry.Polygon`): the centre of friction within +-W/20 (m)
+        of its area centroid, W the outline's extent along the object's x (the box's REC_W)."""
+        return cls.table_4_2(shape.width, kind, shape.centroid)
 
     def mean(self) -> PhysicalParams:
         """The prior's mean (the thesis's "mean" method)."""

@@ -10,8 +10,9 @@ import numpy as np
 import pytest
 
 from pushlab.data import load_eval_dir, read_eval, read_shapes, read_trial, shape_polygon
-from pushlab.data.shapes import outline_centroid, outline_signed_distance
+from pushlab.data.shapes import named_shape
 from pushlab.errors import PushlabError
+from pushlab.geometry import DISC_ORDER, Polygon
 
 DATA = Path(os.environ.get("PUSHLAB_MIT_PUSH", Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
                            / "mit-push"))
@@ -45,14 +46,14 @@ def test_groups_pair_the_two_baselines_and_count_each_push_once():
 
 
 @needs_data
-def test_shapes_become_polygons_butter_with_a_warning_and_tri_centroid_off_origin():
+def test_shapes_become_polygons_butter_non_convex_and_tri_centroid_off_origin():
     shapes = read_shapes(DATA / "shapes.json")
     assert {"rect1", "tri1", "butter", "ellip1", "hex"} <= set(shapes)
-    with pytest.warns(UserWarning, match="not convex"):
-        butter = shape_polygon("butter", shapes["butter"])
-    assert len(butter) < len(shapes["butter"])
-    assert np.linalg.norm(outline_centroid(shapes["tri3"])) > 0.01
-    assert np.linalg.norm(outline_centroid(shapes["rect1"])) < 1e-12
+    butter = shape_polygon("butter", shapes["butter"])
+    assert len(butter) == len(shapes["butter"]) and not butter.is_convex
+    assert butter.hull.area > 1.1 * butter.area
+    assert np.linalg.norm(Polygon(shapes["tri3"]).centroid) > 0.01
+    assert np.linalg.norm(Polygon(shapes["rect1"]).centroid) < 1e-12
 
 
 @needs_data
@@ -66,7 +67,7 @@ def test_raw_trial_time_series():
 
 def test_outline_signed_distance_of_a_non_convex_outline():
     notch = np.array([[0, 0], [4, 0], [4, 4], [2, 1], [0, 4]], float)  # a notch cut from the top
-    sd = outline_signed_distance(notch, np.array([[1.0, 0.5], [2.0, 3.0], [5.0, 0.0]]))
+    sd = Polygon(notch).signed_distance(np.array([[1.0, 0.5], [2.0, 3.0], [5.0, 0.0]]))
     assert sd[0] < 0 and sd[1] > 0 and sd[2] == pytest.approx(1.0)
 
 
@@ -104,3 +105,20 @@ def test_eval_dir_without_files(tmp_path):
         load_eval_dir(tmp_path)
     with pytest.raises(PushlabError, match="no such directory"):
         load_eval_dir(tmp_path / "nope")
+
+
+@needs_data
+def test_named_shapes_and_their_symmetry():
+    orders = {name: named_shape(name, DATA / "shapes.json").symmetry_order for name in
+              ("rect1", "rect2", "tri1", "ellip1", "ellip2", "hex", "butter")}
+    assert orders["rect1"] == 4 and orders["rect2"] == 2 and orders["ellip2"] == 2 and orders["hex"] == 6
+    assert orders["tri1"] == 1 and orders["ellip1"] >= DISC_ORDER
+    assert orders["butter"] == 2  # the outline in shapes.json is point-symmetric
+
+
+def test_unknown_shape_name_names_the_choices(tmp_path):
+    path = tmp_path / "shapes.json"
+    path.write_text('{"shapes": {"sq": [[0, 0], [0.1, 0], [0.1, 0.1], [0, 0.1]]}}')
+    assert named_shape("sq", path).area == pytest.approx(0.01)
+    with pytest.raises(PushlabError, match="names in .*: sq"):
+        named_shape("square", path)

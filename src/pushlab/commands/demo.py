@@ -62,7 +62,7 @@ def run(args) -> int:
     start = start_pose(np.random.default_rng(start_seq))
     world = World(material=args.material, seed=int(world_seq.generate_state(1)[0]), start_pose=start,
                   perception="laser", actuation_noise=True, pusher=args.pusher, video=video)
-    prior = ParamPrior.table_4_2(world.shape.width)
+    prior = ParamPrior.for_shape(world.shape)
     if args.arm_safe and args.pusher != "panda":
         raise PushlabError("--arm-safe needs --pusher panda: the kinematic tip has no arm to check")
     candidate_filter = ArmSafetyFilter(world.config) if args.arm_safe else None

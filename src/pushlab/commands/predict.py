@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 
+from pushlab.commands.shape_args import add_shape_arguments
 from pushlab.errors import PushlabError
 from pushlab.geometry import Pose, parse_shape
 from pushlab.models import MODEL_NAMES, get_model, predict
@@ -28,7 +29,7 @@ def parse_numbers(text: str, count: int, what: str) -> list[float]:
 
 def add_arguments(p) -> None:
     p.add_argument("--model", required=True, help=f"one of {', '.join(MODEL_NAMES)}")
-    p.add_argument("--shape", required=True, help="box:WxL in m (W along the object's x, L along its y)")
+    add_shape_arguments(p, required=True)
     p.add_argument("--pose", required=True, help="object pose X,Y,THETA_DEG (m, m, degrees)")
     p.add_argument("--from", dest="start", required=True, help="tip centre start X,Y (world, m)")
     p.add_argument("--to", dest="end", required=True, help="tip centre end X,Y (world, m)")
@@ -40,13 +41,13 @@ def add_arguments(p) -> None:
 
 def run(args) -> int:
     model = get_model(args.model)
-    shape = parse_shape(args.shape)
+    shape = parse_shape(args.shape, args.shapes_file)
     x, y, theta_deg = parse_numbers(args.pose, 3, "--pose")
     pose = Pose(x, y, math.radians(theta_deg))
     push = Push.from_points(parse_numbers(args.start, 2, "--from"), parse_numbers(args.end, 2, "--to"))
     if not (args.tip_radius >= 0 and math.isfinite(args.tip_radius)):
         raise PushlabError(f"--tip-radius must be a finite number >= 0 m, got {args.tip_radius}")
-    params = parse_params(args.params, ParamPrior.table_4_2(shape.width))
+    params = parse_params(args.params, ParamPrior.for_shape(shape))
     final, modes = predict(model, shape, pose, push, params, args.tip_radius)
     if args.json:
         print(json.dumps({"pose": [final.x, final.y, final.theta], "modes": modes}))

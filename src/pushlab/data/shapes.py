@@ -3,14 +3,14 @@
 from __future__ import annotations
 
 import json
-import warnings
+import os
 from pathlib import Path
 
 import numpy as np
 
 from pushlab.data._errors import corrupt, missing
 from pushlab.errors import PushlabError
-from pushlab.geometry import Polygon
+from pushlab.geometry import SHAPE_FORMS, Polygon
 
 WHAT = "MIT push shapes.json: {'shapes': {name: [[x m, y m], ...]}}"
 
@@ -37,36 +37,26 @@ def read_shapes(path) -> dict[str, np.ndarray]:
     return out
 
 
-def outline_centroid(outline: np.ndarray) -> np.ndarray:
-    """Area centroid (m) of a simple polygon given in either orientation (convex or not)."""
-    v, w = outline, np.roll(outline, -1, axis=0)
-    cross = v[:, 0] * w[:, 1] - v[:, 1] * w[:, 0]
-    if abs(np.sum(cross)) < 1e-15:
-        raise PushlabError("outline has no area")
-    return np.sum((v + w) * cross[:, None], axis=0) / (3.0 * np.sum(cross))
+def default_shapes_file() -> Path:
+    """Where the MIT outlines are read from: $PUSHLAB_SHAPES, else `../shared/data/mit-push/shapes.json`
+    beside the project root (the data stays outside the repository)."""
+    env = os.environ.get("PUSHLAB_SHAPES")
+    if env:
+        return Path(env)
+    return Path(__file__).resolve().parents[3].parent / "shared" / "data" / "mit-push" / "shapes.json"
 
 
-def shape_polygon(name: str, outline: np.ndarray, quiet: bool = False) -> Polygon:
-    """The outline as a convex Polygon (non-convex outlines become their hull, with a warning)."""
-    if quiet:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            return Polygon(outline, name=name)
+def named_shape(name: str, shapes_file=None) -> Polygon:
+    """The MIT outline called `name` (rect1-3, tri1-3, ellip1-3, hex, butter) as a Polygon, read from
+    `shapes_file` (default `default_shapes_file()`); a PushlabError names the allowed names."""
+    path = Path(shapes_file) if shapes_file is not None else default_shapes_file()
+    shapes = read_shapes(path)
+    if name not in shapes:
+        raise PushlabError(f"unknown shape {name!r}: expected {SHAPE_FORMS}; names in {path}: "
+                           f"{', '.join(sorted(shapes))}")
+    return shape_polygon(name, shapes[name])
+
+
+def shape_polygon(name: str, outline: np.ndarray) -> Polygon:
+    """The outline as a Polygon (its true boundary, convex or not)."""
     return Polygon(outline, name=name)
-
-
-def outline_signed_distance(outline: np.ndarray, points: np.ndarray) -> np.ndarray:
-    """Signed distance (m) of points (B, 2) to a simple polygon outline (convex or not),
-    negative inside (even-odd rule). Object frame, m."""
-    a = np.asarray(outline, float)[None]
-    b = np.roll(np.asarray(outline, float), -1, axis=0)[None]
-    p = np.asarray(points, float)[:, None, :]
-    ab = b - a
-    t = np.clip(np.sum((p - a) * ab, -1) / np.sum(ab * ab, -1), 0.0, 1.0)
-    dist = np.min(np.linalg.norm(p - (a + t[..., None] * ab), axis=-1), axis=1)
-    # Even-odd ray casting along +x.
-    ay, by = a[..., 1], b[..., 1]
-    straddle = (ay > p[..., 1]) != (by > p[..., 1])
-    x_cross = a[..., 0] + (p[..., 1] - ay) * ab[..., 0] / np.where(straddle, ab[..., 1], 1.0)
-    inside = np.sum(straddle & (x_cross > p[..., 0]), axis=1) % 2 == 1
-    return np.where(inside, -dist, dist)

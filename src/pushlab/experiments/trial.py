@@ -52,7 +52,7 @@ def run_trial(cell_dict: dict, index: int) -> dict:
     start_seq, planner_seq, world_seq = seq.spawn(3)
     start = start_pose(np.random.default_rng(start_seq))
     world, shape = make_world(cell, start, int(world_seq.generate_state(1)[0]))
-    prior = ParamPrior.table_4_2(shape.width)
+    prior = ParamPrior.for_shape(shape)
     planner = make_planner(cell, shape, prior, np.random.default_rng(planner_seq))
     record = run_experiment(world, planner, GOAL, mean_params=prior.mean(), max_pushes=cell.max_pushes,
                             tolerance=GOAL_TOLERANCE)

@@ -1,4 +1,4 @@
-"""Batched contact geometry between a disc tip and a convex polygon, in the object frame.
+"""Batched contact geometry between a disc tip and a simple polygon (convex or not), in the object frame.
 
 The tip is a disc of radius r: it touches the polygon when its centre is at
 distance r from the boundary, i.e. on the boundary offset by r (edges moved out
@@ -8,6 +8,7 @@ by r, joined by arcs of radius r around the vertices).
 from __future__ import annotations
 
 import numpy as np
+import shapely
 
 
 def _cross(a, b):
@@ -22,7 +23,7 @@ def edge_normals(vertices: np.ndarray) -> np.ndarray:
 
 
 def nearest_boundary(vertices: np.ndarray, points: np.ndarray):
-    """Nearest boundary point of a convex polygon to each point, object frame (m).
+    """Nearest boundary point of a simple polygon (convex or not) to each point, object frame (m).
 
     vertices: (V, 2) counter-clockwise; points: (B, 2).
     Returns closest (B, 2), signed distance (B,) (negative inside), outward unit
@@ -40,7 +41,7 @@ def nearest_boundary(vertices: np.ndarray, points: np.ndarray):
     closest = near[rows, edge]
     dist = dist_all[rows, edge]
     normals = edge_normals(vertices)
-    inside = np.all(np.sum(rel * normals[None], -1) <= 0.0, axis=1)
+    inside = shapely.contains_xy(shapely.Polygon(vertices), points[:, 0], points[:, 1])
     t_edge = t[rows, edge]
     on_interior = inside | ((t_edge > 0.0) & (t_edge < 1.0)) | (dist <= 1e-12)
     safe = np.where(dist > 1e-12, dist, 1.0)
@@ -50,7 +51,8 @@ def nearest_boundary(vertices: np.ndarray, points: np.ndarray):
 
 def first_contact_distance(vertices: np.ndarray, starts: np.ndarray, dirs: np.ndarray, max_dist: np.ndarray,
                            radius: float) -> np.ndarray:
-    """How far (m) each tip centre travels along its unit direction before the disc touches the polygon.
+    """How far (m) each tip centre travels along its unit direction before the disc touches the polygon
+    (the first offset edge or vertex arc it meets: also right for a non-convex outline).
 
     vertices: (V, 2); starts, dirs: (B, 2) object frame, dirs unit; max_dist: (B,).
     0 where the disc already touches at the start; inf where it does not touch

@@ -70,16 +70,17 @@ def _wrap(a):
 
 
 def nearest_boundary(vertices, p):
-    """Closest boundary point, signed distance and outward normal of point p (object frame)."""
+    """Closest boundary point, signed distance and outward normal of point p (object frame); any simple
+    counter-clockwise polygon (inside by the crossing number of a ray along +x)."""
     n_v = len(vertices)
     best = None
-    inside = True
+    inside = False
     for i in range(n_v):
         a, b = vertices[i], vertices[(i + 1) % n_v]
         ab = _sub(b, a)
         edge_n = (ab[1] / _norm(ab), -ab[0] / _norm(ab))
-        if _dot(_sub(p, a), edge_n) > 0.0:
-            inside = False
+        if (a[1] > p[1]) != (b[1] > p[1]) and a[0] + (p[1] - a[1]) * ab[0] / ab[1] > p[0]:
+            inside = not inside
         t = min(max(_dot(_sub(p, a), ab) / _dot(ab, ab), 0.0), 1.0)
         q = _add(a, _scale(ab, t))
         d = _norm(_sub(p, q))

@@ -50,18 +50,19 @@ def count_steps(remaining, step):
 
 @njit(cache=True)
 def _nearest(vx, vy, ex, ey, enx, eny, inv_ll, px, py):
-    """Signed distance (m, negative inside) and outward unit normal of object-frame point (px, py)."""
+    """Signed distance (m, negative inside) and outward unit normal of object-frame point (px, py); any simple
+    polygon, convex or not (inside by the crossing number of a ray along +x)."""
     best_d2 = np.inf
     best_i = 0
     best_t = 0.0
     bdx = 0.0
     bdy = 0.0
-    inside = True
+    inside = False
     for i in range(vx.shape[0]):
         rx = px - vx[i]
         ry = py - vy[i]
-        if rx * enx[i] + ry * eny[i] > 0.0:
-            inside = False
+        if (vy[i] > py) != (vy[i] + ey[i] > py) and vx[i] + ry * ex[i] / ey[i] > px:
+            inside = not inside
         t = (rx * ex[i] + ry * ey[i]) * inv_ll[i]
         t = min(max(t, 0.0), 1.0)
         dx = rx - t * ex[i]
