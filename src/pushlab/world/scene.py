@@ -1,8 +1,16 @@
-"""The MuJoCo scene, built in code as an `mujoco.MjSpec`: a wooden table and the box.
+"""The MuJoCo scene, built in code as an `mujoco.MjSpec`: a wooden table and the object (the "box").
 
 Frames and units: world frame z up, the table top is the plane z = 0, metres and
-radians. The box body's frame sits on the table at the centre of its footprint,
-so its planar pose (x, y, theta) is the `pushlab.geometry.Pose` of the box.
+radians. The box body's frame sits on the table at the origin of its outline's
+object frame (the centre of the thesis's box), so its planar pose (x, y, theta) is
+the `pushlab.geometry.Pose` of the object.
+
+Any outline (a `pushlab.geometry.Polygon`, convex or not) is extruded to the height:
+the box itself is one box geom; any other outline is one convex mesh prism per piece
+of its convex decomposition (`Polygon.convex_parts`), so a tip in a concavity meets
+the concave edge. Mass, unless given, is the material's areal density (the thesis
+box's mass over its 0.10 x 0.15 m footprint) times the outline's area; the inertia is
+the extruded outline's.
 
 Pushers (the kinematic tip in `pusher.py`, the Panda arm) attach their own bodies
 to the returned spec before `compile_scene` compiles it. Collision bits:
@@ -16,14 +24,16 @@ to the returned spec before `compile_scene` compiles it. Collision bits:
   friction priority, so every pusher-box contact uses the material's mu_p.
 
 Support patterns (thesis 4.3.1): ``grid`` puts n x n small spheres at the centres
-of equal cells of the footprint (uniform pressure; flat paper/acrylic/cotton
-bottoms); ``feet`` puts four spheres at the corners, inset by their radius (the
-rubber feet). The box moves on planar joints (x, y, z slides, yaw hinge; no
+of equal cells of the footprint's bounding box, keeping those inside the outline
+(uniform pressure; flat paper/acrylic/cotton bottoms); ``feet`` puts four spheres
+at the corners, inset by their radius (the rubber feet); for another outline, at
+its extreme points towards the four diagonals, moved inward until the foot lies
+inside. The box moves on planar joints (x, y, z slides, yaw hinge; no
 tilt), so the solver shares its weight equally among the support contacts. The
-centre of friction (5.2.1) is moved to ``cof_offset`` (object frame, m) by giving
-the supports friction weights: mu_i = mu_s (1 + a . r_i), a chosen so that the
-friction-weighted centroid sum(mu_i r_i) / sum(mu_i) is the offset while the mean
-of mu_i stays mu_s (a rougher patch on one side of the bottom).
+centre of friction (5.2.1) is moved to the outline's area centroid plus ``cof_offset``
+(object frame, m) by giving the supports friction weights: mu_i = mu_s (1 + a . (r_i - r_mean)),
+a chosen so that the friction-weighted centroid sum(mu_i r_i) / sum(mu_i) is that point
+while the mean of mu_i stays mu_s (a rougher patch on one side of the bottom).
 
 Support contact softness (``SUPPORT_SOLREF``, ``SUPPORT_SOLIMP``; they win over the
 table's because the supports have the higher friction priority). In MuJoCo's soft
@@ -48,12 +58,13 @@ the table; under a steady force below mu m g it creeps at < 0.25 mm/s (grid),
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
 
 from pushlab.errors import PushlabError
+from pushlab.geometry import Polygon
 from pushlab.world.materials import Material, get_material
 
 TABLE_BITS = 1
@@ -72,60 +83,103 @@ DEFAULT_BOX_SIZE = (0.10, 0.15, 0.07)  # m: width (object x), length (object y),
 SUPPORTS = ("grid", "feet")
 
 
+def areal_density(material: Material) -> float:
+    """kg/m^2: the thesis box's mass (Table 4.1) over its footprint (DEFAULT_BOX_SIZE)."""
+    return material.mass / (DEFAULT_BOX_SIZE[0] * DEFAULT_BOX_SIZE[1])
+
+
 @dataclass(frozen=True)
 class SceneConfig:
-    """What the scene is made of. Sizes in m, cof_offset in the object frame (m)."""
+    """What the scene is made of. box_size: the outline's extents along the object's x and y and the height
+    (m); footprint: the outline (object frame, m); mass (kg); cof_offset: the centre of friction from the
+    outline's area centroid (object frame, m)."""
 
     material: Material
     box_size: tuple[float, float, float] = DEFAULT_BOX_SIZE
     support: str = "grid"
     grid_n: int = 6
     cof_offset: tuple[float, float] = (0.0, 0.0)
+    footprint: Polygon = field(default_factory=lambda: Polygon.box(*DEFAULT_BOX_SIZE[:2]), compare=False)
+    mass: float | None = None
+
+    @property
+    def object_mass(self) -> float:
+        """The object's mass (kg): `mass`, or the material's areal density times the outline's area."""
+        return areal_density(self.material) * self.footprint.area if self.mass is None else float(self.mass)
 
     @classmethod
-    def make(cls, material="paper", box_size=DEFAULT_BOX_SIZE, support=None, grid_n=6, cof_offset=(0.0, 0.0)):
-        """Validate the inputs; `support=None` picks the material's own (feet for rubber, grid otherwise)."""
+    def make(cls, material="paper", box_size=DEFAULT_BOX_SIZE, support=None, grid_n=6, cof_offset=(0.0, 0.0),
+             shape: Polygon | None = None, mass: float | None = None):
+        """Validate the inputs; `support=None` picks the material's own (feet for rubber, grid otherwise).
+        `shape`: the outline (default the box of box_size's first two sides; box_size's height is used);
+        `mass` (kg, default the material's areal density times the outline's area)."""
         mat = material if isinstance(material, Material) else get_material(material)
         support = mat.support if support is None else support
         if support not in SUPPORTS:
             raise PushlabError(f"unknown support {support!r}: allowed {', '.join(SUPPORTS)}")
         size = tuple(float(v) for v in box_size)
+        if shape is not None and len(size) == 3:
+            size = (shape.width, shape.length, size[2])
         if len(size) != 3 or not all(np.isfinite(size)) or min(size) <= 0.02 or max(size) > 0.5:
-            raise PushlabError(f"box size must be three sides in (0.02, 0.5] m, got {box_size}")
+            raise PushlabError(f"box size must be three sides in (0.02, 0.5] m, got {size}")
+        footprint = shape if shape is not None else Polygon.box(size[0], size[1])
         if int(grid_n) != grid_n or grid_n < 5 or grid_n > 20:
             raise PushlabError(f"grid_n must be an integer in [5, 20], got {grid_n}")
         off = tuple(float(v) for v in cof_offset)
         if len(off) != 2 or abs(off[0]) > size[0] / 4 or abs(off[1]) > size[1] / 4:
             raise PushlabError(f"cof_offset must be within a quarter of the box sides, got {cof_offset}")
-        return cls(mat, size, support, int(grid_n), off)
+        if mass is not None and not (np.isfinite(mass) and 0.0 < mass <= 20.0):
+            raise PushlabError(f"object mass must be in (0, 20] kg, got {mass}")
+        return cls(mat, size, support, int(grid_n), off, footprint, None if mass is None else float(mass))
 
     def support_points(self) -> np.ndarray:
         """Object-frame (x, y) of the support contact centres (m), shape (n, 2)."""
         w, l, _ = self.box_size
+        shape = self.footprint
         if self.support == "feet":
-            hx, hy = w / 2 - FOOT_RADIUS, l / 2 - FOOT_RADIUS
-            return np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]])
+            if shape.is_box:
+                hx, hy = w / 2 - FOOT_RADIUS, l / 2 - FOOT_RADIUS
+                return np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]])
+            return _feet(shape)
         n = self.grid_n
-        xs = (np.arange(n) + 0.5) / n * w - w / 2
-        ys = (np.arange(n) + 0.5) / n * l - l / 2
+        lo = shape.vertices.min(axis=0)
+        xs = lo[0] + (np.arange(n) + 0.5) / n * w
+        ys = lo[1] + (np.arange(n) + 0.5) / n * l
         gx, gy = np.meshgrid(xs, ys, indexing="ij")
-        return np.stack([gx.ravel(), gy.ravel()], axis=1)
-
+        pts = np.stack([gx.ravel(), gy.ravel()], axis=1)
+        return pts[shape.signed_distance(pts) < 0.0]
 
     def support_friction(self) -> np.ndarray:
-        """Friction coefficient of each support contact, shape (n,): mean mu_s, centroid at cof_offset."""
+        """Friction coefficient of each support contact, shape (n,): mean mu_s, centroid at the centre of
+        friction (`centre_of_friction`)."""
         pts = self.support_points()
-        second = pts.T @ pts  # sum of r r^T (m^2); the points are centred on the origin
-        a = len(pts) * np.linalg.solve(second, np.asarray(self.cof_offset, float))
-        weights = 1.0 + pts @ a
+        rel = pts - pts.mean(axis=0)
+        second = rel.T @ rel  # sum of r r^T about the support's mean (m^2)
+        a = len(pts) * np.linalg.solve(second, self.centre_of_friction() - pts.mean(axis=0))
+        weights = 1.0 + rel @ a
         if np.any(weights <= 0.05):
             raise PushlabError(f"cof_offset {self.cof_offset} needs a negative friction on some support")
         return self.material.mu_s * weights
 
     def centre_of_friction(self) -> np.ndarray:
-        """The friction-weighted centroid of the support (object frame, m), equal to cof_offset."""
-        mu = self.support_friction()
-        return mu @ self.support_points() / mu.sum()
+        """The centre of friction (object frame, m): the outline's area centroid plus cof_offset."""
+        return self.footprint.centroid + np.asarray(self.cof_offset, float)
+
+
+def _feet(shape: Polygon) -> np.ndarray:
+    """Feet of a non-box outline (object frame, m): its extreme points towards the four diagonals, each
+    moved towards the centroid until the foot lies inside by its radius; duplicates dropped."""
+    out: list[np.ndarray] = []
+    c = shape.centroid
+    for d in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
+        p = shape.vertices[int(np.argmax(shape.vertices @ np.asarray(d, float)))]
+        for t in np.linspace(0.0, 1.0, 101):
+            q = p + t * (c - p)
+            if shape.signed_distance(q) <= -FOOT_RADIUS:
+                break
+        if all(np.linalg.norm(q - o) > 2 * FOOT_RADIUS for o in out):
+            out.append(q)
+    return np.array(out)
 
 
 def build_scene(config: SceneConfig) -> mujoco.MjSpec:
@@ -148,8 +202,8 @@ def build_scene(config: SceneConfig) -> mujoco.MjSpec:
                            pos=[TABLE_CENTRE[0], TABLE_CENTRE[1], -TABLE_HALF[2]], rgba=[0.55, 0.38, 0.22, 1])
     table.contype, table.conaffinity = TABLE_BITS, TABLE_BITS
 
-    w, l, h = config.box_size
-    mat = config.material
+    h = config.box_size[2]
+    mat, shape, mass = config.material, config.footprint, config.object_mass
     box = world.add_body(name="box", pos=[0, 0, 0])
     # Planar joints (x, y, z slides and a yaw hinge), no tilt: with a free joint the box
     # rocks on its stiff support contacts while spinning and its weight gathers on a few
@@ -158,17 +212,31 @@ def build_scene(config: SceneConfig) -> mujoco.MjSpec:
     for axis, name in (((1, 0, 0), "box_x"), ((0, 1, 0), "box_y"), ((0, 0, 1), "box_z")):
         box.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=list(axis))
     box.add_joint(name="box_yaw", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
-    # Explicit inertia: a solid box of the material's mass.
+    # Explicit inertia: the solid extruded outline of the object's mass (about its centroid; the product
+    # of inertia is left out, as the object cannot tilt).
+    ixx, iyy, _ = shape.second_moments / shape.area
     box.explicitinertial = True
-    box.mass = mat.mass
-    box.ipos = [0.0, 0.0, h / 2]
-    box.inertia = [mat.mass / 12 * (l * l + h * h), mat.mass / 12 * (w * w + h * h), mat.mass / 12 * (w * w + l * l)]
-    hull = box.add_geom(name="box_hull", type=mujoco.mjtGeom.mjGEOM_BOX, size=[w / 2, l / 2, h / 2],
-                        pos=[0, 0, h / 2], rgba=[0.85, 0.75, 0.55, 1], mass=0)
-    hull.contype, hull.conaffinity = PUSH_BITS, PUSH_BITS
-    hull.friction = [mat.mu_p, 0.0, 0.0]
-    hull.condim = 3
-    hull.priority = 2
+    box.mass = mass
+    box.ipos = [float(shape.centroid[0]), float(shape.centroid[1]), h / 2]
+    box.inertia = [mass * (ixx + h * h / 12), mass * (iyy + h * h / 12), mass * (ixx + iyy)]
+    if shape.is_box:
+        w, l = config.box_size[:2]
+        hulls = [box.add_geom(name="box_hull", type=mujoco.mjtGeom.mjGEOM_BOX, size=[w / 2, l / 2, h / 2],
+                              pos=[0, 0, h / 2])]
+    else:
+        hulls = []
+        for i, part in enumerate(shape.convex_parts()):
+            prism = np.concatenate([np.column_stack([part, np.zeros(len(part))]),
+                                    np.column_stack([part, np.full(len(part), h)])])
+            spec.add_mesh(name=f"box_part{i}", uservert=prism.ravel().tolist())
+            hulls.append(box.add_geom(name=f"box_hull{i}", type=mujoco.mjtGeom.mjGEOM_MESH, meshname=f"box_part{i}"))
+    for hull in hulls:
+        hull.rgba = [0.85, 0.75, 0.55, 1]
+        hull.mass = 0
+        hull.contype, hull.conaffinity = PUSH_BITS, PUSH_BITS
+        hull.friction = [mat.mu_p, 0.0, 0.0]
+        hull.condim = 3
+        hull.priority = 2
     radius = FOOT_RADIUS if config.support == "feet" else SUPPORT_RADIUS
     for i, ((x, y), mu) in enumerate(zip(config.support_points(), config.support_friction(), strict=True)):
         s = box.add_geom(name=f"support{i}", type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[radius, 0, 0],

@@ -13,6 +13,7 @@ import mujoco
 import numpy as np
 
 from pushlab.geometry import Pose
+from pushlab.world.scene import PUSH_BITS
 
 
 class Sim:
@@ -21,11 +22,12 @@ class Sim:
     def __init__(self, model: mujoco.MjModel, data: mujoco.MjData):
         self.model, self.data = model, data
         self.box_body = model.body("box").id
-        self.box_hull = model.geom("box_hull").id
         # The box's planar joints x, y, z (slides) and yaw (hinge) are consecutive.
         self.box_qpos = model.joint("box_x").qposadr[0]
         self.box_dof = model.joint("box_x").dofadr[0]
         self.box_geoms = {g for g in range(model.ngeom) if model.geom_bodyid[g] == self.box_body}
+        # The outline's geoms (one box, or one prism per convex piece): those a pusher touches, not the supports.
+        self.box_hulls = {g for g in self.box_geoms if model.geom_contype[g] & PUSH_BITS}
         self.frame_hook: Callable[[Sim], None] | None = None
         self.frame_every = 20  # steps between video frames (25 fps at 2 ms)
         self.steps = 0
@@ -76,13 +78,13 @@ class Sim:
         return float(np.linalg.norm(v[:3])), float(abs(v[3]))
 
     def contacts_with_box(self, geoms) -> list[int]:
-        """Indices of active contacts between any geom in `geoms` and the box hull."""
+        """Indices of active contacts between any geom in `geoms` and the box's outline geoms."""
         geoms = set(geoms)
         out = []
         for i in range(self.data.ncon):
             c = self.data.contact[i]
             pair = (int(c.geom1), int(c.geom2))
-            if self.box_hull in pair and (pair[0] in geoms or pair[1] in geoms):
+            if (pair[0] in self.box_hulls and pair[1] in geoms) or (pair[1] in self.box_hulls and pair[0] in geoms):
                 out.append(i)
         return out
 
@@ -95,7 +97,7 @@ class Sim:
             mujoco.mj_contactForce(self.model, self.data, i, f6)
             frame = c.frame.reshape(3, 3)
             world = frame.T @ f6[:3]  # force on geom2 from geom1, in world coordinates... sign fixed below
-            total += world if int(c.geom2) == self.box_hull else -world
+            total += world if int(c.geom2) in self.box_hulls else -world
         return total
 
     def settle(self, max_time: float = 1.5, lin_tol: float = 1e-4, ang_tol: float = 1e-3, before=None) -> float:

@@ -48,7 +48,8 @@ import math
 import numpy as np
 from numba import njit
 
-from pushlab.geometry import Pose, wrap_angle
+from pushlab.geometry import DISC_ORDER, Polygon, Pose, angle_difference, wrap_angle
+from pushlab.models.thesis_kernel import polygon_edges
 
 # Filled in from a run of tests/world/test_world.py::test_tracker_error_in_thesis_range.
 MEASURED = ("mean translation error 0.0149 m (max 0.035), mean rotation error 2.35 deg (max 10), "
@@ -56,21 +57,40 @@ MEASURED = ("mean translation error 0.0149 m (max 0.035), mean rotation error 2.
 
 
 class TopFaceTracker:
-    """Tracks a width x length (m) top face at `height` (m) above the table, seen from `origin` (m, world)."""
+    """Tracks the known top face of an outline (a `pushlab.geometry.Polygon`, convex or not) at `height` (m)
+    above the table, seen from `origin` (m, world).
 
-    def __init__(self, width: float, length: float, height: float, origin=(-0.5, 0.0, 0.6),
+    The fit uses the outline simplified by `simplify` (m, Douglas-Peucker) so the likelihood's inner loop over
+    edges stays short (butter: 636 -> 44 edges). Headings are compared modulo the outline's rotational
+    symmetry (`Polygon.symmetry_order`): a fit's heading is the one of its equivalents nearest the last
+    estimate, and a disc's heading is not fitted at all (it keeps the last estimate's).
+    """
+
+    def __init__(self, shape: Polygon, height: float, origin=(-0.5, 0.0, 0.6),
                  range_noise: float = 0.03, band: float = 0.02, gate: float = 0.06,
                  search: float = math.radians(30.0), step: float = math.radians(5.0), blur: float = 0.004,
                  outlier: float = 0.05, acquire: float = 0.5,
-                 tol: float = 0.001, max_moves: int = 12):
-        self.width, self.length, self.height = float(width), float(length), float(height)
-        self.half = np.array([self.width / 2.0, self.length / 2.0])
+                 tol: float = 0.001, max_moves: int = 12, simplify: float = 0.0005):
+        self.shape = shape
+        self.outline = shape.simplified(simplify) if len(shape) > 8 else shape
+        self.edges = polygon_edges(np.ascontiguousarray(self.outline.vertices, dtype=float))
+        self.centroid = shape.centroid
+        self.reach = shape.max_radius(about=self.centroid)  # m, the face's extent from its centroid
+        self.order = shape.symmetry_order
+        self.disc = self.order >= DISC_ORDER
+        self.height = float(height)
         self.origin = np.asarray(origin, float)
         self.sigma = max(float(range_noise), 0.005)
         self.band, self.gate, self.blur, self.outlier = float(band), float(gate), float(blur), float(outlier)
         self.acquire = float(acquire)
         self.tol, self.max_moves = float(tol), int(max_moves)
-        self.offsets = np.arange(-search, search + step / 2, step)
+        self.offsets = np.zeros(1) if self.disc else np.arange(-search, search + step / 2, step)
+
+    def _poses_at(self, centres: np.ndarray, thetas: np.ndarray) -> np.ndarray:
+        """Poses (K, 3) whose outline centroid lies at `centres` (K, 2; world, m) with headings `thetas` (K,)."""
+        c, s = np.cos(thetas), np.sin(thetas)
+        gx, gy = self.centroid
+        return np.column_stack([centres[:, 0] - (c * gx - s * gy), centres[:, 1] - (s * gx + c * gy), thetas])
 
     def fit(self, points: np.ndarray, last: Pose) -> Pose | None:
         """Fit one scan's points (N, 3; world, m) starting from `last`; None when too few top points.
@@ -82,12 +102,13 @@ class TopFaceTracker:
         """
         pts = np.asarray(points, float)
         top = pts[np.abs(pts[:, 2] - self.height) < self.band, :2]
-        near = top[np.hypot(top[:, 0] - last.x, top[:, 1] - last.y) < self.acquire]
+        last_centre = last.to_world(self.centroid)  # the outline's centroid at the last estimate (world, m)
+        near = top[np.hypot(*(top - last_centre).T) < self.acquire]
         if len(near) < 20:
             return None
         centre = np.median(near, axis=0)
         for _ in range(2):  # re-centre on the points within the face's reach: stray table hits drop out
-            close = near[np.hypot(*(near - centre).T) < np.hypot(*self.half)]
+            close = near[np.hypot(*(near - centre).T) < self.reach]
             if len(close) >= 20:
                 centre = np.median(close, axis=0)
         beams = self._beams(pts, centre)
@@ -96,44 +117,42 @@ class TopFaceTracker:
         # The top points' median lies nearer the scanner than the centre (denser lines there, side hits):
         # slide the start along the line of sight first, then sweep the heading there.
         sight = (centre - self.origin[:2]) / np.hypot(*(centre - self.origin[:2]))
-        slide = np.column_stack([centre + np.outer(_SLIDE, sight), np.full(len(_SLIDE), last.theta)])
-        centre = slide[int(np.argmin(self._nll(slide, beams))), :2]
-        sweep = np.column_stack([np.full(len(self.offsets), centre[0]), np.full(len(self.offsets), centre[1]),
-                                 last.theta + self.offsets])
+        slide = self._poses_at(centre + np.outer(_SLIDE, sight), np.full(len(_SLIDE), last.theta))
+        centre = (centre + np.outer(_SLIDE, sight))[int(np.argmin(self._nll(slide, beams)))]
+        sweep = self._poses_at(np.tile(centre, (len(self.offsets), 1)), last.theta + self.offsets)
         p = sweep[int(np.argmin(self._nll(sweep, beams)))]
-        step = np.array([0.004, 0.004, math.radians(1.5)])
+        step = np.array([0.004, 0.004, 0.0 if self.disc else math.radians(1.5)])
+        grid = _GRID[_GRID[:, 2] == 0] if self.disc else _GRID
         for _ in range(self.max_moves):
-            margin = 1.5 * (step[0] + np.hypot(*self.half) * step[2]) + 6.0 * self.blur
-            f = self._nll(p + _GRID * step, self._subset(beams, p, margin))
+            margin = 1.5 * (step[0] + self.reach * step[2]) + 6.0 * self.blur
+            f = self._nll(p + grid * step, self._subset(beams, p, margin))
             k = int(np.argmin(f))
-            if k != _CENTRE:  # downhill to the best neighbour, same grid
-                p = p + _GRID[k] * step
+            if not np.all(grid[k] == 0):  # downhill to the best neighbour, same grid
+                p = p + grid[k] * step
                 continue
-            coef = _QUAD_FIT @ f
-            h = _hessian(coef)
-            if np.all(np.linalg.eigvalsh(h) > 0):  # the quadratic's minimum, kept inside the cell
-                p = p + np.clip(-np.linalg.solve(h, coef[1:4]), -1.0, 1.0) * step
+            if not self.disc:
+                coef = _QUAD_FIT @ f
+                h = _hessian(coef)
+                if np.all(np.linalg.eigvalsh(h) > 0):  # the quadratic's minimum, kept inside the cell
+                    p = p + np.clip(-np.linalg.solve(h, coef[1:4]), -1.0, 1.0) * step
             if step[0] <= self.tol:
                 break
             step = step * 0.4
-        return Pose(float(p[0]), float(p[1]), float(wrap_angle(p[2])))
+        theta = last.theta + float(angle_difference(p[2] - last.theta, self.order)) if not self.disc else last.theta
+        # The outline turns about its origin: an equivalent heading (modulo the symmetry) is the same pose.
+        return Pose(float(p[0]), float(p[1]), float(wrap_angle(theta)))
 
     def _subset(self, beams, p: np.ndarray, margin: float):
         """The beams whose top-plane crossing is within `margin` (m) of the face's outline at pose p;
         the others add a pose-independent amount for poses near p."""
-        sd = self._signed_distance(beams[0], p[None, :])[0]
+        sd = self.outline.signed_distance(Pose.from_array(p).to_object(beams[0]))
         keep = np.abs(sd) < margin
         return tuple(x[keep] for x in beams)
 
-    def _signed_distance(self, q: np.ndarray, poses: np.ndarray) -> np.ndarray:
-        c, s = np.cos(poses[:, 2])[:, None], np.sin(poses[:, 2])[:, None]
-        rx, ry = q[:, 0] - poses[:, 0:1], q[:, 1] - poses[:, 1:2]
-        dx, dy = np.abs(c * rx + s * ry) - self.half[0], np.abs(-s * rx + c * ry) - self.half[1]
-        return np.hypot(np.maximum(dx, 0), np.maximum(dy, 0)) + np.minimum(np.maximum(dx, dy), 0)
-
     def _beams(self, pts: np.ndarray, centre: np.ndarray):
-        """Per beam near the box: top-plane crossing q (n, 2), unit horizontal direction (n, 2), measured
-        range, range to the top plane, range to the table (m), horizontal run per unit range, drop per run."""
+        """Per beam near the object (centre: its outline centroid, world m): top-plane crossing q (n, 2), unit
+        horizontal direction (n, 2), measured range, range to the top plane, range to the table (m),
+        horizontal run per unit range, drop per run."""
         v = pts - self.origin
         r = np.linalg.norm(v, axis=1)
         d = v / r[:, None]
@@ -141,7 +160,7 @@ class TopFaceTracker:
         d, r = d[down], r[down]
         rho = (self.origin[2] - self.height) / -d[:, 2]
         q = self.origin[:2] + rho[:, None] * d[:, :2]
-        keep = np.hypot(*(q - centre).T) < np.hypot(*self.half) + self.gate
+        keep = np.hypot(*(q - centre).T) < self.reach + self.gate
         if keep.sum() < 20:
             return None
         d, r, rho, q = d[keep], r[keep], rho[keep], q[keep]
@@ -152,21 +171,22 @@ class TopFaceTracker:
         """Negative log-likelihood of the beams' ranges for each of K poses (K, 3): (K,)."""
         q, e, r, rho, table, run, drop = beams
         return _nll_kernel(np.ascontiguousarray(poses, dtype=np.float64), q, e, r, rho, table, run, drop,
-                           self.half[0], self.half[1], self.height, self.sigma, self.blur, self.outlier)
+                           *self.edges, self.height, self.sigma, self.blur, self.outlier)
 
     def average(self, fits: list[Pose], last: Pose) -> Pose:
-        """Mean of several fits (headings averaged on the circle); `last` when there are none."""
+        """Mean of several fits, headings averaged on the circle as differences from `last` modulo the
+        outline's symmetry; `last` when there are none."""
         if not fits:
             return last
         arr = np.array([f.as_array() for f in fits])
-        theta = math.atan2(np.sin(arr[:, 2]).mean(), np.cos(arr[:, 2]).mean())
-        return Pose(float(arr[:, 0].mean()), float(arr[:, 1].mean()), theta)
+        d = angle_difference(arr[:, 2] - last.theta, self.order)
+        theta = last.theta + math.atan2(np.sin(d).mean(), np.cos(d).mean())
+        return Pose(float(arr[:, 0].mean()), float(arr[:, 1].mean()), float(wrap_angle(theta)))
 
 
 # The 3 x 3 x 3 grid of pose offsets (in units of the round's step) and the least-squares fit of a
 # quadratic c0 + g.z + z'Hz/2 to values on it: coefficients [c0, g (3), H00, H11, H22, H01, H02, H12].
 _GRID = np.array([[i, j, k] for i in (-1, 0, 1) for j in (-1, 0, 1) for k in (-1, 0, 1)], float)
-_CENTRE = 13
 _SLIDE = np.arange(-0.02, 0.0601, 0.01)  # m, start offsets along the line of sight
 _QUAD_FIT = np.linalg.pinv(np.column_stack([
     np.ones(len(_GRID)), _GRID, 0.5 * _GRID ** 2,
@@ -179,15 +199,18 @@ def _hessian(coef: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True)
-def _nll_kernel(poses, q, e, r, rho, table, run, drop, a, b, height, sigma, blur, outlier):
+def _nll_kernel(poses, q, e, r, rho, table, run, drop, vx, vy, ex, ey, enx, eny, inv_ll, height, sigma, blur,
+                outlier):
     """TopFaceTracker._nll compiled: for each pose, the sum over beams of -log(the mixture likelihood).
 
+    The outline is given by `pushlab.models.thesis_kernel.polygon_edges` (object frame, m; any simple polygon).
     Per beam: its top-plane crossing q in the candidate object frame, its signed distance sd to the face
-    (negative inside); the alternative to a top hit is the side face the beam enters below the top plane
-    (slab entry of its horizontal ray into the footprint, above the table) or the table; inside the face,
-    the nearest edge's side face when it faces the scanner, else the table. The top's weight is a logistic
-    in sd of width `blur`; each range is Gaussian of `sigma` about its prediction, plus `outlier`."""
-    k_n, n = poses.shape[0], q.shape[0]
+    (negative inside, by the crossing number); the alternative to a top hit is the side face the beam enters
+    below the top plane (the first crossing of its horizontal ray with the outline, above the table) or the
+    table; inside the face, the nearest edge's side face when it faces the scanner, else the table. The top's
+    weight is a logistic in sd of width `blur`; each range is Gaussian of `sigma` about its prediction, plus
+    `outlier`."""
+    k_n, n, nv = poses.shape[0], q.shape[0], vx.shape[0]
     out = np.zeros(k_n)
     inv2s2 = 0.5 / (sigma * sigma)
     g_top, g_tab = np.empty(n), np.empty(n)  # the pose-independent likelihoods of a top hit, a table hit
@@ -200,32 +223,35 @@ def _nll_kernel(poses, q, e, r, rho, table, run, drop, a, b, height, sigma, blur
         for i in range(n):
             rx, ry = q[i, 0] - poses[k, 0], q[i, 1] - poses[k, 1]
             qx, qy = c * rx + s * ry, -s * rx + c * ry
-            ex, ey = c * e[i, 0] + s * e[i, 1], -s * e[i, 0] + c * e[i, 1]
-            dx, dy = abs(qx) - a, abs(qy) - b
-            ox, oy = max(dx, 0.0), max(dy, 0.0)
-            sd = math.sqrt(ox * ox + oy * oy) + min(max(dx, dy), 0.0)
-            if sd <= 0.0:
-                g = (1.0 if qx > 0 else (-1.0 if qx < 0 else 0.0)) * ex if dx > dy else \
-                    (1.0 if qy > 0 else (-1.0 if qy < 0 else 0.0)) * ey
+            bx, by = c * e[i, 0] + s * e[i, 1], -s * e[i, 0] + c * e[i, 1]
+            best_d2 = math.inf
+            best_j = 0
+            inside = False
+            hit = math.inf  # horizontal run to the first crossing of the beam's ray with the outline
+            for j in range(nv):
+                wx, wy = vx[j] - qx, vy[j] - qy
+                if (vy[j] > qy) != (vy[j] + ey[j] > qy) and vx[j] - wy * ex[j] / ey[j] > qx:
+                    inside = not inside
+                t = min(max(-(wx * ex[j] + wy * ey[j]) * inv_ll[j], 0.0), 1.0)
+                dx, dy = -wx - t * ex[j], -wy - t * ey[j]
+                d2 = dx * dx + dy * dy
+                if d2 < best_d2:
+                    best_d2, best_j = d2, j
+                den = bx * ey[j] - by * ex[j]
+                if den != 0.0:
+                    tau = (wx * ey[j] - wy * ex[j]) / den
+                    u = (wx * by - wy * bx) / den
+                    if 0.0 <= tau < hit and 0.0 <= u <= 1.0:
+                        hit = tau
+            sd = -math.sqrt(best_d2) if inside else math.sqrt(best_d2)
+            if inside:
+                g = enx[best_j] * bx + eny[best_j] * by
                 g_alt = g_top[i] if g < 0.0 else g_tab[i]
+            elif hit < math.inf and hit * drop[i] <= height:
+                d_alt = r[i] - rho[i] - hit / run[i]
+                g_alt = math.exp(-inv2s2 * d_alt * d_alt)
             else:
-                # slab entry of the ray q + t (ex, ey), t >= 0, into |x| <= a, |y| <= b
-                lo, hi = -math.inf, math.inf
-                if ex != 0.0:
-                    t1, t2 = (-a - qx) / ex, (a - qx) / ex
-                    lo, hi = max(lo, min(t1, t2)), min(hi, max(t1, t2))
-                elif abs(qx) > a:
-                    lo = math.inf
-                if ey != 0.0:
-                    t1, t2 = (-b - qy) / ey, (b - qy) / ey
-                    lo, hi = max(lo, min(t1, t2)), min(hi, max(t1, t2))
-                elif abs(qy) > b:
-                    lo = math.inf
-                if lo >= 0.0 and lo <= hi and lo * drop[i] <= height:
-                    d_alt = r[i] - rho[i] - lo / run[i]
-                    g_alt = math.exp(-inv2s2 * d_alt * d_alt)
-                else:
-                    g_alt = g_tab[i]
+                g_alt = g_tab[i]
             z = sd / blur  # 0.5 (1 - tanh(z / 2)) = 1 / (1 + e^z), saturated beyond |z| = 40
             ptop = 0.0 if z > 40.0 else (1.0 if z < -40.0 else 1.0 / (1.0 + math.exp(z)))
             total -= math.log(ptop * g_top[i] + (1.0 - ptop) * g_alt + outlier)

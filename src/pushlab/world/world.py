@@ -55,19 +55,21 @@ class World:
     material: paper | acrylic | cotton | rubber; seed: int; start_pose: world frame
     (m, rad); perception: "laser" (scanner + tracker, 5 scans averaged) or
     "perfect" (the true pose); actuation_noise: bool; tip_radius (m); box_size
-    (width, length, height) in m; support: "grid" | "feet" | None (feet for rubber);
-    cof_offset: centre of friction in the object frame (m); pusher: "tip" or a
-    `Pusher` object; video: record frames for `save_gif`.
+    (width, length, height) in m (only the height when `shape` is given); support: "grid" | "feet" | None
+    (feet for rubber); cof_offset: centre of friction from the outline's area centroid, object frame (m);
+    pusher: "tip" or a `Pusher` object; video: record frames for `save_gif`; shape: the object's outline
+    (a `pushlab.geometry.Polygon`, default the box of box_size); mass: kg (default the material's areal
+    density times the outline's area, see `pushlab.world.scene`).
     """
 
     def __init__(self, material: str = "paper", seed: int = 0, start_pose: Pose = ORIGIN,
                  perception: str = "laser", actuation_noise: bool = True, tip_radius: float = DEFAULT_TIP_RADIUS,
                  box_size=DEFAULT_BOX_SIZE, support: str | None = None, cof_offset=(0.0, 0.0),
                  pusher: str | Pusher = "tip", video: bool = False, range_noise: float = DEFAULT_RANGE_NOISE,
-                 grid_n: int = 6):
+                 grid_n: int = 6, shape: Polygon | None = None, mass: float | None = None):
         if perception not in PERCEPTIONS:
             raise PushlabError(f"unknown perception {perception!r}: allowed {', '.join(PERCEPTIONS)}")
-        self.config = SceneConfig.make(material, box_size, support, grid_n, cof_offset)
+        self.config = SceneConfig.make(material, box_size, support, grid_n, cof_offset, shape, mass)
         if pusher == "tip":
             pusher = TipPusher(tip_radius)
         elif pusher == "panda":  # the Franka Panda arm (pushlab.world.panda), issue 5
@@ -79,15 +81,15 @@ class World:
         self.pusher = pusher
         self.rng = np.random.default_rng(seed)
         self.perception, self.actuation_noise = perception, bool(actuation_noise)
-        w, l, h = self.config.box_size
-        self.shape = Polygon.box(w, l)
+        self.shape = self.config.footprint
         self.spec = build_scene(self.config)
         self.pusher.attach(self.spec, self.config)
         model, data = compile_scene(self.spec)
         self.sim = Sim(model, data)
         self.pusher.bind(self.sim)
         self.scanner = LaserScanner(range_noise)
-        self.tracker = TopFaceTracker(w, l, h, origin=self.scanner.position, range_noise=range_noise)
+        self.tracker = TopFaceTracker(self.shape, self.config.box_size[2], origin=self.scanner.position,
+                                      range_noise=range_noise)
         self.frames: list[np.ndarray] = []
         self._renderer = None
         if video:
