@@ -3,6 +3,8 @@
 Termination (4.1.2): machine termination when the perceived distance to the
 goal is below `tolerance` (0.03); a stop after `max_pushes` (15); manual
 termination when the world reports a fault (unwanted contact, no motion plan).
+Distances to the goal compare headings modulo the object's rotational symmetry
+(`Polygon.symmetry_order`, recorded as `ExperimentRecord.symmetry_order`).
 """
 
 from __future__ import annotations
@@ -69,6 +71,7 @@ class ExperimentRecord:
     start_true: list
     goal: list
     pushes: list[PushRecord] = field(default_factory=list)
+    symmetry_order: int = 1  # the object's n-fold rotational symmetry: goal distances compare angles modulo it
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -93,7 +96,8 @@ def run_experiment(world: World, planner: PushPlanner, goal: Pose = GOAL, *, mea
     q = world.observe()
     records: list[PushRecord] = []
     fault = None
-    while pose_distance(q, goal) >= tolerance and len(records) < max_pushes:
+    order = world.shape.symmetry_order
+    while pose_distance(q, goal, order) >= tolerance and len(records) < max_pushes:
         true_before = world.true_pose()
         plan = planner.plan(q, goal)
         _, states = predict(state_model, world.shape, q, plan.push, mean_params, tip_radius)
@@ -109,13 +113,14 @@ def run_experiment(world: World, planner: PushPlanner, goal: Pose = GOAL, *, mea
         q = perceived
     final_true = world.true_pose()
     return ExperimentRecord(
-        reached=fault is None and bool(pose_distance(q, goal) < tolerance),
+        reached=fault is None and bool(pose_distance(q, goal, order) < tolerance),
         fault=fault,
-        final_true_distance=float(pose_distance(final_true, goal)),
-        final_perceived_distance=float(pose_distance(q, goal)),
+        final_true_distance=float(pose_distance(final_true, goal, order)),
+        final_perceived_distance=float(pose_distance(q, goal, order)),
         start_true=_pose_list(start_true),
         goal=_pose_list(goal),
         pushes=records,
+        symmetry_order=order,
     )
 
 

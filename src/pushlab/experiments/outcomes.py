@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from pushlab.costs import SAFE_BAND_HALF_WIDTH, safety_cost
-from pushlab.geometry import pose_distance, wrap_angle
+from pushlab.geometry import angle_difference, pose_distance
 
 
 def final_poses(record: dict) -> tuple[list, list]:
@@ -30,8 +30,9 @@ def final_poses(record: dict) -> tuple[list, list]:
 def final_distances(record: dict) -> tuple[float, float]:
     """(perceived, true) pose distance (4.3.2) of the final poses to the goal."""
     perceived, true = final_poses(record)
-    return float(pose_distance(np.array(perceived), np.array(record["goal"]))), \
-        float(pose_distance(np.array(true), np.array(record["goal"])))
+    order = record.get("symmetry_order", 1)
+    return float(pose_distance(np.array(perceived), np.array(record["goal"]), order)), \
+        float(pose_distance(np.array(true), np.array(record["goal"]), order))
 
 
 def termination(record: dict) -> str:
@@ -47,12 +48,14 @@ def counted_pushes(record: dict) -> list[dict]:
 
 
 def push_errors(record: dict, against: str = "perceived") -> np.ndarray:
-    """(N, 3) errors of the counted pushes: observed ("perceived" or "true") minus predicted; cm, cm, deg."""
+    """(N, 3) errors of the counted pushes: observed ("perceived" or "true") minus predicted; cm, cm, deg
+    (the angle modulo the object's symmetry)."""
     rows = []
     for p in counted_pushes(record):
         obs, pred = np.asarray(p[against], float), np.asarray(p["predicted"], float)
         d = obs - pred
-        rows.append([100.0 * d[0], 100.0 * d[1], math.degrees(float(wrap_angle(d[2])))])
+        angle = angle_difference(d[2], record.get("symmetry_order", 1))
+        rows.append([100.0 * d[0], 100.0 * d[1], math.degrees(float(angle))])
     return np.asarray(rows, float).reshape(-1, 3)
 
 
@@ -61,7 +64,8 @@ def push_costs(record: dict) -> np.ndarray:
     pushes = counted_pushes(record)
     if not pushes:
         return np.zeros(0)
-    return safety_cost(np.array([p["perceived"] for p in pushes]), np.array(record["goal"]))
+    return safety_cost(np.array([p["perceived"] for p in pushes]), np.array(record["goal"]),
+                       record.get("symmetry_order", 1))
 
 
 def observations_outside(record: dict) -> int:

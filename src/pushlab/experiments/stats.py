@@ -63,7 +63,7 @@ def pushes_until_true_goal(record: dict, tolerance: float = GOAL_TOLERANCE) -> i
     """How many pushes until the true pose first came within `tolerance` of the goal; None if never."""
     goal = np.array(record["goal"])
     for i, p in enumerate(counted_pushes(record)):
-        if float(pose_distance(np.array(p["true"]), goal)) < tolerance:
+        if float(pose_distance(np.array(p["true"]), goal, record.get("symmetry_order", 1))) < tolerance:
             return i + 1
     return None
 
