@@ -9,6 +9,24 @@ angle to the normal, distance) and joins the candidates; the first push has none
 Each candidate is simulated with every parameter sample in one batched call, and
 the one with the lowest expected cost wins.
 
+Beyond the thesis, for any outline and goals that turn the object:
+- edges "all": contact points spread evenly by arc length over the whole outline
+  (4 x num_locations of them), each with the same directions; a candidate is kept
+  when its tip starts clear of the object and first touches it at the planned
+  contact (within 2 mm of travel), not on another part of a non-convex outline.
+- look-ahead "two": the num_lookahead best first pushes are each followed by every
+  candidate second push laid out on their mean predicted pose and simulated from each
+  of the first lookahead_samples samples' own predicted pose with the same sample (one
+  batched call); a first push is scored by its best two-push expected cost, or by its
+  own when that alone already ends within LOOKAHEAD_DONE of the goal.
+- "auto" (the default of both): when the goal needs turning (its heading differs from
+  the start's by more than TURN_THRESHOLD modulo the object's symmetry), edges "all"
+  and look-ahead "two"; otherwise the thesis's far edge and one push ahead, so Chapter
+  4's task (no turn) plans as the thesis does. Decided at the first plan of an experiment.
+- an outline of more than PLAN_MAX_VERTICES vertices is planned on its simplification to
+  within PLAN_OUTLINE_TOLERANCE (butter 636 -> 44 edges: the kernels loop over edges).
+- costs compare headings modulo the object's rotational symmetry.
+
 Methods: "sampling" draws the parameter samples from the prior and simulates them from the given
 pose (thesis 3.2.3); "mean" uses the prior's mean alone; "belief" draws pose, parameters and the
 pusher's calibration offset jointly from a posterior (`pushlab.estimation.ParticleFilter`): the
@@ -21,18 +39,27 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
 from pushlab.costs import get_cost
 from pushlab.errors import PushlabError
 from pushlab.estimation import BeliefSamples, run_up_starts
-from pushlab.geometry import Polygon, Pose, wrap_angle
+from pushlab.geometry import Polygon, Pose, angle_difference, wrap_angle
 from pushlab.models import PushModel, get_model
+from pushlab.models.contact import first_contact_distance
 from pushlab.params import ParamPrior, PhysicalParams
 from pushlab.push import APPROACH_CLEARANCE, DEFAULT_TIP_RADIUS, Push
 
 METHODS = ("sampling", "mean", "belief")
+EDGE_RULES = ("auto", "far", "all")
+LOOKAHEADS = ("auto", "greedy", "two")
+TURN_THRESHOLD = math.radians(10.0)  # rad: a goal this far from the start's heading needs turning
+LOOKAHEAD_DONE = 0.03  # a first push expected to end this close (the loop's tolerance) needs no second
+PLAN_MAX_VERTICES = 40
+PLAN_OUTLINE_TOLERANCE = 0.0005  # m
+REACH_SLACK = 0.002  # m: a candidate's tip may first touch this much before its planned contact
 
 
 @dataclass(frozen=True)
@@ -65,7 +92,9 @@ def edge_pushes_to_world(shape: Polygon, pose: Pose, pushes: list[EdgePush], tip
 
 @dataclass
 class PlannerConfig:
-    """Settings of the planner; defaults are those of thesis 4.1.3."""
+    """Settings of the planner; defaults are those of thesis 4.1.3. Beyond it (module docstring): edges
+    "auto" | "far" | "all" (candidate contacts), lookahead "auto" | "greedy" | "two" (two-push sequences over
+    the num_lookahead best first pushes, lookahead_samples samples each)."""
 
     num_locations: int = 10
     num_angles: int = 10
@@ -77,10 +106,18 @@ class PlannerConfig:
     model: str = "thesis"
     tip_radius: float = DEFAULT_TIP_RADIUS
     reuse_last: bool = True
+    edges: str = "auto"
+    lookahead: str = "auto"
+    num_lookahead: int = 12
+    lookahead_samples: int = 10
 
     def __post_init__(self):
         if self.method not in METHODS:
             raise PushlabError(f"unknown method {self.method!r}: allowed {', '.join(METHODS)}")
+        if self.edges not in EDGE_RULES:
+            raise PushlabError(f"unknown candidate edges {self.edges!r}: allowed {', '.join(EDGE_RULES)}")
+        if self.lookahead not in LOOKAHEADS:
+            raise PushlabError(f"unknown look-ahead {self.lookahead!r}: allowed {', '.join(LOOKAHEADS)}")
         get_cost(self.cost)
         if self.num_locations < 1 or self.num_angles < 1 or self.samples < 1:
             raise PushlabError("num_locations, num_angles and samples must be at least 1")
@@ -122,8 +159,9 @@ class Planner:
                  rng: np.random.Generator | None = None, model: PushModel | None = None,
                  candidate_filter: Callable[[Pose, Push], bool] | None = None):
         """`candidate_filter(pose, push)` may reject candidates (for example arm motions that would touch
-        the box elsewhere, 5.1.3); the last best push is always kept as a fallback."""
-        self.shape = shape
+        the box elsewhere, 5.1.3); the last best push is always kept as a fallback. A densely sampled
+        outline is planned on its simplification (module docstring)."""
+        self.shape = shape.simplified(PLAN_OUTLINE_TOLERANCE) if len(shape) > PLAN_MAX_VERTICES else shape
         self.prior = prior
         self.config = config or PlannerConfig()
         self.rng = rng if rng is not None else np.random.default_rng(0)
@@ -131,6 +169,7 @@ class Planner:
         self.cost = get_cost(self.config.cost)
         self.candidate_filter = candidate_filter
         self.last_best: EdgePush | None = None
+        self.turning: bool | None = None  # the "auto" rules' decision for this experiment
 
     def parameter_samples(self) -> PhysicalParams:
         """The prior's samples ("sampling") or its mean ("mean")."""
@@ -149,13 +188,60 @@ class Planner:
         n = len(params)
         return BeliefSamples(np.tile(pose.as_array(), (n, 1)), params, np.zeros((n, 2)))
 
-    def candidates(self, pose: Pose, goal: Pose) -> list[EdgePush]:
+    def _needs_turning(self, pose: Pose, goal: Pose) -> bool:
+        """The "auto" rules' test, made at the experiment's first plan: does the goal turn the object?"""
+        if self.turning is None:
+            turn = angle_difference(goal.theta - pose.theta, self.shape.symmetry_order)
+            self.turning = bool(abs(turn) > TURN_THRESHOLD)
+        return self.turning
+
+    def edge_rule(self, pose: Pose, goal: Pose) -> str:
+        """"far" or "all" for this plan (the "auto" rule: all edges when the goal needs turning)."""
+        if self.config.edges != "auto":
+            return self.config.edges
+        return "all" if self._needs_turning(pose, goal) else "far"
+
+    def looks_ahead(self, pose: Pose, goal: Pose) -> bool:
+        if self.config.lookahead != "auto":
+            return self.config.lookahead == "two"
+        return self._needs_turning(pose, goal)
+
+    def _angles(self) -> np.ndarray:
+        cfg = self.config
+        limit = math.radians(cfg.max_angle_deg)
+        return np.linspace(-limit, limit, cfg.num_angles) if cfg.num_angles > 1 else np.array([0.0])
+
+    def _far_edge_pushes(self, pose: Pose, goal: Pose) -> list[EdgePush]:
         cfg = self.config
         edge = far_edge(self.shape, pose, goal)
         places = np.linspace(0.1, 0.9, cfg.num_locations) if cfg.num_locations > 1 else np.array([0.5])
-        limit = math.radians(cfg.max_angle_deg)
-        angles = np.linspace(-limit, limit, cfg.num_angles) if cfg.num_angles > 1 else np.array([0.0])
-        out = [EdgePush(edge, float(p), float(a), float(d)) for d in cfg.push_distances for p in places for a in angles]
+        return [EdgePush(edge, float(p), float(a), float(d)) for d in cfg.push_distances for p in places
+                for a in self._angles()]
+
+    @cached_property
+    def _all_edge_pushes(self) -> list[EdgePush]:
+        """Candidates over the whole outline (object frame, so computed once): 4 x num_locations contact
+        points evenly by arc length, every direction and distance; kept when the tip starts clear and first
+        touches the object at the planned contact (within REACH_SLACK of travel)."""
+        cfg, shape, r = self.config, self.shape, self.config.tip_radius
+        cum = np.concatenate([[0.0], np.cumsum(shape.edge_lengths)])
+        k = 4 * cfg.num_locations
+        arc = (np.arange(k) + 0.5) * cum[-1] / k
+        edges = np.minimum(np.searchsorted(cum, arc, side="right") - 1, len(shape) - 1)
+        places = (arc - cum[edges]) / shape.edge_lengths[edges]
+        angles = self._angles()
+        out = [EdgePush(int(e), float(p), float(a), float(d)) for d in cfg.push_distances
+               for e, p in zip(edges, places, strict=True) for a in angles]
+        starts, dirs, _ = edge_pushes_to_world(shape, Pose(0.0, 0.0, 0.0), out, r)
+        unit = np.stack([np.cos(dirs), np.sin(dirs)], axis=1)
+        planned = r + APPROACH_CLEARANCE - r / np.cos([c.angle for c in out])  # travel to touch the edge's line
+        touch = first_contact_distance(shape.vertices, starts, unit, planned + 1.0, r)
+        clear = shape.signed_distance(starts) >= r + 1e-9
+        return [c for c, ok in zip(out, clear & (touch >= planned - REACH_SLACK), strict=True) if ok]
+
+    def candidates(self, pose: Pose, goal: Pose) -> list[EdgePush]:
+        cfg = self.config
+        out = self._far_edge_pushes(pose, goal) if self.edge_rule(pose, goal) == "far" else list(self._all_edge_pushes)
         if self.candidate_filter is not None:
             out = [c for c in out if self.candidate_filter(pose, c.to_world(self.shape, pose, cfg.tip_radius))]
         if cfg.reuse_last and self.last_best is not None:
@@ -187,16 +273,51 @@ class Planner:
         n_c, n_s = len(cands), len(samples.poses)
         out = self.model.rollout(*self.rollout_batch(pose, cands, samples))
         finals = out.poses.reshape(n_c, n_s, 3)
-        costs = self.cost(finals, goal.as_array()).mean(axis=1)
+        costs = self.cost(finals, goal.as_array(), self.shape.symmetry_order).mean(axis=1)
         best = int(np.argmin(costs))
+        if self.looks_ahead(pose, goal):
+            best = self._best_of_two(goal, costs, finals, samples, self.edge_rule(pose, goal))
         self.last_best = cands[best]
         push = cands[best].to_world(self.shape, pose, self.config.tip_radius)
         return Plan(push, cands[best], float(costs[best]), Pose.from_array(mean_pose(finals[best])),
                     candidates=n_c, costs=costs)
 
+    def _best_of_two(self, goal: Pose, costs: np.ndarray, finals: np.ndarray, samples: BeliefSamples,
+                     rule: str) -> int:
+        """The first push (index into the candidates) with the best two-push expected cost (module docstring).
+
+        costs (C,): each candidate's one-push expected cost; finals (C, S, 3): its predicted poses per sample;
+        rule: the second push's candidate edges, "far" or "all". (A belief sample's calibration offset is left
+        out of the second push.)"""
+        cfg, order, r = self.config, self.shape.symmetry_order, self.config.tip_radius
+        firsts = np.argsort(costs)[:cfg.num_lookahead]
+        n2 = min(cfg.lookahead_samples, finals.shape[1])
+        params = samples.params.take(np.arange(n2))
+        second = list(self._all_edge_pushes) if rule == "all" else None
+        poses, starts, dirs, dists, counts = [], [], [], [], []
+        for k in firsts:
+            mean = Pose.from_array(mean_pose(finals[k]))
+            c2 = second if second is not None else self._far_edge_pushes(mean, goal)
+            s, d, l = edge_pushes_to_world(self.shape, mean, c2, r)
+            poses.append(np.tile(finals[k, :n2], (len(c2), 1)))
+            starts.append(np.repeat(s, n2, axis=0))
+            dirs.append(np.repeat(d, n2))
+            dists.append(np.repeat(l, n2))
+            counts.append(len(c2))
+        poses, dirs = np.concatenate(poses), np.concatenate(dirs)
+        starts, dists = run_up_starts(self.shape, poses, np.concatenate(starts), dirs, np.concatenate(dists), r)
+        out = self.model.rollout(self.shape, poses, starts, dirs, dists,
+                                 PhysicalParams.tile(params, int(sum(counts))), r)
+        cost2 = self.cost(out.poses, goal.as_array(), order).reshape(-1, n2).mean(axis=1)
+        bounds = np.cumsum([0] + counts)
+        value = np.array([costs[k] - 1.0 if costs[k] < LOOKAHEAD_DONE else cost2[bounds[i]:bounds[i + 1]].min()
+                          for i, k in enumerate(firsts)])
+        return int(firsts[int(np.argmin(value))])
+
     def reset(self) -> None:
-        """Forget the last best push (a new experiment)."""
+        """Forget the last best push and the "auto" rules' decision (a new experiment)."""
         self.last_best = None
+        self.turning = None
 
 
 class BaselinePlanner:
@@ -222,8 +343,8 @@ class BaselinePlanner:
         predicted = Pose(pose.x + to_goal[0], pose.y + to_goal[1], pose.theta)
         n = self.shape.normals[edge]
         angle = float(wrap_angle(direction - (math.atan2(-n[1], -n[0]) + pose.theta)))
-        return Plan(push, EdgePush(edge, 0.5, angle, distance), float(self.cost(predicted.as_array(),
-                                                                                   goal.as_array())), predicted, 1)
+        cost = float(self.cost(predicted.as_array(), goal.as_array(), self.shape.symmetry_order))
+        return Plan(push, EdgePush(edge, 0.5, angle, distance), cost, predicted, 1)
 
     def reset(self) -> None:
         """The baseline keeps no state between pushes."""
