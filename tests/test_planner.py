@@ -8,7 +8,8 @@ from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon, Pose
 from pushlab.loop import GOAL
 from pushlab.params import ParamPrior
-from pushlab.planner import BaselinePlanner, Planner, PlannerConfig, far_edge
+from pushlab.planner import BaselinePlanner, Planner, PlannerConfig, edge_pushes_to_world, far_edge
+from pushlab.push import DEFAULT_TIP_RADIUS
 
 BOX = Polygon.box(0.10, 0.15)
 PRIOR = ParamPrior.table_4_2(0.10)
@@ -85,3 +86,55 @@ def test_costs():
         get_cost("speed")
     with pytest.raises(PushlabError):
         PlannerConfig(method="guess")
+
+
+SLOT = Polygon([[-0.05, -0.05], [0.05, -0.05], [0.05, -0.01], [0, -0.01], [0, 0.01], [0.05, 0.01], [0.05, 0.05],
+                [-0.05, 0.05]], name="slot")  # m, a U open towards +x
+TURN = Pose(0.10, 0.10, math.radians(90))
+
+
+def test_auto_rules_keep_the_thesis_far_edge_without_a_turn_and_use_every_edge_for_one():
+    straight = Planner(BOX, PRIOR, PlannerConfig(samples=5), rng=np.random.default_rng(0))
+    assert straight.edge_rule(Pose(0, 0, 0), GOAL) == "far" and not straight.looks_ahead(Pose(0, 0, 0), GOAL)
+    turning = Planner(BOX, PRIOR, PlannerConfig(samples=5), rng=np.random.default_rng(0))
+    cands = turning.candidates(Pose(0, 0, 0), TURN)
+    assert turning.looks_ahead(Pose(0, 0, 0), TURN)
+    assert {c.edge for c in cands} == {0, 1, 2, 3} and len(cands) == 400
+    # A half turn of the box is no turn at all: its outline maps onto itself.
+    assert Planner(BOX, PRIOR).edge_rule(Pose(0, 0, 0), Pose(0.2, 0, math.pi)) == "far"
+
+
+def test_every_edge_candidate_starts_clear_and_first_touches_its_planned_contact():
+    planner = Planner(SLOT, ParamPrior.for_shape(SLOT), PlannerConfig(samples=5, edges="all"))
+    cands = planner.candidates(Pose(0, 0, 0), TURN)
+    starts, dirs, _ = edge_pushes_to_world(SLOT, Pose(0, 0, 0), cands, DEFAULT_TIP_RADIUS)
+    assert np.all(SLOT.signed_distance(starts) >= DEFAULT_TIP_RADIUS)
+    # Each tip's path stays clear of the U until it is within 2 mm of travel of its planned touch.
+    unit = np.stack([np.cos(dirs), np.sin(dirs)], axis=1)
+    planned = DEFAULT_TIP_RADIUS + 0.01 - DEFAULT_TIP_RADIUS / np.cos([c.angle for c in cands])
+    for frac in np.linspace(0.0, 1.0, 21):
+        path = starts + (frac * (planned - 0.002))[:, None] * unit
+        assert np.all(SLOT.signed_distance(path) >= DEFAULT_TIP_RADIUS - 1e-6)
+    # The slot's bottom (edge 4, 2 cm wide) is reached, but not in every direction: some slanted tips would
+    # start inside a side wall.
+    bottom = [c for c in cands if c.edge == 4]
+    assert 0 < len(bottom) < 10 * len({c.place for c in bottom})
+
+
+def test_two_push_look_ahead_never_does_worse_than_its_first_push_alone():
+    planner = Planner(BOX, PRIOR, PlannerConfig(samples=20, lookahead="two"), rng=np.random.default_rng(3))
+    pose = Pose(0.0, 0.0, 0.0)
+    plan = planner.plan(pose, TURN)
+    greedy = Planner(BOX, PRIOR, PlannerConfig(samples=20, lookahead="greedy"), rng=np.random.default_rng(3))
+    first = greedy.plan(pose, TURN)
+    # Same samples, same candidates: the look-ahead's choice is among the 12 best single pushes.
+    order = np.argsort(first.costs)[:12]
+    cands = greedy.candidates(pose, TURN)[:len(first.costs)]
+    assert plan.edge_push in [cands[i] for i in order]
+    assert plan.expected_cost >= first.expected_cost - 1e-12
+
+
+def test_costs_compare_headings_modulo_the_symmetry():
+    goal = np.array([0.1, 0.1, math.pi / 2])
+    assert distance_cost(np.array([0.1, 0.1, -math.pi / 2]), goal, 2) == pytest.approx(0.0, abs=1e-12)
+    assert distance_cost(np.array([0.1, 0.1, -math.pi / 2]), goal) > 0.3

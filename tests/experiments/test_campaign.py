@@ -74,7 +74,10 @@ def test_existing_out_is_refused_and_untouched(tmp_path, capsys):
 
 @pytest.mark.parametrize("argv, word", [(["--materials", "wood"], "wood"), (["--trials", "ten"], "ten"),
                                         (["--cof-offset", "0.01"], "cof-offset"),
-                                        (["--push-distances", "0.04,x"], "'x'"), (["--workers", "0"], "workers")])
+                                        (["--push-distances", "0.04,x"], "'x'"), (["--workers", "0"], "workers"),
+                                        (["--shape", "polygon:0,0,0.1,0.1,0.1,0,0,0.1"], "not a simple polygon"),
+                                        (["--goal", "0.1,0.5,0"], "outside the workspace"),
+                                        (["--task", "turn", "--goal", "0.1,0.1,0"], "not both")])
 def test_bad_input_exits_2_naming_it(tmp_path, capsys, argv, word):
     out = tmp_path / "bad.sqlite"
     assert run_cli("campaign", "--out", str(out), *argv, *FAST) == 2
@@ -114,3 +117,15 @@ def test_unreachable_dask_scheduler_is_bad_input(tmp_path, capsys, monkeypatch):
                  "--methods", "baseline", "--dask", "tcp://127.0.0.1:1", *FAST)
     assert rc == 2
     assert "Dask scheduler" in capsys.readouterr().err
+
+
+def test_a_turn_campaign_over_two_shapes(tmp_path):
+    out = tmp_path / "turn.sqlite"
+    assert run_cli("campaign", "--out", str(out), "--trials", "1", "--materials", "paper", "--methods", "sampling",
+                   "--costs", "distance", "--workers", "1", "--task", "turn", "--shape", "box:0.10x0.15",
+                   "--shape", "polygon:-0.05,-0.05,0.07,-0.05,-0.05,0.07", *FAST) == 0
+    trials = _results(out)
+    assert len(trials) == 2
+    goals = {tuple(round(v, 6) for v in r["goal"]) for r in trials.values()}
+    assert goals == {(0.1, 0.1, round(1.5707963267948966, 6))}
+    assert sorted(r["symmetry_order"] for r in trials.values()) == [1, 2]

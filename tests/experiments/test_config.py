@@ -1,3 +1,5 @@
+import math
+
 import numpy as np
 import pytest
 
@@ -70,3 +72,29 @@ def test_belief_method_needs_the_filter_and_offsets_are_bounded():
         CampaignConfig(calibration_offsets=((0.2, 0.0),))
     with pytest.raises(PushlabError, match="estimator"):
         CampaignConfig(estimator="kalman")
+
+
+def test_shapes_are_a_grid_dimension_and_the_default_box_keeps_its_hashes():
+    from pushlab.experiments.config import DEFAULT_SHAPE, TASKS, Cell, resolve_shape
+
+    tri = resolve_shape("polygon:0,0,0.12,0,0,0.12")
+    cfg = CampaignConfig(materials=("paper",), methods=("sampling",), costs=("distance",),
+                         shapes=(resolve_shape(DEFAULT_SHAPE), tri), goal=TASKS["turn"])
+    box_cell, tri_cell = cfg.cells()
+    assert tri_cell.polygon().area == pytest.approx(0.0072) and "polygon" in tri_cell.label()
+    assert box_cell.world_code != tri_cell.world_code
+    # The default shape and goal leave a cell's dict (hash) and seed as they were.
+    plain = Cell("paper", "sampling", "distance")
+    assert "shape" not in plain.to_dict() and "goal" not in plain.to_dict()
+    assert Cell.from_dict(tri_cell.to_dict()) == tri_cell
+    assert box_cell.world_code == plain.world_code
+
+
+def test_goals_are_checked_against_the_workspace():
+    from pushlab.experiments.config import parse_goal
+
+    assert parse_goal("0.10,0.10,90").theta == pytest.approx(math.pi / 2)
+    with pytest.raises(PushlabError, match="outside the workspace"):
+        parse_goal("0.5,0,0")
+    with pytest.raises(PushlabError, match="X,Y,THETA_DEG"):
+        parse_goal("0.1,0.1")
