@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from pushlab.geometry import Pose, pose_distance
+from pushlab.geometry import Polygon, Pose, pose_distance
 from pushlab.push import Push
 from pushlab.world.panda import PandaPusher
 from pushlab.world.world import World
@@ -25,3 +25,14 @@ def test_world_with_the_panda_pushes_the_box():
     fault = world.execute(Push((1.2, 1.0), 0.0, 0.05))
     assert fault is not None and fault.startswith("planning failure")
     assert pose_distance(world.true_pose(), after) < 1e-3
+
+
+def test_the_panda_pushes_a_non_convex_outline_by_its_concave_edge():
+    # A U open towards -x: the stylus enters the 4 cm wide slot and pushes the slot's bottom (x = 0), its arm
+    # clear of the U's walls (approach and stroke are checked against the real outline's prisms).
+    u = Polygon([[-0.05, 0.05], [-0.05, 0.02], [0.0, 0.02], [0.0, -0.02], [-0.05, -0.02], [-0.05, -0.05],
+                 [0.05, -0.05], [0.05, 0.05]], name="u")
+    world = World(pusher="panda", seed=2, shape=u, perception="perfect", actuation_noise=False)
+    assert world.execute(Push.planned([0.0, 0.0], 0.0, 0.03)) is None
+    after = world.true_pose()
+    assert 0.02 < after.x < 0.04 and abs(after.y) < 0.01

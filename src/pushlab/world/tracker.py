@@ -1,15 +1,15 @@
-"""The top-face tracker of thesis 3.1: fit the known top rectangle at its known height to a scan.
+"""The top-face tracker of thesis 3.1: fit the known top face (any outline) at its known height to a scan.
 
 Method (world frame, m, rad): a ray-casting model fit. Every scan point is a beam from the
 scanner at `origin` (m, world) with a measured range. For a candidate pose (x, y, theta)
-of the known width x length top face at `height`, each beam's range is predicted
+of the known top face (the object's outline, convex or not) at `height`, each beam's range is predicted
 analytically: the beam crosses the top plane at q; if q lies on the top face the
 predicted range is the range to q; otherwise the beam either enters the box through a
 side face below the top plane (a side hit, range to that face) or passes the box and
 reaches the table (z = 0). The fit maximises the likelihood of the measured ranges,
 Gaussian of `range_noise` (m) about the prediction, mixed with a uniform outlier share
 `outlier`; the face boundary is blurred by `blur` (m, a logistic in the signed distance
-of q to the rectangle) so the likelihood is smooth and the optimum sits midway between
+of q to the outline) so the likelihood is smooth and the optimum sits midway between
 the last beam on the face and the first beam off it. Side-face hits are thus explained
 by the model instead of being counted as top points, and the sparse sampling near the
 far edge is handled exactly, so the fit is unbiased.
@@ -21,8 +21,8 @@ single 20 cm push) is still found; the beams used are those whose top-plane cros
 lies within `gate` (m) of the box outline there. The start slides -2..+6 cm along the
 line of sight (the top points' median lies nearer the scanner than the centre), then the
 heading starts from the best of a sweep within `search` (rad, steps of `step`) of the
-last estimate (the known size resolves the rectangle's 90-degree symmetry, so the fit
-stays near the last heading). Then a grid descent refines (x, y, theta): the likelihood
+last estimate (the known outline resolves all but its own rotational symmetry, so the fit
+stays near the last heading; headings are reported as the equivalent nearest the last). Then a grid descent refines (x, y, theta): the likelihood
 on a 3 x 3 x 3 grid around the pose (4 mm, 1.5 deg), a move to the best neighbour, or,
 when the centre is best, the minimum of a quadratic fitted to the grid and a grid 0.4
 times as fine, down to `tol` (m). The likelihood is a compiled (numba) loop over the
@@ -38,7 +38,8 @@ error 2.35 deg (max 10); mean signed error x -0.02 cm, y -0.05 cm (standard erro
 y -0.03 cm, theta +0.15 deg. Range noise alone (no pointing jitter): 0.10 cm, 0.65 deg.
 The previous extents fit had 1.54 cm and 2.6 deg with no jitter, nearly all of it a bias
 of -1.52 cm in x (toward the scanner). Thesis 3.1: 1-2 cm, 1-5 deg. observe() takes
-about 36 ms (5 scans). MEASURED holds the figures.
+about 36 ms (5 scans). MEASURED holds the figures; the README has the error per shape (the MIT
+outlines, benchmarks/tracker_shapes.py): 1.43-1.57 cm and 1.8-7.6 deg (ellip2, nearly round, the most).
 """
 
 from __future__ import annotations
