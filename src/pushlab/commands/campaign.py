@@ -32,6 +32,7 @@ from pushlab.experiments.config import (
 )
 from pushlab.experiments.runner import run_campaign
 from pushlab.experiments.store import ResultStore
+from pushlab.planner import LOOKAHEADS
 
 HELP = "Run the thesis Chapter 4 campaign (methods x costs x materials, plus the baseline) into SQLite."
 
@@ -66,6 +67,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "(default thesis)")
     parser.add_argument("--goal", default=None, metavar="X,Y,THETA_DEG",
                         help=f"goal pose (m, m, degrees) instead of a --task; {WORKSPACE_TEXT}")
+    parser.add_argument("--lookahead", default="auto", choices=LOOKAHEADS,
+                        help="greedy: one push ahead; two: two-push sequences; auto: two when the goal turns the "
+                             "object (default auto)")
     parser.add_argument("--push-distances", default="0.04", metavar="D[,D...]",
                         help="push distances in m (5.2.2): one cell per item; '+' joins a candidate list")
     # Hidden: test and quick-run settings (they are part of the configuration hash).
@@ -109,6 +113,7 @@ def config_from_args(args) -> CampaignConfig:
         estimator=args.estimator,
         shapes=tuple(dict.fromkeys(resolve_shape(t, args.shapes_file) for t in (args.shape or [DEFAULT_SHAPE]))),
         goal=_goal(args),
+        lookahead=args.lookahead,
     )
 
 

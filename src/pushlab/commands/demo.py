@@ -27,8 +27,8 @@ from pushlab.geometry import Pose, parse_shape, pose_distance
 from pushlab.loop import PushRecord, run_experiment
 from pushlab.models import get_model
 from pushlab.params import ParamPrior
+from pushlab.planner import LOOKAHEADS, Planner, PlannerConfig
 from pushlab.planner import METHODS as PLANNER_METHODS
-from pushlab.planner import Planner, PlannerConfig
 from pushlab.plots import plot_experiment_log
 from pushlab.push import check_calibration_offset
 from pushlab.world.arm_safety import ArmSafetyFilter
@@ -59,6 +59,8 @@ def add_arguments(p) -> None:
     p.add_argument("--seed", type=int, default=0, help="seed of the start pose, samples and noise (default 0)")
     p.add_argument("--material", default="paper", help=f"box bottom: {', '.join(MATERIALS)} (default paper)")
     add_shape_arguments(p, default=DEFAULT_SHAPE)
+    p.add_argument("--lookahead", default="auto", choices=LOOKAHEADS,
+                   help="greedy: one push ahead; two: two-push sequences; auto: two when the goal turns the object")
     p.add_argument("--goal", default=None, metavar="X,Y,THETA_DEG",
                    help=f"goal pose (m, m, degrees; default {GOAL_TEXT}); {WORKSPACE_TEXT}")
     p.add_argument("--pusher", default="tip", choices=("tip", "panda"), help="kinematic tip or the Panda arm")
@@ -103,7 +105,8 @@ def run(args) -> int:
                   calibration_offset=calibration, shape=shape)
     prior = ParamPrior.for_shape(world.shape)
     candidate_filter = ArmSafetyFilter(world.config) if args.arm_safe else None
-    planner = Planner(world.shape, prior, PlannerConfig(method=args.method, cost="distance", model=model),
+    planner = Planner(world.shape, prior, PlannerConfig(method=args.method, cost="distance", model=model,
+                                                    lookahead=args.lookahead),
                       rng=np.random.default_rng(plan_seq), candidate_filter=candidate_filter)
     estimator = None
     if args.estimator == "filter":

@@ -38,6 +38,7 @@ import numpy as np
 from pushlab.errors import PushlabError
 from pushlab.estimation import ESTIMATORS
 from pushlab.geometry import Polygon, Pose, parse_shape
+from pushlab.planner import LOOKAHEADS
 from pushlab.push import check_calibration_offset
 
 MATERIALS = ("paper", "acrylic", "cotton", "rubber")
@@ -86,6 +87,7 @@ class Cell:
     shape: str = DEFAULT_SHAPE
     outline: tuple[tuple[float, float], ...] = ()  # the shape's vertices (object frame, m); () for the default
     goal: tuple[float, float, float] = TASKS["thesis"]
+    lookahead: str = "auto"  # the planner's look-ahead (pushlab.planner.LOOKAHEADS)
 
     def grid_values(self) -> dict:
         """The values that name the cell within a campaign (no seed, no campaign-wide settings)."""
@@ -111,7 +113,8 @@ class Cell:
             d[name] = list(getattr(self, name))
         d["outline"] = [list(v) for v in self.outline]
         # The default shape and goal stay out of the dict, so Chapter 4's cells keep their hashes.
-        for name, default in (("shape", DEFAULT_SHAPE), ("outline", []), ("goal", list(TASKS["thesis"]))):
+        for name, default in (("shape", DEFAULT_SHAPE), ("outline", []), ("goal", list(TASKS["thesis"])),
+                              ("lookahead", "auto")):
             if d[name] == default:
                 del d[name]
         return d
@@ -178,6 +181,7 @@ class CampaignConfig:
     # (shape text, its vertices (object frame, m)), one cell each; () vertices for the default box
     shapes: tuple[tuple[str, tuple[tuple[float, float], ...]], ...] = ((DEFAULT_SHAPE, ()),)
     goal: tuple[float, float, float] = TASKS["thesis"]
+    lookahead: str = "auto"
 
     def __post_init__(self):
         _check_names("material", self.materials, MATERIALS)
@@ -203,12 +207,14 @@ class CampaignConfig:
             if not ds or any(not (0.0 < d <= 0.3) for d in ds):
                 raise PushlabError(f"push distances must be in (0, 0.3] m, got {list(ds)}")
         check_goal(self.goal)
+        _check_names("look-ahead", (self.lookahead,), LOOKAHEADS)
 
     def cells(self) -> list[Cell]:
         """Every cell of the grid, shape by shape: physics-based cells first, then the baseline."""
         common = {"pusher": self.pusher, "world": self.world, "perception": self.perception,
                   "samples": self.samples, "max_pushes": self.max_pushes, "seed": self.seed,
-                  "model": self.model, "estimator": self.estimator, "goal": tuple(self.goal)}
+                  "model": self.model, "estimator": self.estimator, "goal": tuple(self.goal),
+                  "lookahead": self.lookahead}
         out = []
         for shape, outline in self.shapes:
             out += self._cells_of_shape({**common, "shape": shape, "outline": tuple(outline)})

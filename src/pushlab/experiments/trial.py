@@ -38,7 +38,7 @@ def make_planner(cell: Cell, shape, prior: ParamPrior, rng: np.random.Generator)
     if cell.method == "baseline":
         return BaselinePlanner(shape)
     config = PlannerConfig(method=cell.method, cost=cell.cost, push_distances=tuple(cell.push_distances),
-                           samples=cell.samples, model=cell.model)
+                           samples=cell.samples, model=cell.model, lookahead=cell.lookahead)
     return Planner(shape, prior, config, rng)
 
 

@@ -22,9 +22,9 @@ lies within `gate` (m) of the box outline there. The start slides -2..+6 cm alon
 line of sight (the top points' median lies nearer the scanner than the centre), then the
 heading starts from the best of a sweep within `search` (rad, steps of `step`) of the
 last estimate (the known outline resolves all but its own rotational symmetry, so the fit
-stays near the last heading; headings are reported as the equivalent nearest the last). Then a grid descent refines (x, y, theta): the likelihood
-on a 3 x 3 x 3 grid around the pose (4 mm, 1.5 deg), a move to the best neighbour, or,
-when the centre is best, the minimum of a quadratic fitted to the grid and a grid 0.4
+stays near the last heading; headings are reported as the equivalent nearest the last).
+Then a grid descent refines (x, y, theta): the likelihood on a 3 x 3 x 3 grid around the
+pose (4 mm, 1.5 deg), a move to the best neighbour, or, when the centre is best, the minimum of a quadratic fitted to the grid and a grid 0.4
 times as fine, down to `tol` (m). The likelihood is a compiled (numba) loop over the
 beams near the outline. `observe` averages the fits of several scans (5 in thesis 4.2);
 with too few points it keeps the last estimate.
