@@ -24,7 +24,8 @@ heading starts from the best of a sweep within `search` (rad, steps of `step`) o
 last estimate (the known outline resolves all but its own rotational symmetry, so the fit
 stays near the last heading; headings are reported as the equivalent nearest the last).
 Then a grid descent refines (x, y, theta): the likelihood on a 3 x 3 x 3 grid around the
-pose (4 mm, 1.5 deg), a move to the best neighbour, or, when the centre is best, the minimum of a quadratic fitted to the grid and a grid 0.4
+pose (4 mm, 1.5 deg), a move to the best neighbour, or, when the centre is best, the
+minimum of a quadratic fitted to the grid and a grid 0.4
 times as fine, down to `tol` (m). The likelihood is a compiled (numba) loop over the
 beams near the outline. `observe` averages the fits of several scans (5 in thesis 4.2);
 with too few points it keeps the last estimate.
