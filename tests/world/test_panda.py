@@ -144,7 +144,7 @@ def test_retracted_arm_is_out_of_the_scanners_view(world):
     arm_bodies = set(pusher.index.bodies.tolist())
     hit_arm = [g for g in geomid[dist >= 0] if sim.model.geom_bodyid[g] in arm_bodies]
     assert not hit_arm
-    assert np.any(geomid[dist >= 0] == sim.box_hull)
+    assert np.any(np.isin(geomid[dist >= 0], list(sim.box_hulls)))
 
 
 def test_unwanted_contact_is_a_fault():
