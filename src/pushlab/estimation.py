@@ -216,8 +216,10 @@ class ParticleFilter:
         return np.sqrt(w @ (d * d))
 
     def probability_within(self, goal: Pose, tolerance: float) -> float:
-        """Posterior probability that the object is within `tolerance` of `goal` (pose distance, 4.3.2)."""
-        return float(self.weights @ (pose_distance(self.poses, goal.as_array()) < tolerance))
+        """Posterior probability that the object is within `tolerance` of `goal` (pose distance, 4.3.2, headings
+        modulo the object's rotational symmetry)."""
+        near = pose_distance(self.poses, goal.as_array(), self.shape.symmetry_order) < tolerance
+        return float(self.weights @ near)
 
     def sample(self, n: int, rng: np.random.Generator) -> BeliefSamples:
         """n joint draws (pose, parameters, offset) from the posterior, by systematic resampling."""
