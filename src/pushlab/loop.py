@@ -3,6 +3,8 @@
 Termination (4.1.2): machine termination when the perceived distance to the
 goal is below `tolerance` (0.03); a stop after `max_pushes` (15); manual
 termination when the world reports a fault (unwanted contact, no motion plan).
+Distances to the goal compare headings modulo the object's rotational symmetry
+(`Polygon.symmetry_order`, recorded as `ExperimentRecord.symmetry_order`).
 
 With an estimator (`pushlab.estimation.ParticleFilter`) the loop keeps a belief:
 it starts from the first scan, and after each push runs the filter's motion update
@@ -80,6 +82,7 @@ class ExperimentRecord:
     start_true: list
     goal: list
     pushes: list[PushRecord] = field(default_factory=list)
+    symmetry_order: int = 1  # the object's n-fold rotational symmetry: goal distances compare angles modulo it
     termination_rule: str = ""
     estimator: str = "none"
 
@@ -98,9 +101,9 @@ def termination_rule(tolerance: float, estimator: ParticleFilter | None) -> str:
     return f"posterior P(distance < {tolerance}) >= {estimator.config.stop_probability}"
 
 
-def _arrived(q: Pose, goal: Pose, tolerance: float, estimator: ParticleFilter | None) -> bool:
+def _arrived(q: Pose, goal: Pose, tolerance: float, estimator: ParticleFilter | None, order: int = 1) -> bool:
     if estimator is None:
-        return bool(pose_distance(q, goal) < tolerance)
+        return bool(pose_distance(q, goal, order) < tolerance)
     return estimator.probability_within(goal, tolerance) >= estimator.config.stop_probability
 
 
@@ -126,7 +129,8 @@ def run_experiment(world: World, planner: PushPlanner, goal: Pose = GOAL, *, mea
         q = estimator.mean_pose()
     records: list[PushRecord] = []
     fault = None
-    while not _arrived(q, goal, tolerance, estimator) and len(records) < max_pushes:
+    order = world.shape.symmetry_order
+    while not _arrived(q, goal, tolerance, estimator, order) and len(records) < max_pushes:
         true_before = world.true_pose()
         plan = planner.plan(q, goal, estimator)
         _, states = predict(state_model, world.shape, q, plan.push, mean_params, tip_radius)
@@ -150,13 +154,14 @@ def run_experiment(world: World, planner: PushPlanner, goal: Pose = GOAL, *, mea
         q = perceived if estimator is None else estimator.mean_pose()
     final_true = world.true_pose()
     return ExperimentRecord(
-        reached=fault is None and _arrived(q, goal, tolerance, estimator),
+        reached=fault is None and _arrived(q, goal, tolerance, estimator, order),
         fault=fault,
-        final_true_distance=float(pose_distance(final_true, goal)),
-        final_perceived_distance=float(pose_distance(q, goal)),
+        final_true_distance=float(pose_distance(final_true, goal, order)),
+        final_perceived_distance=float(pose_distance(q, goal, order)),
         start_true=_pose_list(start_true),
         goal=_pose_list(goal),
         pushes=records,
+        symmetry_order=order,
         termination_rule=termination_rule(tolerance, estimator),
         estimator="none" if estimator is None else "filter",
     )

@@ -10,24 +10,31 @@ import sys
 import time
 from pathlib import Path
 
+from pushlab.commands.shape_args import add_shape_arguments
 from pushlab.errors import PushlabError
 from pushlab.estimation import ESTIMATORS
 from pushlab.experiments.config import (
     COSTS,
     DEFAULT_METHODS,
+    DEFAULT_SHAPE,
     FILTER_DEFAULT_MODEL,
     MATERIALS,
     METHODS,
     PLANNING_MODELS,
     PUSHERS,
+    TASKS,
+    WORKSPACE_TEXT,
     CampaignConfig,
     parse_cof_offset,
+    parse_goal,
     parse_names,
     parse_push_distances,
     planning_model,
+    resolve_shape,
 )
 from pushlab.experiments.runner import run_campaign
 from pushlab.experiments.store import ResultStore
+from pushlab.planner import LOOKAHEADS
 
 HELP = "Run the thesis Chapter 4 campaign (methods x costs x materials, plus the baseline) into SQLite."
 
@@ -58,6 +65,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--model", default=None, choices=PLANNING_MODELS,
                         help=f"planning (and filtering) model (default thesis; {FILTER_DEFAULT_MODEL} with "
                              "--estimator filter, the model the filter works best with)")
+    add_shape_arguments(parser, repeat=True, default=DEFAULT_SHAPE)
+    parser.add_argument("--task", default=None, choices=tuple(TASKS),
+                        help="goal preset: thesis (0.20, 0, 0), Chapter 4's; turn (0.10, 0.10, 90 deg) "
+                             "(default thesis)")
+    parser.add_argument("--goal", default=None, metavar="X,Y,THETA_DEG",
+                        help=f"goal pose (m, m, degrees) instead of a --task; {WORKSPACE_TEXT}")
+    parser.add_argument("--lookahead", default="auto", choices=LOOKAHEADS,
+                        help="greedy: one push ahead; two: two-push sequences; auto: two when the goal turns the "
+                             "object (default auto)")
     parser.add_argument("--push-distances", default="0.04", metavar="D[,D...]",
                         help="push distances in m (5.2.2): one cell per item; '+' joins a candidate list")
     # Hidden: test and quick-run settings (they are part of the configuration hash).
@@ -99,7 +115,19 @@ def config_from_args(args) -> CampaignConfig:
         calibration_offsets=calibration,
         model=planning_model(args.model, args.estimator),
         estimator=args.estimator,
+        shapes=tuple(dict.fromkeys(resolve_shape(t, args.shapes_file) for t in (args.shape or [DEFAULT_SHAPE]))),
+        goal=_goal(args),
+        lookahead=args.lookahead,
     )
+
+
+def _goal(args) -> tuple[float, float, float]:
+    """The campaign's goal (m, m, rad): --goal, else the --task preset (thesis by default)."""
+    if args.goal is not None and args.task is not None:
+        raise PushlabError("give --task or --goal, not both")
+    if args.goal is not None:
+        return tuple(float(v) for v in parse_goal(args.goal).as_array())
+    return TASKS[args.task or "thesis"]
 
 
 

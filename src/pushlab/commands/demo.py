@@ -8,17 +8,27 @@ import sys
 
 import numpy as np
 
+from pushlab.commands.shape_args import add_shape_arguments
 from pushlab.errors import PushlabError
 from pushlab.estimation import ESTIMATORS, FilterConfig, ParticleFilter
-from pushlab.experiments.config import FILTER_DEFAULT_MODEL, PLANNING_MODELS, parse_cof_offset, planning_model
+from pushlab.experiments.config import (
+    DEFAULT_SHAPE,
+    FILTER_DEFAULT_MODEL,
+    GOAL_TEXT,
+    PLANNING_MODELS,
+    WORKSPACE_TEXT,
+    parse_cof_offset,
+    parse_goal,
+    planning_model,
+)
 from pushlab.experiments.trial import start_pose
-from pushlab.geometry import pose_distance
-from pushlab.loop import GOAL, PushRecord, run_experiment
+from pushlab.geometry import Pose, parse_shape, pose_distance
+from pushlab.loop import PushRecord, run_experiment
 from pushlab.models import get_model
 from pushlab.outputs import check_output_folder
 from pushlab.params import ParamPrior
+from pushlab.planner import LOOKAHEADS, Planner, PlannerConfig
 from pushlab.planner import METHODS as PLANNER_METHODS
-from pushlab.planner import Planner, PlannerConfig
 from pushlab.plots import plot_demo
 from pushlab.push import check_calibration_offset
 from pushlab.world.arm_safety import ArmSafetyFilter
@@ -35,8 +45,8 @@ def _fmt(pose) -> str:
     return f"{pose[0]:7.3f},{pose[1]:6.3f},{math.degrees(pose[2]):6.1f}"
 
 
-def _print_row(i: int, rec: PushRecord) -> None:
-    dist = float(pose_distance(np.asarray(rec.perceived), GOAL))
+def _print_row(i: int, rec: PushRecord, goal: Pose, order: int) -> None:
+    dist = float(pose_distance(np.asarray(rec.perceived), goal, order))
     states = " > ".join(s.replace("TRANSLATION", "T").replace("ROTATION", "R").replace("_AND_", "+")
                         for s in rec.states if s != "NO_CONTACT")
     fault = f"  FAULT: {rec.fault}" if rec.fault else ""
@@ -48,6 +58,11 @@ def add_arguments(p) -> None:
     p.add_argument("--out", default="./pushlab-demo", help="output folder (default ./pushlab-demo)")
     p.add_argument("--seed", type=int, default=0, help="seed of the start pose, samples and noise (default 0)")
     p.add_argument("--material", default="paper", help=f"box bottom: {', '.join(MATERIALS)} (default paper)")
+    add_shape_arguments(p, default=DEFAULT_SHAPE)
+    p.add_argument("--lookahead", default="auto", choices=LOOKAHEADS,
+                   help="greedy: one push ahead; two: two-push sequences; auto: two when the goal turns the object")
+    p.add_argument("--goal", default=None, metavar="X,Y,THETA_DEG",
+                   help=f"goal pose (m, m, degrees; default {GOAL_TEXT}); {WORKSPACE_TEXT}")
     p.add_argument("--pusher", default="tip", choices=("tip", "panda"), help="kinematic tip or the Panda arm")
     p.add_argument("--video", action="store_true", help="also write experiment.gif (needs MUJOCO_GL=egl)")
     p.add_argument("--method", default="sampling", choices=PLANNER_METHODS,
@@ -84,24 +99,29 @@ def run(args) -> int:
     root = np.random.SeedSequence(args.seed)
     start_seq, plan_seq, world_seq, filter_seq = root.spawn(4)
     start = start_pose(np.random.default_rng(start_seq))
+    shape = parse_shape(args.shape or DEFAULT_SHAPE, args.shapes_file)
+    goal = parse_goal(args.goal or GOAL_TEXT)
     world = World(material=args.material, seed=int(world_seq.generate_state(1)[0]), start_pose=start,
-                  perception="laser", actuation_noise=True, pusher=args.pusher, video=video, goal_marker=GOAL,
-                  calibration_offset=calibration)
+                  perception="laser", actuation_noise=True, pusher=args.pusher, video=video, goal_marker=goal,
+                  calibration_offset=calibration, shape=shape)
     start_view = world.render_top() if can_render else None
-    prior = ParamPrior.table_4_2(world.shape.width)
+    prior = ParamPrior.for_shape(world.shape)
     candidate_filter = ArmSafetyFilter(world.config) if args.arm_safe else None
-    planner = Planner(world.shape, prior, PlannerConfig(method=args.method, cost="distance", model=model),
+    planner = Planner(world.shape, prior, PlannerConfig(method=args.method, cost="distance", model=model,
+                                                    lookahead=args.lookahead),
                       rng=np.random.default_rng(plan_seq), candidate_filter=candidate_filter)
     estimator = None
     if args.estimator == "filter":
         estimator = ParticleFilter(world.shape, prior, get_model(model), FilterConfig(),
                                    np.random.default_rng(filter_seq))
-    print(f"pushlab demo: {args.material} box {world.shape.width:.2f} x {world.shape.length:.2f} m, "
-          f"pusher {args.pusher}, seed {args.seed}; start ({start.x:.3f}, {start.y:.3f}) m, goal (0.20, 0, 0); "
+    print(f"pushlab demo: {args.material} {world.shape.name} ({world.shape.width:.3f} x {world.shape.length:.3f} m), "
+          f"pusher {args.pusher}, seed {args.seed}; start ({start.x:.3f}, {start.y:.3f}) m, goal ({goal.x:.2f}, "
+          f"{goal.y:.2f}, {math.degrees(goal.theta):.0f} deg); "
           f"model {model}, method {args.method}, estimator {args.estimator}")
     print(_HEADER)
-    record = run_experiment(world, planner, GOAL, mean_params=prior.mean(), on_push=_print_row, estimator=estimator,
-                            state_model=get_model(model))
+    order = world.shape.symmetry_order
+    record = run_experiment(world, planner, goal, mean_params=prior.mean(), estimator=estimator,
+                            on_push=lambda i, rec: _print_row(i, rec, goal, order), state_model=get_model(model))
     out.mkdir(parents=True, exist_ok=True)
     result = record.to_dict()
     (out / "experiment.json").write_text(json.dumps(result, indent=1))

@@ -20,7 +20,7 @@ from pushlab.estimation import FilterConfig, ParticleFilter
 from pushlab.experiments.config import Cell
 from pushlab.experiments.worlds import make_world, world_truth
 from pushlab.geometry import Pose
-from pushlab.loop import GOAL, GOAL_TOLERANCE, run_experiment
+from pushlab.loop import GOAL_TOLERANCE, run_experiment
 from pushlab.models import get_model
 from pushlab.params import ParamPrior
 from pushlab.planner import BaselinePlanner, Planner, PlannerConfig
@@ -38,7 +38,7 @@ def make_planner(cell: Cell, shape, prior: ParamPrior, rng: np.random.Generator)
     if cell.method == "baseline":
         return BaselinePlanner(shape)
     config = PlannerConfig(method=cell.method, cost=cell.cost, push_distances=tuple(cell.push_distances),
-                           samples=cell.samples, model=cell.model)
+                           samples=cell.samples, model=cell.model, lookahead=cell.lookahead)
     return Planner(shape, prior, config, rng)
 
 
@@ -63,10 +63,10 @@ def run_trial(cell_dict: dict, index: int) -> dict:
     start_seq, planner_seq, world_seq, filter_seq = seq.spawn(4)
     start = start_pose(np.random.default_rng(start_seq))
     world, shape = make_world(cell, start, int(world_seq.generate_state(1)[0]))
-    prior = ParamPrior.table_4_2(shape.width)
+    prior = ParamPrior.for_shape(shape)
     planner = make_planner(cell, shape, prior, np.random.default_rng(planner_seq))
     estimator = make_estimator(cell, shape, prior, np.random.default_rng(filter_seq))
-    record = run_experiment(world, planner, GOAL, mean_params=prior.mean(), max_pushes=cell.max_pushes,
+    record = run_experiment(world, planner, Pose(*cell.goal), mean_params=prior.mean(), max_pushes=cell.max_pushes,
                             tolerance=GOAL_TOLERANCE, estimator=estimator, state_model=get_model(cell.model))
     return {
         "cell_hash": cell.hash,

@@ -53,12 +53,14 @@ class World:
     material: paper | acrylic | cotton | rubber; seed: int; start_pose: world frame
     (m, rad); perception: "laser" (scanner + tracker, 5 scans averaged) or
     "perfect" (the true pose); actuation_noise: bool; tip_radius (m); box_size
-    (width, length, height) in m; support: "grid" | "feet" | None (feet for rubber);
-    cof_offset: centre of friction in the object frame (m); pusher: "tip" or a
-    `Pusher` object; video: record frames for `save_gif`; calibration_offset: (dx, dy) m,
+    (width, length, height) in m (only the height when `shape` is given); support: "grid" | "feet" | None
+    (feet for rubber); cof_offset: centre of friction from the outline's area centroid, object frame (m);
+    pusher: "tip" or a `Pusher` object; video: record frames for `save_gif`; calibration_offset: (dx, dy) m,
     world frame, a constant error of the robot's calibration: every push's whole path lands
-    displaced by it from where it was commanded, unknown to the planner (thesis 5.1.2).
-    the push number over each video frame;
+    displaced by it from where it was commanded, unknown to the planner (thesis 5.1.2); shape: the object's
+    outline (a `pushlab.geometry.Polygon`, default the box of box_size); mass: kg (default the material's
+    areal density times the outline's area, see `pushlab.world.scene`);
+    the push number is drawn over each video frame;
     goal_marker: a pose (world frame) to draw the box's outline at, flat on the table, with
     lights for the camera (inert: `pushlab.world.video`).
     """
@@ -67,10 +69,11 @@ class World:
                  perception: str = "laser", actuation_noise: bool = True, tip_radius: float = DEFAULT_TIP_RADIUS,
                  box_size=DEFAULT_BOX_SIZE, support: str | None = None, cof_offset=(0.0, 0.0),
                  pusher: str | Pusher = "tip", video: bool = False, range_noise: float = DEFAULT_RANGE_NOISE,
-                 grid_n: int = 6, calibration_offset=(0.0, 0.0), goal_marker: Pose | None = None):
+                 grid_n: int = 6, calibration_offset=(0.0, 0.0), shape: Polygon | None = None,
+                 mass: float | None = None, goal_marker: Pose | None = None):
         if perception not in PERCEPTIONS:
             raise PushlabError(f"unknown perception {perception!r}: allowed {', '.join(PERCEPTIONS)}")
-        self.config = SceneConfig.make(material, box_size, support, grid_n, cof_offset)
+        self.config = SceneConfig.make(material, box_size, support, grid_n, cof_offset, shape, mass)
         self.calibration_offset = check_calibration_offset(calibration_offset)
         if pusher == "tip":
             pusher = TipPusher(tip_radius)
@@ -83,8 +86,7 @@ class World:
         self.pusher = pusher
         self.rng = np.random.default_rng(seed)
         self.perception, self.actuation_noise = perception, bool(actuation_noise)
-        w, l, h = self.config.box_size
-        self.shape = Polygon.box(w, l)
+        self.shape = self.config.footprint
         self.spec = build_scene(self.config)
         self.pusher.attach(self.spec, self.config)
         if goal_marker is not None:
@@ -93,7 +95,8 @@ class World:
         self.sim = Sim(model, data)
         self.pusher.bind(self.sim)
         self.scanner = LaserScanner(range_noise)
-        self.tracker = TopFaceTracker(w, l, h, origin=self.scanner.position, range_noise=range_noise)
+        self.tracker = TopFaceTracker(self.shape, self.config.box_size[2], origin=self.scanner.position,
+                                      range_noise=range_noise)
         self.frames: list[np.ndarray] = []
         self.pushes = 0  # pushes executed, shown over the video frames
         self._renderer = None
