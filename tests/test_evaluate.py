@@ -14,7 +14,6 @@ from pushlab.cli import main
 from pushlab.data import PushGroup
 from pushlab.evaluate import (
     MIT_TIP_RADIUS,
-    OUTLINE_MODEL,
     curve_subsets,
     default_params,
     errors,
@@ -74,25 +73,22 @@ NOTCHED = np.array([[0.045, 0.045], [-0.045, 0.045], [-0.045, 0.01], [-0.025, 0.
                     [-0.045, -0.01], [-0.045, -0.045], [0.045, -0.045]])
 
 
-def test_the_outline_model_meets_the_notch_floor_where_the_hull_model_meets_its_mouth():
+def test_a_push_into_the_notch_meets_its_floor_not_the_hull():
     # A centre push along +x into the notch: against the true outline the box stays still until the
-    # tip touches the notch floor (x = -0.025 - r) and then moves by the rest of the stroke; the hull
-    # model's tip was moved back to the hull and pushes the same distance from there.
+    # tip touches the notch floor (x = -0.025 - r) and then moves by the rest of the stroke (the hull
+    # would have been met 2 cm earlier, at x = -0.045 - r).
     replay = prepare(_group([[-0.08, 0.0]], [[0.0, 0.0]]), NOTCHED)
-    assert not replay.backed[0]
-    np.testing.assert_allclose(replay.outline_starts[0], [-0.08, 0.0])
-    out = predict(replay_model(OUTLINE_MODEL), replay, {}, [0])
+    np.testing.assert_allclose(replay.starts[0], [-0.08, 0.0])
+    out = predict(replay_model("limit-surface"), replay, {}, [0])
     np.testing.assert_allclose(out[0], [0.025 + MIT_TIP_RADIUS, 0.0, 0.0], atol=1e-9)
-    hull = predict(replay_model("limit-surface"), replay, {}, [0])
-    np.testing.assert_allclose(hull[0], [0.045 + MIT_TIP_RADIUS, 0.0, 0.0], atol=1e-9)
 
 
 def test_a_tip_overlapping_a_concave_outline_is_moved_out_of_it_not_out_of_the_hull():
     # The tip overlaps the notch floor by 1 mm: moved back along the floor's normal (-x) to touch it.
     start = [-0.025 - MIT_TIP_RADIUS + 0.001, 0.0]
     replay = prepare(_group([start], [[0.02, 0.0]]), NOTCHED)
-    np.testing.assert_allclose(replay.outline_starts[0], [-0.025 - MIT_TIP_RADIUS - 1e-7, 0.0], atol=1e-12)
-    np.testing.assert_allclose(replay.outline_distances[0], 0.02 - start[0])
+    assert replay.moved_out[0]
+    np.testing.assert_allclose(replay.starts[0], [-0.025 - MIT_TIP_RADIUS - 1e-7, 0.0], atol=1e-12)
 
 
 def test_fit_recovers_the_parameters_that_made_the_pushes():
