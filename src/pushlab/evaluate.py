@@ -16,13 +16,10 @@ on a seeded sample of `mujoco_sample` pushes per (surface, shape, speed), boxes 
 with it every predictor is reported on that same sample (other shapes are skipped). It is not
 fitted: physics defaults (pusher friction the files' mu) also under `fit`.
 
-`limit-surface-outline` (a predictor name beside the models): the limit-surface model against
-the object's true outline instead of its convex hull (non-convex contact: butter's waist);
-tips that start overlapping it are moved out of the true outline, and no tip is moved back
-along its path. Physics-only like the others (uniform pressure, the files' mu).
-`limit-surface-exact`: the exact limit surface of uniform pressure over the true outline
-(`pushlab.models.exact_limit_surface`), against the true outline as above; it takes only mu_p
-and is slow (about 15 ms a push), so `fit` reports it with the physics defaults, unfitted.
+`limit-surface-exact` (a predictor name beside the models): the exact limit surface of uniform
+pressure over the true outline (`pushlab.models.exact_limit_surface`) instead of its ellipsoid; it
+takes only mu_p and is slow (about 15 ms a push), so `fit` reports it with the physics defaults,
+unfitted.
 
 `fit`: per (surface, shape, speed), a seeded random half of the pushes is the training
 split; pusher friction and tau are grid-searched on it (minimising mean mm + mean deg),
@@ -34,27 +31,19 @@ and reports on the same test half.
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 from tqdm import tqdm
 
 from pushlab.data import PushGroup, load_eval_dir, read_shapes
-from pushlab.data.shapes import (
-    TrueOutline,
-    move_out_of_outline,
-    outline_centroid,
-    outline_signed_distance,
-    shape_polygon,
-    signed_area,
-)
+from pushlab.data.shapes import shape_polygon
 from pushlab.errors import PushlabError
 from pushlab.fitted import FIT_NAMES, model_reading_tau
 from pushlab.geometry import Polygon, wrap_angle
 from pushlab.models import MODEL_NAMES
-from pushlab.models.contact import first_contact_distance, nearest_boundary
-from pushlab.models.limit_surface import LimitSurfaceModel, torque_ratio
+from pushlab.models.contact import nearest_boundary
+from pushlab.models.limit_surface import torque_ratio
 from pushlab.params import PhysicalParams
 
 MIT_TIP_RADIUS = 0.00475  # m, the dataset's steel pusher
@@ -68,10 +57,8 @@ FIT_MAX_TRAIN = 200  # pushes per group used for the fit (keeps --fit fast)
 REFINE_EVALUATIONS = 150  # Nelder-Mead evaluations of the joint refinement
 COF_SCALE = 0.002  # m: the refinement's unit step of the centre of friction
 CURVE_SIZES = (10, 25, 50, 100, 200)  # training pushes of the learning curve
-OUTLINE_MODEL = "limit-surface-outline"
 EXACT_MODEL = "limit-surface-exact"
-EVAL_MODELS = (*MODEL_NAMES, OUTLINE_MODEL, EXACT_MODEL)  # what evaluate and fit take besides mujoco
-TRUE_OUTLINE_MODELS = (OUTLINE_MODEL, EXACT_MODEL)  # pushed against the true outline, not the hull
+EVAL_MODELS = (*MODEL_NAMES, EXACT_MODEL)  # what evaluate and fit take besides mujoco
 PHYSICS_ONLY = (EXACT_MODEL,)  # not fitted under --fit: reported with the physics defaults
 MUJOCO = "mujoco"
 DEFAULT_MUJOCO_SAMPLE = 50  # pushes per (surface, shape, speed) simulated in MuJoCo
@@ -89,73 +76,40 @@ class Replay:
     directions: np.ndarray  # (N,)
     distances: np.ndarray  # (N,)
     moved_out: np.ndarray  # (N,) bool: the tip started overlapping the outline and was moved out
-    backed: np.ndarray  # (N,) bool: the tip started in a concavity and was moved back along its path
-    outline: TrueOutline  # the true outline, for OUTLINE_MODEL
-    outline_starts: np.ndarray  # (N, 2) the tips moved out of the true outline only (OUTLINE_MODEL)
-    outline_distances: np.ndarray  # (N,) the whole tip paths (OUTLINE_MODEL)
 
 
 def prepare(group: PushGroup, outline: np.ndarray) -> Replay:
     """Shape, centre of friction, default tau and the tip paths of one push group."""
-    shape = shape_polygon(group.shape, outline, quiet=True)
-    cof = outline_centroid(outline)
+    shape = shape_polygon(group.shape, outline)
+    cof = shape.centroid
     c = float(torque_ratio(outline, cof[None])[0])
     tau = c / shape.max_radius(about=cof)
     delta = group.final_tip - group.init_tip
     directions = np.arctan2(delta[:, 1], delta[:, 0])
     distances = np.hypot(delta[:, 0], delta[:, 1])
-    starts, hull_distances, moved, backed = _move_tips_out(shape, outline, group.init_pose, group.init_tip,
-                                                           directions, distances, MIT_TIP_RADIUS)
-    pose = group.init_pose
-    c, s = np.cos(pose[:, 2]), np.sin(pose[:, 2])
-    rel = group.init_tip - pose[:, :2]
-    local = move_out_of_outline(outline, np.stack([c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]],
-                                                  axis=1), MIT_TIP_RADIUS)
-    outline_starts = pose[:, :2] + np.stack([c * local[:, 0] - s * local[:, 1], s * local[:, 0] + c * local[:, 1]], 1)
-    return Replay(group, shape, cof, tau, starts, directions, hull_distances, moved, backed,
-                  TrueOutline(outline, group.shape), outline_starts, distances)
+    starts, moved = _move_tips_out(shape, group.init_pose, group.init_tip, MIT_TIP_RADIUS)
+    return Replay(group, shape, cof, tau, starts, directions, distances, moved)
 
 
-def _move_tips_out(shape: Polygon, outline: np.ndarray, poses, tips, directions, distances, radius: float):
-    """Tip starts the models can take: (starts (N, 2), distances (N,), moved (N,), backed (N,)).
+def _move_tips_out(shape: Polygon, poses, tips, radius: float):
+    """Tip starts the models can take: (starts (N, 2), moved (N,)).
 
     A disc overlapping the true outline (measurement error, up to ~2 mm) is moved out along
-    the boundary normal (`moved`). A disc in a concavity of a non-convex outline (outside the
-    outline, inside its hull) is moved back along its own path until it touches the hull
-    (`backed`): the line of pushing is kept, and the tip then pushes the hull as far as it
-    pushes the real outline after reaching it (the disc travels free in the concavity first).
+    the boundary normal (`moved`). A disc in a concavity of a non-convex outline stays where it
+    is: both models find contact on the true outline.
     """
     c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
     rel = tips - poses[:, :2]
     local = np.stack([c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]], axis=1)
-    moved = outline_signed_distance(outline, local) < radius - 1e-9
+    moved = shape.signed_distance(local) < radius - 1e-9
     for _ in range(3):  # near a corner one move can bring the disc close to the next edge
         closest, sdist, normal, _ = nearest_boundary(shape.vertices, local)
         step_out = moved & (sdist < radius - 1e-9)
         if not np.any(step_out):
             break
         local = np.where(step_out[:, None], closest + (radius + 1e-7) * normal, local)
-    _, sdist, _, _ = nearest_boundary(shape.vertices, local)
-    backed = (sdist < radius - 1e-9) & ~moved
-    back = np.zeros(len(tips))
-    if np.any(backed):
-        d_local = np.stack([c * np.cos(directions) + s * np.sin(directions),
-                            -s * np.cos(directions) + c * np.sin(directions)], axis=1)
-        # Where the reversed path leaves the hull's offset: the first contact of the reversed ray
-        # from far behind, found as (far - hit distance of a ray coming back).
-        far = 2.0 * shape.max_radius() + 2.0 * radius
-        origin = local[backed] - far * d_local[backed]
-        hit = first_contact_distance(shape.vertices, origin, d_local[backed], np.full(int(backed.sum()), far),
-                                     radius)
-        back[backed] = far - np.where(np.isfinite(hit), hit, far)
-        # The real contact is further along the path: push only as far as the tip really pushes.
-        ccw = outline if signed_area(outline) > 0 else outline[::-1]
-        real = first_contact_distance(ccw, local[backed], d_local[backed], distances[backed], radius)
-        distances = distances.copy()
-        distances[backed] = np.where(np.isfinite(real), distances[backed] - real, 0.0)
-        local = np.where(backed[:, None], local - back[:, None] * d_local, local)
     world = poses[:, :2] + np.stack([c * local[:, 0] - s * local[:, 1], s * local[:, 0] + c * local[:, 1]], 1)
-    return world, distances, moved, backed
+    return world, moved
 
 
 def errors(pred: np.ndarray, truth: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -168,8 +122,6 @@ def errors(pred: np.ndarray, truth: np.ndarray) -> tuple[np.ndarray, np.ndarray]
 def replay_model(name: str):
     """The model `name` (one of EVAL_MODELS) as evaluate and fit run it: the limit-surface models read
     their torque ratio from tau (c = tau R), so every model shares the same torque parameter."""
-    if name == OUTLINE_MODEL:
-        return dataclasses.replace(LimitSurfaceModel(), name=OUTLINE_MODEL, torque_from="tau")
     if name == EXACT_MODEL:
         from pushlab.models.exact_limit_surface import ExactLimitSurfaceModel
 
@@ -195,12 +147,9 @@ def predict(model, replay: Replay, values: dict, index=None) -> np.ndarray:
     n = len(idx)
     params = PhysicalParams(mu_s=DEFAULT_MU_S, mass=DEFAULT_MASS,
                             **{name: np.repeat(col, n) for name, col in cols.items()}).as_arrays(k * n)
-    if getattr(model, "name", "") in TRUE_OUTLINE_MODELS:
-        shape, starts, distances = replay.outline, replay.outline_starts, replay.outline_distances
-    else:
-        shape, starts, distances = replay.shape, replay.starts, replay.distances
-    out = model.rollout(shape, np.tile(g.init_pose[idx], (k, 1)), np.tile(starts[idx], (k, 1)),
-                        np.tile(replay.directions[idx], k), np.tile(distances[idx], k), params, MIT_TIP_RADIUS)
+    out = model.rollout(replay.shape, np.tile(g.init_pose[idx], (k, 1)), np.tile(replay.starts[idx], (k, 1)),
+                        np.tile(replay.directions[idx], k), np.tile(replay.distances[idx], k), params,
+                        MIT_TIP_RADIUS)
     return out.poses
 
 
@@ -208,6 +157,11 @@ def score(model, replay: Replay, values: dict, index) -> tuple[float, float]:
     """Mean position (mm) and angle (deg) error over pushes `index` under one parameter set."""
     pos, ang = errors(predict(model, replay, values, index), replay.group.final_pose[index])
     return float(pos.mean()), float(ang.mean())
+
+
+def _tau_in_range(grid: np.ndarray) -> np.ndarray:
+    """A tau grid clipped to tau's range [0, 1] (a fraction, see `pushlab.params`), repeats dropped."""
+    return np.unique(np.clip(grid, 0.0, 1.0))
 
 
 def fit(model, replay: Replay, train: np.ndarray) -> dict[str, float]:
@@ -222,7 +176,7 @@ def fit(model, replay: Replay, train: np.ndarray) -> dict[str, float]:
 
     truth = replay.group.final_pose[train]
     best = (np.inf, float(replay.group.mu), replay.tau)
-    mu_grid, tau_grid = MU_GRID, TAU_SCALE_GRID * replay.tau
+    mu_grid, tau_grid = MU_GRID, _tau_in_range(TAU_SCALE_GRID * replay.tau)
     dmu = np.diff(mu_grid[:2])[0]
     for level in range(FIT_REFINEMENTS):
         mus, taus = (a.ravel() for a in np.meshgrid(mu_grid, tau_grid, indexing="ij"))
@@ -235,12 +189,12 @@ def fit(model, replay: Replay, train: np.ndarray) -> dict[str, float]:
         mu_grid = np.unique(np.clip(np.linspace(best[1] - dmu, best[1] + dmu, 5), 0.0, None))
         # tau around its best point, in ratio: the coarse grid is geometric.
         ratio = (TAU_SCALE_GRID[1] / TAU_SCALE_GRID[0]) ** (0.5 ** level)
-        tau_grid = best[2] * ratio ** np.linspace(-1.0, 1.0, 5)
+        tau_grid = _tau_in_range(best[2] * ratio ** np.linspace(-1.0, 1.0, 5))
         dmu /= 2.0
     _, mu0, tau0 = best
 
     def values(x):  # x: mu_p, log(tau / tau0), centre-of-friction offset in COF_SCALE units
-        return {"mu_p": float(x[0]), "tau": float(tau0 * np.exp(x[1])),
+        return {"mu_p": float(x[0]), "tau": float(min(tau0 * np.exp(x[1]), 1.0)),  # tau is a fraction <= 1
                 "cof_x": float(replay.cof[0] + COF_SCALE * x[2]), "cof_y": float(replay.cof[1] + COF_SCALE * x[3])}
 
     def objective(x):
@@ -287,7 +241,7 @@ def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, p
     """Replay every push in `data_dir` (the dataset root or its eval folder).
 
     models: names from EVAL_MODELS and/or "mujoco" (see the module docstring; mujoco_pushes per group).
-    Returns {"rows": [...], "moved_out": n, "concavity_starts": n, "fits": [...], "split": str} (rows as the
+    Returns {"rows": [...], "moved_out": n, "fits": [...], "split": str} (rows as the
     CLI prints them) and, with do_fit, "learning_curve": {"sizes": [...], "rows": [...]}, one row per
     (model, surface, speed, training pushes) over all shapes (each group trains on min(n, its training half)).
     """
@@ -307,7 +261,7 @@ def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, p
     built = {name: replay_model(name) for name in models}
     per_push: dict[tuple, tuple] = {}  # (predictor, surface, vel) -> list of (shape, pos, ang)
     curve: dict[tuple, list] = {}  # (model, surface, vel, n) -> [pos arrays, ang arrays]
-    rows, fits, moved, backed = [], [], 0, 0
+    rows, fits, moved = [], [], 0
     if use_mujoco:
         from pushlab.world.mit_replay import box_size_of
 
@@ -329,7 +283,6 @@ def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, p
             raise PushlabError(f"shape {group.shape!r} of the eval files is not in {shapes_path}")
         replay = prepare(group, outlines[group.shape])
         moved += int(np.sum(replay.moved_out))
-        backed += int(np.sum(replay.backed))
         key = f"{group.surface}/{group.shape}/{group.vel}"
         train, test = split(len(group), seed, key) if do_fit else (np.array([], int), np.arange(len(group)))
         if use_mujoco:
@@ -371,7 +324,7 @@ def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, p
     bar.close()
     for (name, _, _), (group, pos, ang) in per_push.items():
         rows.append(_row(name, group, "all", np.concatenate(pos), np.concatenate(ang)))
-    result = {"rows": rows, "moved_out": moved, "concavity_starts": backed, "fits": fits,
+    result = {"rows": rows, "moved_out": moved, "fits": fits,
               "split": ("test half" if do_fit else "all pushes") + (
                   f", MuJoCo sample of {mujoco_pushes} per group" if use_mujoco else "")}
     if do_fit:
@@ -404,8 +357,6 @@ def format_table(result: dict) -> str:
         lines.append("")
     lines.append(f"pushes whose tip started overlapping the outline, moved out along the normal first: "
                  f"{result['moved_out']}")
-    lines.append(f"pushes whose tip started in a concavity (inside the hull), moved back along the path: "
-                 f"{result['concavity_starts']}")
     for f in result["fits"]:
         lines.append(f"fit {f['model']} {f['surface']} {f['shape']} v{f['vel']}: mu_p {f['mu_p']:.3f}, "
                      f"tau {f['tau']:.3f} (uniform {f['tau_uniform']:.3f}), cof ({1000 * f['cof_x']:.1f}, "

@@ -22,8 +22,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pushlab.data.shapes import outline_centroid, outline_signed_distance, signed_area
 from pushlab.errors import PushlabError
+from pushlab.geometry import Polygon
 from pushlab.models.base import Rollout
 from pushlab.params import PhysicalParams
 from pushlab.push import DEFAULT_TIP_RADIUS
@@ -32,26 +32,26 @@ CONTACT_TOL = 1e-7  # m: a tip this close to the offset boundary counts as touch
 SLIP_RULE_FRACTION = 0.05  # a re-touch larger than this fraction of the step counts as a correction
 
 
-def uniform_support(outline: np.ndarray, points: int) -> tuple[np.ndarray, np.ndarray]:
-    """Uniform pressure over a simple outline (object frame, m; convex or not): the centres (N, 2) of a
-    grid of about `points` near-square cells tiling the outline's bounding box, kept where inside, and
-    equal weights (N,) summing to 1. The points are then shifted by the grid's sub-cell offset so that
-    their mean is the outline's area centroid (the centre of friction of uniform pressure) exactly."""
-    outline = np.asarray(outline, float)
-    area = abs(signed_area(outline))
-    if not (area > 0 and points >= 1):
-        raise PushlabError(f"the support needs an outline with area and >= 1 point, got {points} points")
-    h = float(np.sqrt(area / points))
-    lo, hi = outline.min(axis=0), outline.max(axis=0)
+def uniform_support(outline, points: int) -> tuple[np.ndarray, np.ndarray]:
+    """Uniform pressure over a simple outline (a Polygon or (V, 2) vertices, object frame, m; convex or
+    not): the centres (N, 2) of a grid of about `points` near-square cells tiling the outline's bounding
+    box, kept where inside, and equal weights (N,) summing to 1. The points are then shifted by the
+    grid's sub-cell offset so that their mean is the outline's area centroid (the centre of friction of
+    uniform pressure) exactly."""
+    poly = outline if isinstance(outline, Polygon) else Polygon(outline, name="support")
+    if not (int(points) == points and points >= 1):
+        raise PushlabError(f"the support needs >= 1 grid point, got {points}")
+    h = float(np.sqrt(poly.area / points))
+    lo, hi = poly.vertices.min(axis=0), poly.vertices.max(axis=0)
     axes = []
     for k in range(2):
         count = max(int(round((hi[k] - lo[k]) / h)), 1)
         axes.append(lo[k] + (np.arange(count) + 0.5) * (hi[k] - lo[k]) / count)
     grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 2)
-    inside = grid[outline_signed_distance(outline, grid) < 0.0]
+    inside = grid[poly.contains(grid)]
     if len(inside) == 0:
-        raise PushlabError("the support outline is too thin for its grid: raise support_points")
-    inside = inside + (outline_centroid(outline) - inside.mean(axis=0))
+        raise PushlabError(f"the support {poly.name!r} is too thin for its grid: raise support_points")
+    inside = inside + (poly.centroid - inside.mean(axis=0))
     return inside, np.full(len(inside), 1.0 / len(inside))
 
 
@@ -60,7 +60,7 @@ class ExactLimitSurfaceModel:
     """Batched exact limit-surface model (see the module docstring).
 
     step: tip travel per midpoint step in contact (m); support_points: grid points of the support;
-    support: optional (V, 2) outline carrying the pressure (object frame, m; default the shape's vertices).
+    support: optional Polygon or (V, 2) outline carrying the pressure (object frame, m; default the shape).
     """
 
     name: str = "limit-surface-exact"
@@ -77,13 +77,11 @@ class ExactLimitSurfaceModel:
     def rollout(self, shape, poses, starts, directions, distances, params: PhysicalParams,
                 tip_radius: float = DEFAULT_TIP_RADIUS, record_modes: bool = False) -> Rollout:
         """Push B objects: poses (B, 3) world (m, m, rad), tip starts (B, 2) world m, directions (B,) rad,
-        distances (B,) m, params arrays of shape (B,) (only mu_p is used). `shape` needs only `vertices`,
-        a counter-clockwise outline, convex or not."""
+        distances (B,) m, params arrays of shape (B,) (only mu_p is used); `shape` a Polygon, convex or not."""
         from pushlab.models.exact_limit_surface_kernel import rollout_batch
 
         verts = np.ascontiguousarray(shape.vertices, dtype=float)
-        support = verts if self.support is None else np.asarray(self.support, float)
-        pts, weights = uniform_support(support, int(self.support_points))
+        pts, weights = uniform_support(shape if self.support is None else self.support, int(self.support_points))
         poses = np.ascontiguousarray(np.array(poses, float, ndmin=2))
         n = len(poses)
         starts = np.ascontiguousarray(np.array(starts, float, ndmin=2).reshape(n, 2))
