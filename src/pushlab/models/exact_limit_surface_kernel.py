@@ -12,7 +12,8 @@ Per unit of tip travel u (object frame) the contact point of the object moves at
 (sigma = 0: sticking; the tip keeps contact to first order), so xi(w, sigma) = (u + sigma t - w perp(p), w).
 Two conditions fix (w, sigma):
 - the wrench is a pure force through p: g1 = M - p x F = dD/dw = 0. D is convex in xi, so for fixed
-  sigma g1 rises monotonically in w and has one root (safeguarded Newton on a bracket);
+  sigma g1 rises monotonically in w and has one root (Newton from the last root, else safeguarded
+  Newton on a bracket);
 - sticking (sigma = 0) if F lies in the friction cone, |F.t| <= mu F.n; else the contact slides and F
   lies on the cone edge it left, n + s mu t: g2 = F.(t - s mu n) = 0, solved in sigma (safeguarded
   Newton, its derivative through the implicit w(sigma)).
@@ -35,6 +36,8 @@ from pushlab.models.thesis_kernel import _first_touch, _nearest, polygon_edges
 VEL_EPS = 1e-9  # m per m of tip travel: floor of a support point's speed
 ROOT_TOL = 1e-12  # relative tolerance of the root solves
 MAX_ITER = 100  # iterations of each root solve (bracketing included)
+NEWTON_FIRST = 8  # plain Newton iterations tried before bracketing
+NEWTON_REACH = 0.5  # the longest plain Newton step, in units of the turn-rate scale
 
 
 @njit(cache=True)
@@ -71,6 +74,19 @@ def _sums(sx, sy, sw, px, py, ax, ay, w, tx, ty):
 def _solve_w(sx, sy, sw, px, py, ax, ay, w0, scale, tx, ty):
     """The turn rate w (rad per m of tip travel) with g1 = 0 for contact-point velocity (ax, ay), from w0;
     scale (1/m) sizes the bracket search. Returns w and `_sums` there."""
+    # Plain Newton from the warm start first: from the previous step's root it converges in a few
+    # iterations; a step longer than NEWTON_REACH * scale or no convergence falls back to the bracket.
+    w = w0
+    for _ in range(NEWTON_FIRST):
+        out = _sums(sx, sy, sw, px, py, ax, ay, w, tx, ty)
+        if not out[3] > 0.0:
+            break
+        step = out[2] / out[3]
+        if abs(step) > NEWTON_REACH * scale:
+            break
+        w -= step
+        if abs(step) <= ROOT_TOL * (abs(w) + scale):
+            return w, _sums(sx, sy, sw, px, py, ax, ay, w, tx, ty)
     w = w0
     out = _sums(sx, sy, sw, px, py, ax, ay, w, tx, ty)
     g = out[2]
