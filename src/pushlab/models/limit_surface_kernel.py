@@ -45,7 +45,12 @@ from numba import njit
 from pushlab.models.base import NO_CONTACT, SLIDING_LEFT, SLIDING_RIGHT, STICKING
 from pushlab.models.thesis_kernel import _first_touch, _nearest, polygon_edges
 
-MAX_STICK_TURN = math.radians(2.0)  # rad: the most a closed-form sticking segment turns the object
+MAX_STICK_TURN = math.radians(10.0)  # rad: the most a closed-form sticking segment turns the object
+SLIDE_SEGMENT = 0.01  # m of tip travel: the longest Runge-Kutta segment of a contact sliding along one edge
+# Slides closer than this to their end (`_slide_margin`, unitless) take the midpoint rule: a margin at
+# round-off must not decide the method (mirror-image pushes take the same steps).
+SLIDE_MARGIN = 1e-9
+EVENT_UNDERSHOOT = 0.98  # a segment shortened to the end of a slide stops this fraction of the way there
 
 
 @njit(cache=True)
@@ -145,6 +150,52 @@ def sticking_segment(px, py, nx, ny, ulx, uly, mu, c2, theta, ux, uy, rem, max_t
 
 
 @njit(cache=True)
+def _slide_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t, th, phi, side_mu, c2, cfx, cfy, r):
+    """Rates per metre of tip travel (dt, dtheta) of a contact sliding along one edge.
+
+    The edge runs from (vxi, vyi) by (exi, eyi) (object frame, m; inv_lli = 1 / its length^2) with unit
+    inward normal (nix, niy); t is the contact's place along it (0..1), th the object's angle and phi the
+    tip's direction (world, rad); side_mu = +mu_p sliding left, -mu_p sliding right; c2 = c^2 (m^2);
+    (cfx, cfy) the COF and r the tip radius (m). The force is on its cone edge, scaled so the contact's
+    normal velocity is the tip's (as in `contact_twist_scalar`); t moves with the tip's motion relative
+    to the object's body at the tip centre."""
+    px, py = vxi + t * exi - cfx, vyi + t * eyi - cfy  # contact point from the COF
+    ulx, uly = math.cos(phi - th), math.sin(phi - th)
+    fx, fy = nix - side_mu * niy, niy + side_mu * nix
+    w = (px * fy - py * fx) / c2
+    lam = (ulx * nix + uly * niy) / ((fx - w * py) * nix + (fy + w * px) * niy)
+    tx, ty = px - r * nix, py - r * niy  # tip centre from the COF
+    rel_x, rel_y = ulx - lam * (fx - w * ty), uly - lam * (fy + w * tx)
+    return (rel_x * exi + rel_y * eyi) * inv_lli, lam * w
+
+
+@njit(cache=True)
+def _slide_margin(vxi, vyi, exi, eyi, nix, niy, t, th, ux, uy, left, mu, c2, cfx, cfy):
+    """How far (> 0) a contact sliding along one edge (as in `_slide_rates`; (ux, uy) the tip's unit direction,
+    world; left: sliding left, else right) is from ending: the least of its place from either end of the edge
+    (0..1), the tip's inward motion and its motion beyond the motion cone's edge it slides along (unitless)."""
+    c, s = math.cos(th), math.sin(th)
+    ulx, uly = c * ux + s * uy, -s * ux + c * uy
+    flx, fly, frx, fry, vlx, vly, vrx, vry = _motion_cone(vxi + t * exi - cfx, vyi + t * eyi - cfy, nix, niy,
+                                                          mu, c2)
+    beyond = vlx * uly - vly * ulx if left else ulx * vry - uly * vrx
+    return min(t, 1.0 - t, ulx * nix + uly * niy, beyond)
+
+
+@njit(cache=True)
+def sliding_segment(vxi, vyi, exi, eyi, nix, niy, inv_lli, t, th, phi, side_mu, c2, cfx, cfy, r, h):
+    """One classical Runge-Kutta step of `_slide_rates` over h m of tip travel: (t, theta) at its end."""
+    a_t, a_w = _slide_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t, th, phi, side_mu, c2, cfx, cfy, r)
+    b_t, b_w = _slide_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t + 0.5 * h * a_t, th + 0.5 * h * a_w, phi,
+                            side_mu, c2, cfx, cfy, r)
+    c_t, c_w = _slide_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t + 0.5 * h * b_t, th + 0.5 * h * b_w, phi,
+                            side_mu, c2, cfx, cfy, r)
+    d_t, d_w = _slide_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t + h * c_t, th + h * c_w, phi,
+                            side_mu, c2, cfx, cfy, r)
+    return (t + h * (a_t + 2.0 * (b_t + c_t) + d_t) / 6.0, th + h * (a_w + 2.0 * (b_w + c_w) + d_w) / 6.0)
+
+
+@njit(cache=True)
 def _se2(vx, vy, w):
     """Exact displacement (in the frame at the step's start) of a constant body twist (m, m, rad)."""
     if abs(w) < 1e-9:
@@ -188,7 +239,9 @@ def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x,
             modes[b, k] = NO_CONTACT
         k += 1
         it = 0
+        near_end = False  # the last segment stopped just short of the end of a slide
         while travelled < dist - 1e-12:
+            short_of_end, near_end = near_end, False
             it += 1
             if it > guard:
                 unfinished += 1
@@ -240,7 +293,50 @@ def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x,
                     k += 1
                     continue
             if exact and mode != STICKING:
-                # Sliding (exact mode): the midpoint rule, the twist of the half-way configuration.
+                # Sliding along one edge: one Runge-Kutta segment of up to SLIDE_SEGMENT; if the slide
+                # would end within it (a change of mode, the tip leaving, a corner), a second one to just
+                # short of where it ends (secant estimate), and the step after it the midpoint rule.
+                edge = -1
+                for i in range(vx.shape[0]):
+                    if enx[i] == nlx and eny[i] == nly:  # an edge contact carries that edge's own normal
+                        edge = i
+                te = 0.0
+                if edge >= 0:
+                    te = ((pcx + cfx - vx[edge]) * ex[edge] + (pcy + cfy - vy[edge]) * ey[edge]) * inv_ll[edge]
+                seg = min(SLIDE_SEGMENT, dist - travelled)
+                left = mode == SLIDING_LEFT
+                g0 = 0.0
+                if not short_of_end and edge >= 0 and 0.0 < te < 1.0 and seg > h:
+                    g0 = _slide_margin(vx[edge], vy[edge], ex[edge], ey[edge], -enx[edge], -eny[edge], te, th, ux,
+                                       uy, left, m, c2, cfx, cfy)
+                if g0 > SLIDE_MARGIN:
+                    phi = math.atan2(uy, ux)
+                    for attempt in range(2):
+                        t1, th1 = sliding_segment(vx[edge], vy[edge], ex[edge], ey[edge], -enx[edge], -eny[edge],
+                                                  inv_ll[edge], te, th, phi, m if left else -m, c2, cfx, cfy, r,
+                                                  seg)
+                        g1 = _slide_margin(vx[edge], vy[edge], ex[edge], ey[edge], -enx[edge], -eny[edge], t1,
+                                           th1, ux, uy, left, m, c2, cfx, cfy)
+                        if g1 > SLIDE_MARGIN:
+                            near_end = attempt > 0
+                            break
+                        seg *= EVENT_UNDERSHOOT * g0 / (g0 - g1)
+                        if seg <= h:
+                            break
+                    if g1 > SLIDE_MARGIN:
+                        travelled += seg
+                        th = th1
+                        c, s = math.cos(th), math.sin(th)
+                        # The tip stays on the edge's offset line: the pose follows from t and theta.
+                        lx = vx[edge] + t1 * ex[edge] + r * enx[edge]
+                        ly = vy[edge] + t1 * ey[edge] + r * eny[edge]
+                        tex, tey = sx + travelled * ux, sy + travelled * uy
+                        x, y = tex - (c * lx - s * ly), tey - (s * lx + c * ly)
+                        if record and k < cap:
+                            modes[b, k] = mode
+                        k += 1
+                        continue
+                # The midpoint rule: the twist of the half-way configuration.
                 gx, gy = x + c * cfx - s * cfy, y + s * cfx + c * cfy
                 ddx, ddy = _se2(0.5 * dx, 0.5 * dy, 0.5 * dth)
                 gx += c * ddx - s * ddy
