@@ -97,56 +97,63 @@ def contact_twist_scalar(px, py, nx, ny, ux, uy, mu, c2):
 
 
 @njit(cache=True)
-def _gd_inv(psi):
-    """Inverse Gudermannian asinh(tan psi), |psi| < pi/2."""
-    return math.asinh(math.tan(psi))
+def _tan_half_plus(sin_psi, cos_psi):
+    """tan(pi/4 + psi/2) = exp(gd^-1(psi)) from sin and cos of psi, |psi| < pi/2 (the form without
+    cancellation on each side)."""
+    return (1.0 + sin_psi) / cos_psi if sin_psi >= 0.0 else cos_psi / (1.0 - sin_psi)
 
 
 @njit(cache=True)
-def _gd(g):
-    """Gudermannian 2 atan(tanh(g / 2)) (rad)."""
-    return 2.0 * math.atan(math.tanh(0.5 * g))
-
-
-@njit(cache=True)
-def sticking_segment(px, py, nx, ny, ulx, uly, mu, c2, theta, ux, uy, rem, max_turn):
+def sticking_segment(px, py, nx, ny, ulx, uly, mu, c2, rem, max_turn):
     """Closed-form sticking (module docstring) from the current contact, for at most rem m of tip travel.
 
     (px, py): contact point from the COF, (nx, ny) unit inward normal, (ulx, uly) the tip's unit direction,
-    all object frame; theta the object's angle and (ux, uy) the tip's unit direction, world frame.
+    all object frame (psi, the angle from the tip's direction to q, is the same in the world frame).
     Returns (travel, dtheta): the travel (m) until the tip's motion leaves the motion cone, the object
     has turned max_turn (rad) or rem, and the object's turn over it (rad); travel = -1.0 when the
     closed form does not apply (a cone that is not a proper wedge in front of the contact), so the
-    caller takes a fixed step."""
+    caller takes a fixed step. With e = tan(pi/4 + psi/2), the solution is e(s) = e0 exp(K s): no
+    angle is formed but the turn, 2 (atan e(s) - atan e0) in one atan."""
     qx, qy = -py, px
     flx, fly, frx, fry, vlx, vly, vrx, vry = _motion_cone(px, py, nx, ny, mu, c2)
     if not (vlx * nx + vly * ny > 1e-12 and vrx * nx + vry * ny > 1e-12 and vrx * vly - vry * vlx > 0.0):
         return -1.0, 0.0
     r2 = px * px + py * py
     lp = math.sqrt(r2)
-    kk = lp / (c2 + r2)
     if lp <= 1e-12:
         return rem, 0.0
-    ct, st = math.cos(theta), math.sin(theta)
-    qwx, qwy = ct * qx - st * qy, st * qx + ct * qy
-    psi = math.atan2(ux * qwy - uy * qwx, ux * qwx + uy * qwy)  # from the tip's direction to R(theta) q
-    if math.cos(psi) < 0.0:  # the other half-line: psi' = psi -+ pi turns the other way
-        kk = -kk
-        psi = psi - math.pi if psi > 0.0 else psi + math.pi
-    if abs(psi) >= 0.5 * math.pi - 1e-12:  # at a fixed point: the push line is through the COF
+    kk = lp / (c2 + r2)
+    sin_p, cos_p = (ulx * qy - uly * qx) / lp, (ulx * qx + uly * qy) / lp
+    if cos_p < 0.0:  # the other half-line: psi' = psi -+ pi turns the other way
+        kk, sin_p, cos_p = -kk, -sin_p, -cos_p
+    if cos_p <= 1e-12:  # at a fixed point: the push line is through the COF
         return rem, 0.0
-    # The turn that brings u_local onto the cone edge it turns towards (u_local turns by -dtheta).
+    # The turn that brings u_local onto the cone edge it turns towards (u_local turns by -dtheta), at most
+    # max_turn: its sine and cosine (v_right to u_local, or u_local to v_left, counter-clockwise).
     if kk > 0.0:
-        need = min(math.atan2(vrx * uly - vry * ulx, vrx * ulx + vry * uly), max_turn)  # from v_right to u_local
-        limit = 0.5 * math.pi - psi
+        cr, dt = vrx * uly - vry * ulx, vrx * ulx + vry * uly
     else:
-        need = max(-math.atan2(ulx * vly - uly * vlx, ulx * vlx + uly * vly), -max_turn)
-        limit = -0.5 * math.pi - psi
-    g0 = _gd_inv(psi)
+        cr, dt = ulx * vly - uly * vlx, ulx * vlx + uly * vly
+    cap_c, cap_s = math.cos(max_turn), math.sin(max_turn)
+    if cr * cap_c - dt * cap_s > 0.0:  # beyond max_turn
+        sin_n, cos_n = cap_s, cap_c
+    else:
+        ln = math.sqrt(cr * cr + dt * dt)
+        sin_n, cos_n = cr / ln, dt / ln
+    if kk < 0.0:
+        sin_n = -sin_n
+    e0 = _tan_half_plus(sin_p, cos_p)
     travel = rem
-    if abs(need) < abs(limit):
-        travel = min(rem, (_gd_inv(psi + need) - g0) / kk)
-    return travel, _gd(g0 + kk * travel) - psi
+    grow_m1 = 0.0  # e(travel) / e0 - 1
+    cos_1 = cos_p * cos_n - sin_p * sin_n
+    if cos_1 > 0.0:  # the cone's edge (or max_turn) comes before psi reaches the fixed point
+        grow = _tan_half_plus(sin_p * cos_n + cos_p * sin_n, cos_1) / e0
+        travel = math.log(grow) / kk
+        grow_m1 = grow - 1.0
+    if travel >= rem:
+        travel = rem
+        grow_m1 = math.expm1(kk * rem)
+    return travel, 2.0 * math.atan(e0 * grow_m1 / (1.0 + (1.0 + grow_m1) * e0 * e0))
 
 
 @njit(cache=True)
@@ -269,12 +276,12 @@ def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x,
                 continue
             if exact and mode == STICKING:
                 rem = dist - travelled
-                seg, turn = sticking_segment(pcx, pcy, -nlx, -nly, dlx, dly, m, c2, th, ux, uy, rem, MAX_STICK_TURN)
+                seg, turn = sticking_segment(pcx, pcy, -nlx, -nly, dlx, dly, m, c2, rem, MAX_STICK_TURN)
                 if seg >= h:
                     # Again with the contact point of the segment's middle (the disc rolls by r turn).
                     rx, ry = -nly * r, nlx * r  # r perp(n_out)
                     seg, turn = sticking_segment(pcx - 0.5 * turn * rx, pcy - 0.5 * turn * ry, -nlx, -nly, dlx,
-                                                 dly, m, c2, th, ux, uy, rem, MAX_STICK_TURN)
+                                                 dly, m, c2, rem, MAX_STICK_TURN)
                 if seg >= h:
                     th += turn
                     travelled += seg
