@@ -12,7 +12,7 @@ from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon, convex_hull
 from pushlab.models import get_model
 from pushlab.models.base import NO_CONTACT, SLIDING_LEFT, SLIDING_RIGHT, STICKING
-from pushlab.models.limit_surface import LimitSurfaceModel, contact_twist, torque_ratio
+from pushlab.models.limit_surface import LimitSurfaceModel, _distinct_points, contact_twist, torque_ratio
 from pushlab.models.limit_surface_kernel import contact_twist_scalar
 from pushlab.params import PhysicalParams
 
@@ -52,6 +52,20 @@ def test_torque_ratio_with_pressure_function_matches_uniform_and_rim():
         uniform, rel=1e-9)
     # Pressure growing with |r| moves the weight outwards: a larger ratio.
     assert torque_ratio(box, np.zeros((1, 2)), pressure=lambda p: np.linalg.norm(p, axis=-1))[0] > uniform
+
+
+@settings(max_examples=40, deadline=None)
+@given(block=st.lists(st.tuples(st.sampled_from([0.0, -0.0, 0.01, -0.02]), st.sampled_from([0.0, 0.03, -0.01])),
+                      min_size=1, max_size=6),
+       repeats=st.integers(1, 4), tail=st.lists(st.tuples(st.just(0.01), st.just(0.03)), max_size=2))
+def test_distinct_points_groups_as_numpy_unique(block, repeats, tail):
+    """Repeated blocks (the planner's samples per candidate), with or without a tail that breaks the period,
+    give the same groups as np.unique over rows."""
+    points = np.array(block * repeats + tail, float)
+    unique, inverse = _distinct_points(points)
+    np.testing.assert_array_equal(unique[inverse], points + 0.0)  # -0.0 and 0.0 are one point
+    expected = np.unique(points + 0.0, axis=0)
+    assert len(unique) == len(expected)
 
 
 # --- one contact: closed form against an optimisation ---------------------------------------------------
