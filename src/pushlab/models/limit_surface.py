@@ -17,7 +17,8 @@ so c = tau R.
 Reading of the integration (one line each, as DESIGN.md asks):
 - The tip moves in steps of `step` (m); the contact mode is re-decided every step. With
   `exact` (the default) a sticking contact is instead one closed-form segment until the
-  tip's motion leaves the motion cone (`pushlab.models.limit_surface_kernel`).
+  tip's motion leaves the motion cone, and a contact sliding along one edge is integrated
+  in its own two coordinates by Runge-Kutta segments (`pushlab.models.limit_surface_kernel`).
 - Before contact the object does not move; the moment of contact is found exactly.
 - Contact point: the nearest boundary point to the tip centre; the normal turns
   continuously around a vertex (the disc rolls round the corner onto the next edge).
@@ -171,7 +172,8 @@ class LimitSurfaceModel:
     """Batched ellipsoidal limit-surface model (see the module docstring).
 
     step: tip travel per integration step (m) with exact=False; slide_step: tip travel per
-    midpoint-rule sliding step (m) with exact=True; exact: integrate sticking in closed form
+    midpoint-rule sliding step (m) with exact=True (near corners and the ends of slides); exact:
+    integrate sticking in closed form and slides along an edge by Runge-Kutta segments
     (see `limit_surface_kernel`);
     torque_from: "pressure" (c from the pressure over the support, tau ignored) or "tau" (c = tau R); support: optional
     (V, 2) outline carrying the pressure (object frame, m; default the shape itself);
@@ -237,12 +239,13 @@ class LimitSurfaceModel:
         """Push B objects: poses (B, 3) world (m, m, rad), tip starts (B, 2) world m,
         directions (B,) rad, distances (B,) m, params arrays of shape (B,).
 
-        Runs the compiled kernel (`pushlab.models.limit_surface_kernel`): with `exact` (default)
-        sticking is integrated in closed form, sliding by the midpoint rule in steps of
-        `slide_step`; with exact=False it is the fixed-step integration of `rollout_numpy`, to
-        round-off. Modes are recorded one per
-        integration segment (a closed-form sticking segment counts once)."""
+        Runs the compiled kernel (`pushlab.models.limit_surface_kernel`, on `pushlab.models.threads`'s
+        threads): with `exact` (default) sticking is integrated in closed form, sliding along an edge by
+        Runge-Kutta segments (the midpoint rule in steps of `slide_step` near corners and the ends of
+        slides); with exact=False it is the fixed-step integration of `rollout_numpy`, to round-off.
+        Modes are recorded one per integration segment (a closed-form sticking segment counts once)."""
         from pushlab.models.limit_surface_kernel import rollout_batch
+        from pushlab.models.threads import run_chunked
 
         poses, starts, directions, distances, cof, c, mu = self._inputs(
             shape, poses, starts, directions, distances, params, tip_radius)
@@ -253,13 +256,18 @@ class LimitSurfaceModel:
         finest = min(self.step, self.slide_step)
         cap = 2 * int(np.ceil(np.max(distances, initial=0.0) / finest)) + 6 if record_modes else 0
         modes = np.full((n, cap), -1, dtype=np.int64)
-        unfinished = rollout_batch(
-            np.ascontiguousarray(shape.vertices, dtype=float), np.ascontiguousarray(poses),
-            np.ascontiguousarray(starts), np.ascontiguousarray(directions), np.ascontiguousarray(distances),
-            np.ascontiguousarray(mu), np.ascontiguousarray(c), np.ascontiguousarray(cof[:, 0]),
-            np.ascontiguousarray(cof[:, 1]), float(tip_radius), float(self.step), float(self.slide_step),
-            bool(self.exact), CONTACT_TOL,
-            SLIP_RULE_FRACTION, out, slips, modes, n_modes, bool(record_modes))
+        verts = np.ascontiguousarray(shape.vertices, dtype=float)
+        poses, starts, directions, distances, mu, c = (np.ascontiguousarray(a) for a in
+                                                       (poses, starts, directions, distances, mu, c))
+        cof_x, cof_y = np.ascontiguousarray(cof[:, 0]), np.ascontiguousarray(cof[:, 1])
+
+        def push(lo, hi):
+            return rollout_batch(verts, poses[lo:hi], starts[lo:hi], directions[lo:hi], distances[lo:hi], mu[lo:hi],
+                                 c[lo:hi], cof_x[lo:hi], cof_y[lo:hi], float(tip_radius), float(self.step),
+                                 float(self.slide_step), bool(self.exact), CONTACT_TOL, SLIP_RULE_FRACTION,
+                                 out[lo:hi], slips[lo:hi], modes[lo:hi], n_modes[lo:hi], bool(record_modes))
+
+        unfinished = sum(run_chunked(n, push))
         if unfinished:
             raise PushlabError("limit-surface integration did not finish: step too small for the push")
         if record_modes:

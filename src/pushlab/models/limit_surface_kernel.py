@@ -8,11 +8,24 @@ rearranged for speed:
 - the boundary queries reuse the thesis kernel's `_nearest` and `_first_touch`;
 - free motion is one exact jump to the moment of contact (or the push's end);
 - with `exact=True`, a STICKING contact is integrated in closed form (below), one
-  segment until the push ends or the tip's motion leaves the motion cone; sliding
-  contacts take midpoint-rule steps of `slide_step` m (the twist of the half-way
-  configuration, second order; the mode is re-decided every step). Against a 0.05 mm
-  fixed-step integration of one planning step's 10100 pushes: 0.005 mm / 0.002 deg mean,
-  0.017 mm / 0.017 deg max (0.5 mm fixed steps: 0.03 mm / 0.015 deg mean).
+  segment until the push ends, the object has turned MAX_STICK_TURN or the tip's motion
+  leaves the motion cone; a contact SLIDING along one edge is integrated in (place along
+  the edge, object angle), the only state a slide has (below), by classical Runge-Kutta
+  segments of up to SLIDE_SEGMENT; near a corner or the end of a slide it takes a
+  midpoint-rule step of `slide_step` m (the twist of the half-way configuration, second
+  order; the mode is re-decided every step). Against a 0.05 mm fixed-step integration of
+  one planning step's 10100 pushes: 0.010 mm / 0.007 deg mean, 0.035 mm / 0.036 deg max
+  (0.5 mm fixed steps: 0.028 mm / 0.013 deg mean, 0.064 mm / 0.036 deg max).
+
+Sliding along an edge. The contact stays on the edge's line and the force on one edge of
+the friction cone, so the object's twist per metre of tip travel is a function of the
+contact's place t on the edge and the object's angle theta alone (`_slide_rates`, the
+scale set by the tip's normal velocity as in `contact_twist_scalar`), and the pose follows
+from (t, theta) and the tip's place: the tip centre is r out from the contact along the
+normal, so there is no drift to re-touch. A segment must end as it began, on the edge, in
+the same mode and still pushing (`_slide_margin` > 0); if it does not, it is shortened once
+to just short of the secant estimate of where the slide ends, and the step after it is a
+midpoint step across that end.
 
 Sticking in closed form. While the contact sticks, the contact point and the tip
 centre are fixed in the object frame, and the object's turn rate per metre of tip
@@ -32,8 +45,9 @@ segment also ends where u_local reaches the edge of the motion cone (the contact
 forces, fixed in the object frame for a fixed contact), found exactly.
 
 Frames: vertices in the object frame (m); poses, tips, directions in the world frame
-(m, rad); c is the ellipsoid ratio m_max / f_max (m). Single-threaded, deterministic,
-compiled once and cached on disk (`cache=True`).
+(m, rad); c is the ellipsoid ratio m_max / f_max (m). Deterministic, compiled once and
+cached on disk (`cache=True`); `rollout_batch` releases the GIL, so chunks of a batch run on
+several threads (`pushlab.models.threads`).
 """
 
 from __future__ import annotations
@@ -212,7 +226,7 @@ def _se2(vx, vy, w):
     return sw * vx - cw * vy, cw * vx + sw * vy
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x, cof_y, r, step, slide_step, exact,
                   contact_tol, slip_fraction, out_poses, out_slips, modes, n_modes, record):
     """Push every object of the batch: fills out_poses (B, 3), out_slips (B,), n_modes (B,) and, if record,

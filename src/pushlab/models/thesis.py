@@ -79,8 +79,8 @@ class ThesisModel:
     """Chapter 2's model: Alg 2.1 state per step, 2.1.2 kinematics, voting-theorem rotation sense.
 
     slip: TRANSLATION_ONLY slips along the edge (`thesis`, default) or sticks (`thesis-literal`);
-    see the module docstring. The batch runs in one compiled, single-threaded loop
-    (`pushlab.models.thesis_kernel`).
+    see the module docstring. The batch runs in one compiled loop (`pushlab.models.thesis_kernel`),
+    in chunks on `pushlab.models.threads`'s threads.
     """
 
     def __init__(self, step: float = DEFAULT_STEP, slip: bool = True):
@@ -92,6 +92,7 @@ class ThesisModel:
                 tip_radius: float = DEFAULT_TIP_RADIUS, record_modes: bool = False) -> Rollout:
         """Push B objects; see `pushlab.models.base.PushModel.rollout` (SI units, world frame)."""
         from pushlab.models.thesis_kernel import rollout_batch
+        from pushlab.models.threads import run_chunked
 
         pose = np.ascontiguousarray(np.asarray(poses, dtype=float).reshape(-1, 3))
         n = len(pose)
@@ -109,10 +110,14 @@ class ThesisModel:
             modes = np.full((n, cap), -1, dtype=np.int8)
         else:
             modes = np.full((n, 0), -1, dtype=np.int8)
-        rollout_batch(np.ascontiguousarray(shape.vertices, dtype=float), pose, tip, dirs, dists, *cols,
-                      float(tip_radius), float(self.step), MAX_TURN, CONTACT_TOL, PENETRATION_COUNT_TOL, GRAVITY,
-                      self.slip,
-                      out, slips, modes, n_modes, record_modes)
+        verts = np.ascontiguousarray(shape.vertices, dtype=float)
+
+        def push(lo, hi):
+            rollout_batch(verts, pose[lo:hi], tip[lo:hi], dirs[lo:hi], dists[lo:hi], *(col[lo:hi] for col in cols),
+                          float(tip_radius), float(self.step), MAX_TURN, CONTACT_TOL, PENETRATION_COUNT_TOL, GRAVITY,
+                          self.slip, out[lo:hi], slips[lo:hi], modes[lo:hi], n_modes[lo:hi], record_modes)
+
+        run_chunked(n, push)
         if record_modes:
             used = int(n_modes.max(initial=0))
             if used > modes.shape[1]:

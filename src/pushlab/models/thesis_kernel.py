@@ -165,7 +165,7 @@ def _edge_force(fx, fy, e1x, e1y, e2x, e2y, ok1, ok2):
     return False, 0.0, 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, mass, cof_x, cof_y, r, step,
                   max_turn, contact_tol, count_tol, gravity, slip, out_poses, out_slips, modes, n_modes, record):
     """Push every object of the batch; fills out_poses (B, 3), out_slips (B,) and, if record, modes (B, S)
