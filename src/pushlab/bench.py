@@ -1,8 +1,11 @@
-"""Speed measurements (issue 7): planning step per model, rollouts/s of the models, the scalar
-reference and the MuJoCo world, and how planning time grows with samples and candidates.
+"""Speed measurements: planning step per model, rollouts/s of the models, the scalar reference and
+the MuJoCo world, how planning time grows with samples and candidates, and a planning step of
+1000 samples on several threads.
 
-All times are wall-clock on this process pinned to one core (os.sched_setaffinity), medians of
-repeats after a warm-up; measurements, never asserted in tests.
+All times are wall-clock medians of repeats after a warm-up; measurements, never asserted in tests.
+Every figure but `plan_ms_1000` is taken on one thread with this process pinned to one core
+(os.sched_setaffinity); `plan_ms_1000` on `threads` threads with the process free to use every
+core it was given.
 """
 
 from __future__ import annotations
@@ -39,18 +42,26 @@ def machine() -> dict:
 
 
 _pinned: int | None = None
+_allowed: set[int] | None = None  # the cores this process was given, before pinning
 
 
 def pin_one_core() -> int | None:
     """Pin this process to one core (the lowest it may use); returns the core, or None if not possible."""
-    global _pinned
+    global _pinned, _allowed
     try:
-        core = min(os.sched_getaffinity(0))
+        _allowed = set(os.sched_getaffinity(0))
+        core = min(_allowed)
         os.sched_setaffinity(0, {core})
         _pinned = core
     except (AttributeError, OSError):
         _pinned = None
     return _pinned
+
+
+def unpin() -> None:
+    """Give this process back every core it had before `pin_one_core`."""
+    if _allowed is not None:
+        os.sched_setaffinity(0, _allowed)
 
 
 def _median_ms(fn, repeats: int, clock=time.perf_counter) -> float:
@@ -133,9 +144,14 @@ def mujoco_rollouts_per_s(batch, n: int = 5) -> tuple[float | None, str]:
     return rate, f"World(paper, tip pusher, perfect perception, no actuation noise), {n} pushes"
 
 
-def run_all(progress=None, mujoco_pushes: int = 5, reference_pushes: int = 300, repeats: int = 15) -> dict:
-    """Every figure of the benchmark, as the `pushlab bench --json` object."""
+def run_all(progress=None, mujoco_pushes: int = 5, reference_pushes: int = 300, repeats: int = 15,
+            threads: int = 1) -> dict:
+    """Every figure of the benchmark, as the `pushlab bench --json` object; `plan_ms_1000` on `threads`
+    threads."""
+    from pushlab.models.threads import set_threads
+
     say = progress or (lambda msg: None)
+    set_threads(1)
     core = pin_one_core()
     say(f"pinned to core {core}" if core is not None else "could not pin to one core")
     from pushlab.models import MODEL_NAMES
@@ -182,6 +198,17 @@ def run_all(progress=None, mujoco_pushes: int = 5, reference_pushes: int = 300, 
         scaling["candidates"][name] = {str(k * k + 1): plan_ms(name, 7, num_locations=k, num_angles=k)
                                        for k in (5, 10, 20) if base * (k * k + 1) / 101 < 3000}
     out["scaling"] = scaling
+    unpin()
+    set_threads(threads)
+    out["threads"] = threads
+    out["plan_ms_1000"] = {}
+    try:
+        for name in models:
+            if out["plan_ms"][name] is not None:
+                say(f"planning step 101 x 1000 on {threads} thread(s), unpinned: {name}")
+                out["plan_ms_1000"][name] = plan_ms(name, max(3, repeats // 3), samples=1000)
+    finally:
+        set_threads(1)
     out["warmup_s"] = warm_s
     out["machine"] = machine()
     out["notes"] = notes
@@ -196,16 +223,17 @@ def table(res: dict) -> str:
     lines = [f"machine: {res['machine']['cpu']}, {res['machine']['cores']} cores; "
              f"pinned to core {res['machine']['pinned_to_core']}",
              f"first call (compile or load the cached kernel): {res['warmup_s']:.2f} s",
-             "plan: wall-clock median of Planner.plan after a warm-up; cpu: the same in this thread's CPU time", "",
-             f"{'model':<15}{'plan 101x100 (ms)':>19}{'cpu (ms)':>10}{'rollouts/s':>14}{'x reference':>13}"
-             f"{'x MuJoCo':>11}"]
-    cpu = res.get("plan_cpu_ms", {})
+             "plan: wall-clock median of Planner.plan after a warm-up; cpu: the same in this thread's CPU time; "
+             f"101x1000: on {res.get('threads', 1)} thread(s), unpinned", "",
+             f"{'model':<15}{'plan 101x100 (ms)':>19}{'cpu (ms)':>10}{'101x1000 (ms)':>15}{'rollouts/s':>14}"
+             f"{'x reference':>13}{'x MuJoCo':>11}"]
+    cpu, big = res.get("plan_cpu_ms", {}), res.get("plan_ms_1000", {})
     for name in res["plan_ms"]:
         lines.append(f"{name:<15}{f(res['plan_ms'][name], '.1f'):>19}{f(cpu.get(name), '.1f'):>10}"
-                     f"{f(res['rollouts_per_s'][name], ',.0f'):>14}"
+                     f"{f(big.get(name), '.1f'):>15}{f(res['rollouts_per_s'][name], ',.0f'):>14}"
                      f"{f(res['speedup_vs_scalar'][name], ',.0f'):>13}{f(res['speedup_vs_mujoco'][name], ',.0f'):>11}")
     for name in ("reference", "mujoco"):
-        lines.append(f"{name:<15}{'':>29}{f(res['rollouts_per_s'][name], ',.1f'):>14}")
+        lines.append(f"{name:<15}{'':>44}{f(res['rollouts_per_s'][name], ',.1f'):>14}")
     sc = res.get("scaling", {})
     for axis, label in (("samples", "samples (101 candidates)"), ("candidates", "candidates (100 samples)")):
         for name, row in sc.get(axis, {}).items():

@@ -21,6 +21,7 @@ from pushlab.experiments.config import (
 )
 from pushlab.experiments.runner import run_campaign
 from pushlab.experiments.store import ResultStore
+from pushlab.models.threads import parse_threads
 
 HELP = "Run the thesis Chapter 4 campaign (methods x costs x materials, plus the baseline) into SQLite."
 
@@ -30,6 +31,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--trials", default="10", help="trials per cell (default 10)")
     parser.add_argument("--workers", default=None, help="local worker processes (default: the number of cores)")
     parser.add_argument("--dask", default=None, metavar="ADDRESS", help="run on this Dask scheduler instead")
+    parser.add_argument("--threads", default="1", help="threads per worker for the planner's rollouts (default 1)")
     parser.add_argument("--resume", action="store_true", help="continue an existing store, skipping finished trials")
     parser.add_argument("--seed", default="0", help="campaign seed (default 0)")
     parser.add_argument("--materials", default=",".join(MATERIALS), help=f"subset of {','.join(MATERIALS)}")
@@ -80,11 +82,13 @@ def config_from_args(args) -> CampaignConfig:
 def run(args) -> int:
     config = config_from_args(args)
     workers = _int(args.workers, "--workers", 1) if args.workers is not None else (os.cpu_count() or 1)
+    threads = parse_threads(args.threads)
     store = ResultStore.create(args.out, resume=args.resume)
     try:
         store.set_meta("campaign", {**config.__dict__, "argv": sys.argv[1:]})
         t0 = time.perf_counter()
-        counts = run_campaign(config, store, workers=workers, dask_address=args.dask, progress=not args.no_progress)
+        counts = run_campaign(config, store, workers=workers, dask_address=args.dask, progress=not args.no_progress,
+                              threads=threads)
         wall = time.perf_counter() - t0
     finally:
         store.close()

@@ -42,6 +42,7 @@ def _print_row(i: int, rec: PushRecord) -> None:
 def add_arguments(p) -> None:
     p.add_argument("--out", default="./pushlab-demo", help="output folder (default ./pushlab-demo)")
     p.add_argument("--seed", type=int, default=0, help="seed of the start pose, samples and noise (default 0)")
+    p.add_argument("--threads", default="1", help="threads for the planner's rollouts (default 1; same plan for any)")
     p.add_argument("--material", default="paper", help=f"box bottom: {', '.join(MATERIALS)} (default paper)")
     p.add_argument("--pusher", default="tip", choices=("tip", "panda"), help="kinematic tip or the Panda arm")
     p.add_argument("--video", action="store_true", help="also write experiment.gif (needs MUJOCO_GL=egl)")
@@ -52,6 +53,9 @@ def add_arguments(p) -> None:
 
 def run(args) -> int:
     out = Path(args.out)
+    from pushlab.models.threads import parse_threads, set_threads
+
+    set_threads(parse_threads(args.threads))
     video = False
     if args.video:
         video, reason = video_available()

@@ -20,6 +20,7 @@ from pushlab.experiments.config import CampaignConfig
 from pushlab.experiments.outcomes import final_distances
 from pushlab.experiments.store import ResultStore
 from pushlab.experiments.trial import run_trial
+from pushlab.models.threads import set_threads
 
 # One BLAS/OpenMP thread per worker: the pool is the parallelism (the machine is shared).
 DASK_CONNECT_TIMEOUT = 30.0  # s to reach the scheduler before giving up
@@ -33,8 +34,9 @@ def _single_threaded() -> None:
 
 
 def run_campaign(config: CampaignConfig, store: ResultStore, workers: int = 1, dask_address: str | None = None,
-                 progress: bool = True, on_result: Callable[[dict], None] | None = None) -> dict:
-    """Run every trial of `config` not yet in `store`; returns counts {"total", "skipped", "ran"}."""
+                 progress: bool = True, on_result: Callable[[dict], None] | None = None, threads: int = 1) -> dict:
+    """Run every trial of `config` not yet in `store`; returns counts {"total", "skipped", "ran"}.
+    threads: threads per worker for the models' batches (`pushlab.models.threads`; same numbers for any)."""
     if workers < 1:
         raise PushlabError(f"--workers must be at least 1, got {workers}")
     cells = config.cells()
@@ -58,21 +60,23 @@ def run_campaign(config: CampaignConfig, store: ResultStore, workers: int = 1, d
 
     try:
         if dask_address:
-            _run_dask(pending, dask_address, finish)
+            _run_dask(pending, dask_address, finish, threads)
         elif workers == 1 or len(pending) <= 1:
+            set_threads(threads)
             for cell_dict, index in pending:
                 finish(run_trial(cell_dict, index))
         else:
-            _run_pool(pending, workers, finish)
+            _run_pool(pending, workers, finish, threads)
     finally:
         bar.close()
     return {"total": len(everything), "skipped": len(everything) - len(pending), "ran": ok[1]}
 
 
-def _run_pool(pending, workers: int, finish) -> None:
+def _run_pool(pending, workers: int, finish, threads: int) -> None:
     _single_threaded()
     ctx = multiprocessing.get_context("spawn")  # no forked MuJoCo or thread state
-    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=set_threads,
+                             initargs=(threads,)) as pool:
         futures = [pool.submit(run_trial, cell_dict, index) for cell_dict, index in pending]
         try:
             for fut in as_completed(futures):
@@ -83,7 +87,13 @@ def _run_pool(pending, workers: int, finish) -> None:
             raise
 
 
-def _run_dask(pending, address: str, finish) -> None:
+def _trial_on_threads(cell_dict: dict, index: int, threads: int) -> dict:
+    """`run_trial` with the models' batches on `threads` threads (a Dask worker's process)."""
+    set_threads(threads)
+    return run_trial(cell_dict, index)
+
+
+def _run_dask(pending, address: str, finish, threads: int) -> None:
     try:
         from distributed import Client
         from distributed import as_completed as dask_completed
@@ -94,7 +104,8 @@ def _run_dask(pending, address: str, finish) -> None:
     except (OSError, TimeoutError, ValueError) as exc:
         raise PushlabError(f"cannot reach the Dask scheduler at {address!r}: {exc}") from None
     try:
-        futures = [client.submit(run_trial, cell_dict, index, pure=False) for cell_dict, index in pending]
+        futures = [client.submit(_trial_on_threads, cell_dict, index, threads, pure=False)
+                   for cell_dict, index in pending]
         for fut in dask_completed(futures):
             finish(fut.result())
     finally:
