@@ -14,7 +14,7 @@ rearranged for speed:
   segments of up to SLIDE_SEGMENT; near a corner or the end of a slide it takes a
   midpoint-rule step of `slide_step` m (the twist of the half-way configuration, second
   order; the mode is re-decided every step). Against a 0.05 mm fixed-step integration of
-  one planning step's 10100 pushes: 0.011 mm / 0.008 deg mean, 0.035 mm / 0.036 deg max
+  one planning step's 10100 pushes: 0.010 mm / 0.007 deg mean, 0.035 mm / 0.036 deg max
   (0.5 mm fixed steps: 0.028 mm / 0.013 deg mean, 0.064 mm / 0.036 deg max).
 
 Sliding along an edge. The contact stays on the edge's line and the force on one edge of
@@ -60,7 +60,7 @@ from pushlab.models.base import NO_CONTACT, SLIDING_LEFT, SLIDING_RIGHT, STICKIN
 from pushlab.models.thesis_kernel import _first_touch, _nearest, polygon_edges
 
 MAX_STICK_TURN = math.radians(10.0)  # rad: the most a closed-form sticking segment turns the object
-SLIDE_SEGMENT = 0.02  # m of tip travel: the longest Runge-Kutta segment of a contact sliding along one edge
+SLIDE_SEGMENT = 0.01  # m of tip travel: the longest Runge-Kutta segment of a contact sliding along one edge
 # Slides closer than this to their end (`_slide_margin`, unitless) take the midpoint rule: a margin at
 # round-off must not decide the method (mirror-image pushes take the same steps).
 SLIDE_MARGIN = 1e-9
