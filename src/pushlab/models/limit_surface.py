@@ -69,18 +69,22 @@ def torque_ratio(support: np.ndarray, cof: np.ndarray, pressure=None) -> np.ndar
     a = support[None, :, :] - cof[:, None, :]  # (B, V, 2)
     b = np.roll(support, -1, axis=0)[None, :, :] - cof[:, None, :]
     area2 = _cross(a, b)  # (B, V) twice the signed triangle areas
-    edge_pt = a[:, :, None, :] + t_nodes[None, None, :, None] * (b - a)[:, :, None, :]  # (B, V, T, 2)
+    # The edge's quadrature points a + t (b - a), x and y apart (B, V, T): a third of the time of (B, V, T, 2).
+    edge_x = a[:, :, None, 0] + t_nodes * (b - a)[:, :, None, 0]
+    edge_y = a[:, :, None, 1] + t_nodes * (b - a)[:, :, None, 1]
+    edge_r = np.sqrt(edge_x * edge_x + edge_y * edge_y)
     if pressure is None:
         # p = 1: the radial integral of s^2 is 1/3 and of s is 1/2, in closed form.
-        radial = np.linalg.norm(edge_pt, axis=-1) @ t_w  # (B, V)
+        radial = edge_r @ t_w  # (B, V)
         num = np.sum(area2 * radial, axis=1) / 3.0
         den = np.sum(area2, axis=1) / 2.0
     else:
+        edge_pt = np.stack([edge_x, edge_y], axis=-1)  # (B, V, T, 2)
         pts = cof[:, None, None, None, :] + s_nodes[None, None, None, :, None] * edge_pt[:, :, :, None, :]
         p = np.asarray(pressure(pts), float)  # (B, V, T, S)
         if np.any(p < 0) or not np.all(np.isfinite(p)):
             raise PushlabError("pressure must be finite and >= 0 over the support")
-        r = s_nodes[None, None, None, :] * np.linalg.norm(edge_pt, axis=-1)[..., None]
+        r = s_nodes[None, None, None, :] * edge_r[..., None]
         w = t_w[:, None] * (s_w * s_nodes)[None, :]  # Jacobian s
         num = np.sum(area2 * np.einsum("bvts,ts->bv", p * r, w), axis=1)
         den = np.sum(area2 * np.einsum("bvts,ts->bv", p, w), axis=1)
