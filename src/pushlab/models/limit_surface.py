@@ -214,8 +214,8 @@ class LimitSurfaceModel:
                 tip_radius: float):
         """Validated inputs: poses (B, 3), starts (B, 2), directions (B,), distances (B,), cof (B, 2),
         c (B,) and mu_p (B,) as float arrays; raises PushlabError on bad input."""
-        poses = np.array(poses, float, ndmin=2)
-        starts = np.array(starts, float, ndmin=2)
+        poses = np.atleast_2d(np.asarray(poses, float))  # no copies: the kernel only reads them
+        starts = np.atleast_2d(np.asarray(starts, float))
         directions = np.atleast_1d(np.asarray(directions, float))
         distances = np.atleast_1d(np.asarray(distances, float))
         n = len(poses)
@@ -230,8 +230,8 @@ class LimitSurfaceModel:
         if not (np.isfinite(tip_radius) and tip_radius >= 0):
             raise PushlabError(f"tip radius must be a finite number >= 0 m, got {tip_radius}")
         params = params.as_arrays(n) if len(params) != n else params
-        cof = np.stack([np.broadcast_to(np.asarray(params.cof_x, float), (n,)),
-                        np.broadcast_to(np.asarray(params.cof_y, float), (n,))], axis=1)
+        cof = np.empty((n, 2))
+        cof[:, 0], cof[:, 1] = params.cof_x, params.cof_y
         c = self.ratio(shape, cof, params.tau)
         if np.any(~np.isfinite(c) | (c <= 0)):
             raise PushlabError("torque ratio must be > 0: tau must be > 0 with torque_from='tau'")
