@@ -57,6 +57,7 @@ def _print_row(i: int, rec: PushRecord, goal: Pose, order: int) -> None:
 def add_arguments(p) -> None:
     p.add_argument("--out", default="./pushlab-demo", help="output folder (default ./pushlab-demo)")
     p.add_argument("--seed", type=int, default=0, help="seed of the start pose, samples and noise (default 0)")
+    p.add_argument("--threads", default="1", help="threads for the planner's rollouts (default 1; same plan for any)")
     p.add_argument("--material", default="paper", help=f"box bottom: {', '.join(MATERIALS)} (default paper)")
     add_shape_arguments(p, default=DEFAULT_SHAPE)
     p.add_argument("--lookahead", default="auto", choices=LOOKAHEADS,
@@ -87,6 +88,9 @@ def run(args) -> int:
         raise PushlabError(f"--seed must be an integer >= 0, got {args.seed}")
     if args.method == "belief" and args.estimator != "filter":
         raise PushlabError("--method belief plans on the posterior: it needs --estimator filter")
+    from pushlab.models.threads import parse_threads, set_threads
+
+    set_threads(parse_threads(args.threads))
     if args.arm_safe and args.pusher != "panda":
         raise PushlabError("--arm-safe needs --pusher panda: the kinematic tip has no arm to check")
     calibration = check_calibration_offset(parse_cof_offset(args.calibration_offset, "--calibration-offset"))

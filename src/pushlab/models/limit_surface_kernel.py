@@ -8,11 +8,24 @@ rearranged for speed:
 - the boundary queries reuse the thesis kernel's `_nearest` and `_first_touch`;
 - free motion is one exact jump to the moment of contact (or the push's end);
 - with `exact=True`, a STICKING contact is integrated in closed form (below), one
-  segment until the push ends or the tip's motion leaves the motion cone; sliding
-  contacts take midpoint-rule steps of `slide_step` m (the twist of the half-way
-  configuration, second order; the mode is re-decided every step). Against a 0.05 mm
-  fixed-step integration of one planning step's 10100 pushes: 0.005 mm / 0.002 deg mean,
-  0.017 mm / 0.017 deg max (0.5 mm fixed steps: 0.03 mm / 0.015 deg mean).
+  segment until the push ends, the object has turned MAX_STICK_TURN or the tip's motion
+  leaves the motion cone; a contact SLIDING along one edge is integrated in (place along
+  the edge, object angle), the only state a slide has (below), by classical Runge-Kutta
+  segments of up to SLIDE_SEGMENT; near a corner or the end of a slide it takes a
+  midpoint-rule step of `slide_step` m (the twist of the half-way configuration, second
+  order; the mode is re-decided every step). Against a 0.05 mm fixed-step integration of
+  one planning step's 10100 pushes: 0.010 mm / 0.007 deg mean, 0.035 mm / 0.036 deg max
+  (0.5 mm fixed steps: 0.028 mm / 0.013 deg mean, 0.064 mm / 0.036 deg max).
+
+Sliding along an edge. The contact stays on the edge's line and the force on one edge of
+the friction cone, so the object's twist per metre of tip travel is a function of the
+contact's place t on the edge and the object's angle theta alone (`_slide_rates`, the
+scale set by the tip's normal velocity as in `contact_twist_scalar`), and the pose follows
+from (t, theta) and the tip's place: the tip centre is r out from the contact along the
+normal, so there is no drift to re-touch. A segment must end as it began, on the edge, in
+the same mode and still pushing (`_slide_margin` > 0); if it does not, it is shortened once
+to just short of the secant estimate of where the slide ends, and the step after it is a
+midpoint step across that end.
 
 Sticking in closed form. While the contact sticks, the contact point and the tip
 centre are fixed in the object frame, and the object's turn rate per metre of tip
@@ -32,8 +45,9 @@ segment also ends where u_local reaches the edge of the motion cone (the contact
 forces, fixed in the object frame for a fixed contact), found exactly.
 
 Frames: vertices in the object frame (m); poses, tips, directions in the world frame
-(m, rad); c is the ellipsoid ratio m_max / f_max (m). Single-threaded, deterministic,
-compiled once and cached on disk (`cache=True`).
+(m, rad); c is the ellipsoid ratio m_max / f_max (m). Deterministic, compiled once and
+cached on disk (`cache=True`); `rollout_batch` releases the GIL, so chunks of a batch run on
+several threads (`pushlab.models.threads`).
 """
 
 from __future__ import annotations
@@ -45,7 +59,12 @@ from numba import njit
 from pushlab.models.base import NO_CONTACT, SLIDING_LEFT, SLIDING_RIGHT, STICKING
 from pushlab.models.thesis_kernel import _first_touch, _nearest, polygon_edges
 
-MAX_STICK_TURN = math.radians(2.0)  # rad: the most a closed-form sticking segment turns the object
+MAX_STICK_TURN = math.radians(10.0)  # rad: the most a closed-form sticking segment turns the object
+SLIDE_SEGMENT = 0.01  # m of tip travel: the longest Runge-Kutta segment of a contact sliding along one edge
+# Slides closer than this to their end (`_slide_margin`, unitless) take the midpoint rule: a margin at
+# round-off must not decide the method (mirror-image pushes take the same steps).
+SLIDE_MARGIN = 1e-9
+EVENT_UNDERSHOOT = 0.98  # a segment shortened to the end of a slide stops this fraction of the way there
 
 
 @njit(cache=True)
@@ -92,56 +111,109 @@ def contact_twist_scalar(px, py, nx, ny, ux, uy, mu, c2):
 
 
 @njit(cache=True)
-def _gd_inv(psi):
-    """Inverse Gudermannian asinh(tan psi), |psi| < pi/2."""
-    return math.asinh(math.tan(psi))
+def _tan_half_plus(sin_psi, cos_psi):
+    """tan(pi/4 + psi/2) = exp(gd^-1(psi)) from sin and cos of psi, |psi| < pi/2 (the form without
+    cancellation on each side)."""
+    return (1.0 + sin_psi) / cos_psi if sin_psi >= 0.0 else cos_psi / (1.0 - sin_psi)
 
 
 @njit(cache=True)
-def _gd(g):
-    """Gudermannian 2 atan(tanh(g / 2)) (rad)."""
-    return 2.0 * math.atan(math.tanh(0.5 * g))
-
-
-@njit(cache=True)
-def sticking_segment(px, py, nx, ny, ulx, uly, mu, c2, theta, ux, uy, rem, max_turn):
+def sticking_segment(px, py, nx, ny, ulx, uly, mu, c2, rem, max_turn):
     """Closed-form sticking (module docstring) from the current contact, for at most rem m of tip travel.
 
     (px, py): contact point from the COF, (nx, ny) unit inward normal, (ulx, uly) the tip's unit direction,
-    all object frame; theta the object's angle and (ux, uy) the tip's unit direction, world frame.
+    all object frame (psi, the angle from the tip's direction to q, is the same in the world frame).
     Returns (travel, dtheta): the travel (m) until the tip's motion leaves the motion cone, the object
     has turned max_turn (rad) or rem, and the object's turn over it (rad); travel = -1.0 when the
     closed form does not apply (a cone that is not a proper wedge in front of the contact), so the
-    caller takes a fixed step."""
+    caller takes a fixed step. With e = tan(pi/4 + psi/2), the solution is e(s) = e0 exp(K s): no
+    angle is formed but the turn, 2 (atan e(s) - atan e0) in one atan."""
     qx, qy = -py, px
     flx, fly, frx, fry, vlx, vly, vrx, vry = _motion_cone(px, py, nx, ny, mu, c2)
     if not (vlx * nx + vly * ny > 1e-12 and vrx * nx + vry * ny > 1e-12 and vrx * vly - vry * vlx > 0.0):
         return -1.0, 0.0
     r2 = px * px + py * py
     lp = math.sqrt(r2)
-    kk = lp / (c2 + r2)
     if lp <= 1e-12:
         return rem, 0.0
-    ct, st = math.cos(theta), math.sin(theta)
-    qwx, qwy = ct * qx - st * qy, st * qx + ct * qy
-    psi = math.atan2(ux * qwy - uy * qwx, ux * qwx + uy * qwy)  # from the tip's direction to R(theta) q
-    if math.cos(psi) < 0.0:  # the other half-line: psi' = psi -+ pi turns the other way
-        kk = -kk
-        psi = psi - math.pi if psi > 0.0 else psi + math.pi
-    if abs(psi) >= 0.5 * math.pi - 1e-12:  # at a fixed point: the push line is through the COF
+    kk = lp / (c2 + r2)
+    sin_p, cos_p = (ulx * qy - uly * qx) / lp, (ulx * qx + uly * qy) / lp
+    if cos_p < 0.0:  # the other half-line: psi' = psi -+ pi turns the other way
+        kk, sin_p, cos_p = -kk, -sin_p, -cos_p
+    if cos_p <= 1e-12:  # at a fixed point: the push line is through the COF
         return rem, 0.0
-    # The turn that brings u_local onto the cone edge it turns towards (u_local turns by -dtheta).
+    # The turn that brings u_local onto the cone edge it turns towards (u_local turns by -dtheta), at most
+    # max_turn: its sine and cosine (v_right to u_local, or u_local to v_left, counter-clockwise).
     if kk > 0.0:
-        need = min(math.atan2(vrx * uly - vry * ulx, vrx * ulx + vry * uly), max_turn)  # from v_right to u_local
-        limit = 0.5 * math.pi - psi
+        cr, dt = vrx * uly - vry * ulx, vrx * ulx + vry * uly
     else:
-        need = max(-math.atan2(ulx * vly - uly * vlx, ulx * vlx + uly * vly), -max_turn)
-        limit = -0.5 * math.pi - psi
-    g0 = _gd_inv(psi)
+        cr, dt = ulx * vly - uly * vlx, ulx * vlx + uly * vly
+    cap_c, cap_s = math.cos(max_turn), math.sin(max_turn)
+    if cr * cap_c - dt * cap_s > 0.0:  # beyond max_turn
+        sin_n, cos_n = cap_s, cap_c
+    else:
+        ln = math.sqrt(cr * cr + dt * dt)
+        sin_n, cos_n = cr / ln, dt / ln
+    if kk < 0.0:
+        sin_n = -sin_n
+    e0 = _tan_half_plus(sin_p, cos_p)
     travel = rem
-    if abs(need) < abs(limit):
-        travel = min(rem, (_gd_inv(psi + need) - g0) / kk)
-    return travel, _gd(g0 + kk * travel) - psi
+    grow_m1 = 0.0  # e(travel) / e0 - 1
+    cos_1 = cos_p * cos_n - sin_p * sin_n
+    if cos_1 > 0.0:  # the cone's edge (or max_turn) comes before psi reaches the fixed point
+        grow = _tan_half_plus(sin_p * cos_n + cos_p * sin_n, cos_1) / e0
+        travel = math.log(grow) / kk
+        grow_m1 = grow - 1.0
+    if travel >= rem:
+        travel = rem
+        grow_m1 = math.expm1(kk * rem)
+    return travel, 2.0 * math.atan(e0 * grow_m1 / (1.0 + (1.0 + grow_m1) * e0 * e0))
+
+
+@njit(cache=True)
+def _slide_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t, th, phi, side_mu, c2, cfx, cfy, r):
+    """Rates per metre of tip travel (dt, dtheta) of a contact sliding along one edge.
+
+    The edge runs from (vxi, vyi) by (exi, eyi) (object frame, m; inv_lli = 1 / its length^2) with unit
+    inward normal (nix, niy); t is the contact's place along it (0..1), th the object's angle and phi the
+    tip's direction (world, rad); side_mu = +mu_p sliding left, -mu_p sliding right; c2 = c^2 (m^2);
+    (cfx, cfy) the COF and r the tip radius (m). The force is on its cone edge, scaled so the contact's
+    normal velocity is the tip's (as in `contact_twist_scalar`); t moves with the tip's motion relative
+    to the object's body at the tip centre."""
+    px, py = vxi + t * exi - cfx, vyi + t * eyi - cfy  # contact point from the COF
+    ulx, uly = math.cos(phi - th), math.sin(phi - th)
+    fx, fy = nix - side_mu * niy, niy + side_mu * nix
+    w = (px * fy - py * fx) / c2
+    lam = (ulx * nix + uly * niy) / ((fx - w * py) * nix + (fy + w * px) * niy)
+    tx, ty = px - r * nix, py - r * niy  # tip centre from the COF
+    rel_x, rel_y = ulx - lam * (fx - w * ty), uly - lam * (fy + w * tx)
+    return (rel_x * exi + rel_y * eyi) * inv_lli, lam * w
+
+
+@njit(cache=True)
+def _slide_margin(vxi, vyi, exi, eyi, nix, niy, t, th, ux, uy, left, mu, c2, cfx, cfy):
+    """How far (> 0) a contact sliding along one edge (as in `_slide_rates`; (ux, uy) the tip's unit direction,
+    world; left: sliding left, else right) is from ending: the least of its place from either end of the edge
+    (0..1), the tip's inward motion and its motion beyond the motion cone's edge it slides along (unitless)."""
+    c, s = math.cos(th), math.sin(th)
+    ulx, uly = c * ux + s * uy, -s * ux + c * uy
+    flx, fly, frx, fry, vlx, vly, vrx, vry = _motion_cone(vxi + t * exi - cfx, vyi + t * eyi - cfy, nix, niy,
+                                                          mu, c2)
+    beyond = vlx * uly - vly * ulx if left else ulx * vry - uly * vrx
+    return min(t, 1.0 - t, ulx * nix + uly * niy, beyond)
+
+
+@njit(cache=True)
+def sliding_segment(vxi, vyi, exi, eyi, nix, niy, inv_lli, t, th, phi, side_mu, c2, cfx, cfy, r, h):
+    """One classical Runge-Kutta step of `_slide_rates` over h m of tip travel: (t, theta) at its end."""
+    a_t, a_w = _slide_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t, th, phi, side_mu, c2, cfx, cfy, r)
+    b_t, b_w = _slide_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t + 0.5 * h * a_t, th + 0.5 * h * a_w, phi,
+                            side_mu, c2, cfx, cfy, r)
+    c_t, c_w = _slide_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t + 0.5 * h * b_t, th + 0.5 * h * b_w, phi,
+                            side_mu, c2, cfx, cfy, r)
+    d_t, d_w = _slide_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t + h * c_t, th + h * c_w, phi,
+                            side_mu, c2, cfx, cfy, r)
+    return (t + h * (a_t + 2.0 * (b_t + c_t) + d_t) / 6.0, th + h * (a_w + 2.0 * (b_w + c_w) + d_w) / 6.0)
 
 
 @njit(cache=True)
@@ -154,7 +226,7 @@ def _se2(vx, vy, w):
     return sw * vx - cw * vy, cw * vx + sw * vy
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x, cof_y, r, step, slide_step, exact,
                   contact_tol, slip_fraction, out_poses, out_slips, modes, n_modes, record):
     """Push every object of the batch: fills out_poses (B, 3), out_slips (B,), n_modes (B,) and, if record,
@@ -188,7 +260,9 @@ def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x,
             modes[b, k] = NO_CONTACT
         k += 1
         it = 0
+        near_end = False  # the last segment stopped just short of the end of a slide
         while travelled < dist - 1e-12:
+            short_of_end, near_end = near_end, False
             it += 1
             if it > guard:
                 unfinished += 1
@@ -216,12 +290,12 @@ def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x,
                 continue
             if exact and mode == STICKING:
                 rem = dist - travelled
-                seg, turn = sticking_segment(pcx, pcy, -nlx, -nly, dlx, dly, m, c2, th, ux, uy, rem, MAX_STICK_TURN)
+                seg, turn = sticking_segment(pcx, pcy, -nlx, -nly, dlx, dly, m, c2, rem, MAX_STICK_TURN)
                 if seg >= h:
                     # Again with the contact point of the segment's middle (the disc rolls by r turn).
                     rx, ry = -nly * r, nlx * r  # r perp(n_out)
                     seg, turn = sticking_segment(pcx - 0.5 * turn * rx, pcy - 0.5 * turn * ry, -nlx, -nly, dlx,
-                                                 dly, m, c2, th, ux, uy, rem, MAX_STICK_TURN)
+                                                 dly, m, c2, rem, MAX_STICK_TURN)
                 if seg >= h:
                     th += turn
                     travelled += seg
@@ -240,7 +314,50 @@ def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x,
                     k += 1
                     continue
             if exact and mode != STICKING:
-                # Sliding (exact mode): the midpoint rule, the twist of the half-way configuration.
+                # Sliding along one edge: one Runge-Kutta segment of up to SLIDE_SEGMENT; if the slide
+                # would end within it (a change of mode, the tip leaving, a corner), a second one to just
+                # short of where it ends (secant estimate), and the step after it the midpoint rule.
+                edge = -1
+                for i in range(vx.shape[0]):
+                    if enx[i] == nlx and eny[i] == nly:  # an edge contact carries that edge's own normal
+                        edge = i
+                te = 0.0
+                if edge >= 0:
+                    te = ((pcx + cfx - vx[edge]) * ex[edge] + (pcy + cfy - vy[edge]) * ey[edge]) * inv_ll[edge]
+                seg = min(SLIDE_SEGMENT, dist - travelled)
+                left = mode == SLIDING_LEFT
+                g0 = 0.0
+                if not short_of_end and edge >= 0 and 0.0 < te < 1.0 and seg > h:
+                    g0 = _slide_margin(vx[edge], vy[edge], ex[edge], ey[edge], -enx[edge], -eny[edge], te, th, ux,
+                                       uy, left, m, c2, cfx, cfy)
+                if g0 > SLIDE_MARGIN:
+                    phi = math.atan2(uy, ux)
+                    for attempt in range(2):
+                        t1, th1 = sliding_segment(vx[edge], vy[edge], ex[edge], ey[edge], -enx[edge], -eny[edge],
+                                                  inv_ll[edge], te, th, phi, m if left else -m, c2, cfx, cfy, r,
+                                                  seg)
+                        g1 = _slide_margin(vx[edge], vy[edge], ex[edge], ey[edge], -enx[edge], -eny[edge], t1,
+                                           th1, ux, uy, left, m, c2, cfx, cfy)
+                        if g1 > SLIDE_MARGIN:
+                            near_end = attempt > 0
+                            break
+                        seg *= EVENT_UNDERSHOOT * g0 / (g0 - g1)
+                        if seg <= h:
+                            break
+                    if g1 > SLIDE_MARGIN:
+                        travelled += seg
+                        th = th1
+                        c, s = math.cos(th), math.sin(th)
+                        # The tip stays on the edge's offset line: the pose follows from t and theta.
+                        lx = vx[edge] + t1 * ex[edge] + r * enx[edge]
+                        ly = vy[edge] + t1 * ey[edge] + r * eny[edge]
+                        tex, tey = sx + travelled * ux, sy + travelled * uy
+                        x, y = tex - (c * lx - s * ly), tey - (s * lx + c * ly)
+                        if record and k < cap:
+                            modes[b, k] = mode
+                        k += 1
+                        continue
+                # The midpoint rule: the twist of the half-way configuration.
                 gx, gy = x + c * cfx - s * cfy, y + s * cfx + c * cfy
                 ddx, ddy = _se2(0.5 * dx, 0.5 * dy, 0.5 * dth)
                 gx += c * ddx - s * ddy
