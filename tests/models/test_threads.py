@@ -27,7 +27,7 @@ def _one_thread_after():
 def _planning_batch(samples: int, seed: int = 0):
     planner = Planner(BOX, ParamPrior.table_4_2(0.10), PlannerConfig(samples=samples), np.random.default_rng(seed))
     cands = planner.candidates(POSE, GOAL)
-    return planner.rollout_batch(POSE, cands, planner.parameter_samples())
+    return planner.rollout_batch(POSE, cands, planner.samples_for(POSE, None))
 
 
 @pytest.mark.parametrize("name", MODEL_NAMES)
