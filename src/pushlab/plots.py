@@ -5,7 +5,9 @@ perceived boxes before and after each push in grey (centre dots black), predicte
 blue, true poses (optional) dotted green, pushes as numbered red arrows (tip start to tip end),
 the start a blue circle, the goal's outline dashed black with a cross; a legend names each.
 Takes the `ExperimentRecord.to_dict()` form, so a stored trial can be drawn without the objects
-that made it. The demo figure adds top views of the MuJoCo table and one panel per push.
+that made it. The demo figure adds top views of the MuJoCo table and one panel per push; with the
+belief filter each panel also draws the posterior after the push (mean outline dash-dotted purple,
+its 2-sd position ellipse shaded).
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ matplotlib.use("Agg")  # files only; no display needed
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Ellipse  # noqa: E402
 from matplotlib.patches import Polygon as PolygonPatch  # noqa: E402
 
 from pushlab.geometry import Polygon, Pose  # noqa: E402
@@ -30,6 +33,7 @@ TRUE_COLOUR = "#1a9641"
 PUSH_COLOUR = "#d7191c"
 GOAL_COLOUR = "black"
 SAFE_BAND_COLOUR = "#2a9d3a"
+BELIEF_COLOUR = "#8e44ad"
 
 
 def _outline(shape: Polygon, pose) -> np.ndarray:
@@ -84,6 +88,13 @@ def _plot_push_panel(ax, shape: Polygon, push: dict, number: int) -> None:
         _draw_outline(ax, shape, push["perceived"], "black", "-", 1.1, 3)
         poses.append(push["perceived"])
     _draw_outline(ax, shape, push["true"], TRUE_COLOUR, ":", 1.5, 4)
+    belief = push.get("belief")
+    if belief:
+        _draw_outline(ax, shape, belief["pose"], BELIEF_COLOUR, "-.", 1.2, 4)
+        sx, sy, _ = belief["pose_sd"]
+        ax.add_patch(Ellipse(belief["pose"][:2], 4.0 * sx, 4.0 * sy, facecolor=BELIEF_COLOUR, alpha=0.25,
+                             edgecolor=BELIEF_COLOUR, zorder=4))
+        poses.append(belief["pose"])
     _draw_push(ax, push["push"], number)
     xy = np.vstack([_outline(shape, q) for q in poses] + [np.asarray(push["push"]["start"], float)[None]])
     pad = 0.01
@@ -94,7 +105,11 @@ def _plot_push_panel(ax, shape: Polygon, push: dict, number: int) -> None:
     states = " > ".join(s.replace("TRANSLATION", "T").replace("ROTATION", "R").replace("_AND_", "+")
                         for s in push.get("states", []) if s != "NO_CONTACT")
     fault = f", {push['fault']}" if push.get("fault") else ""
-    ax.set_title(f"push {number}: {states or 'no contact'}{fault}", fontsize=7)
+    spread = ""
+    if belief:
+        sx, sy, st = belief["pose_sd"]
+        spread = f"\nbelief sd {1000 * sx:.0f}, {1000 * sy:.0f} mm, {np.degrees(st):.1f} deg"
+    ax.set_title(f"push {number}: {states or 'no contact'}{fault}{spread}", fontsize=7)
 
 
 def plot_experiment_log(record: dict, shape: Polygon, path_or_ax=None, *, title: str | None = None,
@@ -191,8 +206,11 @@ def plot_demo(record: dict, shape: Polygon, path, *, title: str, views: tuple | 
             Line2D([], [], color=PREDICTED_COLOUR, linestyle="--", linewidth=1.1, label="predicted"),
             Line2D([], [], color="black", linewidth=1.1, label="perceived after"),
             Line2D([], [], color=TRUE_COLOUR, linestyle=":", linewidth=1.5, label="true after"),
-            Line2D([], [], color=PUSH_COLOUR, linewidth=2, label="tip path")],
-            loc="lower center", ncol=5, fontsize=8, frameon=False, bbox_to_anchor=(0.5, 0.0))
+            Line2D([], [], color=PUSH_COLOUR, linewidth=2, label="tip path")]
+            + ([Line2D([], [], color=BELIEF_COLOUR, linestyle="-.", linewidth=1.2,
+                       label="belief after (mean; shaded: 2 sd of x, y)")] if any(p.get("belief") for p in pushes)
+               else []),
+            loc="lower center", ncol=6, fontsize=8, frameon=False, bbox_to_anchor=(0.5, 0.0))
     fig.suptitle(title, fontsize=11)
     fig.savefig(Path(path), dpi=110, bbox_inches="tight")
     plt.close(fig)

@@ -132,7 +132,8 @@ def run(args) -> int:
     verdict = "reached the goal" if record.reached else f"stopped ({record.fault or 'push limit'})"
     plot_demo(result, world.shape, out / "experiment.png",
               title=f"{args.material} box, {args.pusher}, seed {args.seed}: {verdict} after {len(record.pushes)} "
-                    f"pushes (distance to the goal: perceived {record.final_perceived_distance:.3f}, "
+                    f"pushes (distance to the goal: {'believed' if estimator else 'perceived'} "
+                    f"{record.final_perceived_distance:.3f}, "
                     f"true {record.final_true_distance:.3f})",
               views=(start_view, world.render_top()) if can_render else None,
               note=f"No rendered view: {render_note}.")
