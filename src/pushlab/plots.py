@@ -155,7 +155,7 @@ def plot_experiment_log(record: dict, shape: Polygon, path_or_ax=None, *, title:
                   bbox_to_anchor=(0.5, -0.13), ncol=3, fontsize=7, frameon=False)
     if own_figure and path_or_ax is not None:
         fig.tight_layout()
-        fig.savefig(Path(path_or_ax), dpi=110)
+        fig.savefig(Path(path_or_ax), dpi=110, bbox_inches="tight")
         plt.close(fig)
     return ax
 

@@ -31,7 +31,7 @@ OURS, BASE = "#1f77b4", "#d62728"
 
 def _save(fig, path: Path) -> Path:
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    fig.savefig(path, dpi=100, bbox_inches="tight")  # legends placed outside the axes stay in the file
     plt.close(fig)
     return path
 
@@ -98,9 +98,10 @@ def cost_surface(which: str, out: Path) -> Path:
     return _save(fig, out / f"fig{number}_{which}_cost.png")
 
 
-def _bars(ax, groups, series, colours, labels, ylabel):
+def _bars(ax, groups, series, colours, labels, ylabel, legend: bool = True):
     """Grouped bars: series[k][g] = {"mean", "sd"}; a series labelled "thesis ..." is hatched and drawn
-    without error bars (its printed +- values are not standard deviations)."""
+    without error bars (its printed +- values are not standard deviations). The legend goes to the
+    right of the axes, clear of the bars."""
     width = 0.8 / len(series)
     x = np.arange(len(groups))
     for k, s in enumerate(series):
@@ -112,7 +113,8 @@ def _bars(ax, groups, series, colours, labels, ylabel):
                edgecolor="0.3" if thesis else None)
     ax.set_xticks(x, groups)
     ax.set_ylabel(ylabel)
-    ax.legend(fontsize=8)
+    if legend:
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
     ax.grid(True, axis="y", linewidth=0.3)
 
 
@@ -171,7 +173,7 @@ def success_by_material(trials: list[dict], out: Path) -> Path:
           ["#4c72b0", "#8fb0d8", "#c44e52", "#e8a0a2", "0.45", "0.75"],
           ["≤ 0.03 perceived", "≤ 0.05 perceived", "≤ 0.03 true", "≤ 0.05 true", "thesis ≤ 0.03",
            "thesis ≤ 0.05"], "success rate")
-    ax.set_ylim(0, 1.15)
+    ax.set_ylim(0, 1.05)
     ax.set_title("Fig 4-11: success rate of different materials (± binomial standard error)")
     return _save(fig, out / "fig4-11_success.png")
 
@@ -187,10 +189,9 @@ def ours_vs_baseline(trials: list[dict], out: Path) -> Path:
         _bars(ax, list(MATERIAL_ORDER), [[a[f"abs_{axis}"] for a in ours], thesis_ours,
                                          [a[f"abs_{axis}"] for a in base], thesis_base],
               [OURS, OURS, BASE, BASE], ["our method", "thesis, method", "baseline", "thesis, baseline"],
-              f"abs err {axis} (cm)")
-    for ax in axes:
-        ax.legend(fontsize=7, loc="upper left", ncol=2)
-        ax.set_ylim(top=ax.get_ylim()[1] * 1.25)  # room for the legend above the bars
+              f"abs err {axis} (cm)", legend=False)
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="lower center", ncol=4, fontsize=8, frameon=False,
+               bbox_to_anchor=(0.5, -0.06))
     fig.suptitle("Fig 4-13: push position error of different materials, ours (blue) and baseline (red), ± sd")
     return _save(fig, out / "fig4-13_vs_baseline.png")
 

@@ -9,10 +9,11 @@ from __future__ import annotations
 
 import base64
 import html
-import json
 
 from pushlab.errors import PushlabError
+from pushlab.experiments import stats
 from pushlab.experiments import tables as tb
+from pushlab.experiments import thesis_numbers as tn
 from pushlab.experiments.figures import all_figures
 from pushlab.experiments.store import ResultStore
 from pushlab.outputs import check_output_folder
@@ -92,6 +93,58 @@ def _sections(data: dict):
     yield data["terminations"]["title"], data["terminations"]
 
 
+def _pct(p) -> str:
+    return "–" if p is None else f"{100 * p:.1f} %"
+
+
+def _num(v, unit: str = "", digits: int = 2) -> str:
+    return "–" if v is None else f"{v:.{digits}f}{unit}"
+
+
+def overall_table(data: dict) -> dict:
+    """The headline numbers of the physics-based trials beside the thesis's (Tables 4.3, 4.7, 4.11, 4.19),
+    as a table {"title", "columns", "rows"} of text cells."""
+    phys = tb.physics(data["trials"]) or data["trials"]
+    base = tb.baseline(data["trials"])
+    acc = {k: stats.accuracy(phys, k) for k in ("perceived", "true")}
+    succ = {k: stats.success(phys, k) for k in ("perceived", "true")}
+    bsucc = {k: stats.success(base, k) for k in ("perceived", "true")} if base else None
+    length = {k: stats.length(phys, k)["length"]["mean"] for k in ("perceived", "true")}
+    t3, t7, t11, t19 = tn.TABLE_4_3["overall"], tn.TABLE_4_7["overall"], tn.TABLE_4_11["overall"], \
+        tn.TABLE_4_19["overall (baseline)"]
+
+    def err(a):
+        return " / ".join(_num(a[k]["mean"], unit) for k, unit in (("abs_x", " cm"), ("abs_y", " cm"),
+                                                                    ("abs_theta", " deg")))
+
+    def rates(s):
+        return f"{_pct(s['rate_003'])} / {_pct(s['rate_005'])}"
+
+    rows = [
+        ["physics-based trials", str(len(phys)), str(len(phys)), str(t3["trials"])],
+        ["abs. push error x / y / theta", err(acc["perceived"]), err(acc["true"]),
+         f"{t3['abs_x'][0]:.2f} cm / {t3['abs_y'][0]:.2f} cm / {t3['abs_theta'][0]:.2f} deg"],
+        ["success, final distance <= 0.03 / <= 0.05", rates(succ["perceived"]), rates(succ["true"]),
+         f"{t7[2]:.1f} % / {t7[4]:.1f} %"],
+        ["experiment length (pushes)", _num(length["perceived"]), _num(length["true"]), f"{t11[1][0]:.2f}"],
+    ]
+    if bsucc is not None:
+        rows.append([f"baseline ({len(base)} trials): success <= 0.03 / <= 0.05", rates(bsucc["perceived"]),
+                     rates(bsucc["true"]), f"{t19[2]:.1f} % / {t19[4]:.1f} %"])
+    return {"title": "Overall", "columns": ["", "ours (perceived pose)", "ours (true pose)", "thesis"],
+            "rows": rows}
+
+
+def summary_line(data: dict) -> str:
+    """One sentence a reader sees first: how many trials, how many reached the goal, beside the thesis."""
+    phys = tb.physics(data["trials"]) or data["trials"]
+    s_true, s_seen = stats.success(phys, "true"), stats.success(phys, "perceived")
+    return (f"{len(data['trials'])} trials stored ({len(phys)} physics-based). Within 0.05 of the goal at the "
+            f"end: {_pct(s_seen['rate_005'])} by the perceived pose and {_pct(s_true['rate_005'])} by the true "
+            f"pose; the thesis reports {tn.TABLE_4_7['overall'][4]:.1f} % (perceived, "
+            f"{tn.TABLE_4_7['overall'][0]} trials).")
+
+
 def _campaign_line(data: dict) -> str:
     c = data["meta"].get("campaign", {})
     keys = ("world", "pusher", "perception", "seed", "trials", "samples", "cof_offsets", "push_distance_sets")
@@ -105,22 +158,25 @@ def write_report(store_path, out_dir) -> dict:
     figdir = out / "figures"
     out.mkdir(parents=True, exist_ok=True)
     figures = all_figures(data["trials"], figdir)
-    ov = data["overall"]
-    intro = [f"Campaign: {_campaign_line(data)}.", f"Stored trials: {len(data['trials'])}.", SPREAD_NOTE,
+    intro = [summary_line(data), f"Campaign: {_campaign_line(data)}.", SPREAD_NOTE,
              "Accuracy compares the predicted pose with the perceived one (as the thesis) and, in the "
              "'ours (true pose)' rows, with the simulator's true pose. Experiment length counts "
-             "machine-terminated trials only."]
+             "machine-terminated trials only (with the true pose: the pushes until it was first within 0.03)."]
+    ov = overall_table(data)
     md = ["# Pushing with a physics-based model: Chapter 4 reproduced", "", *intro, "",
-          "## Overall", "", "```json", json.dumps(ov, indent=2), "```", ""]
+          "## Overall", "", _md_table(ov), ""]
     h = ["<!doctype html><html><head><meta charset='utf-8'><title>pushlab: Chapter 4 reproduced</title>",
          "<style>body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em}"
          "table{border-collapse:collapse;margin:0.5em 0 1.5em;font-size:13px}"
          "td,th{border:1px solid #bbb;padding:3px 7px;text-align:right}td:first-child,td:nth-child(2)"
          "{text-align:left}tr.thesis{background:#f3f0e6}.note{color:#555;font-size:13px}"
+         ".summary{font-size:16px;background:#eef4fb;padding:0.6em 0.9em;border-left:4px solid #1f6fd1}"
+         "table.overall td:last-child{background:#f3f0e6}"
          "img{max-width:100%;border:1px solid #ddd;margin:0.3em 0}</style></head><body>",
-         "<h1>Pushing with a physics-based model: Chapter 4 reproduced</h1>"]
-    h += [f"<p>{html.escape(s)}</p>" for s in intro]
-    h.append(f"<h2>Overall</h2><pre>{html.escape(json.dumps(ov, indent=2))}</pre>")
+         "<h1>Pushing with a physics-based model: Chapter 4 reproduced</h1>",
+         f"<p class='summary'>{html.escape(intro[0])}</p>"]
+    h += [f"<p>{html.escape(s)}</p>" for s in intro[1:]]
+    h.append("<h2>Overall</h2>" + _html_table(ov).replace("<table>", "<table class='overall'>", 1))
     md.append("## Tables")
     h.append("<h2>Tables</h2>")
     for heading, t in _sections(data):
