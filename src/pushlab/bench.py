@@ -1,4 +1,4 @@
-"""Speed measurements (issue 7): planning step per model, rollouts/s of the models, the scalar
+"""Speed measurements: planning step per model, rollouts/s of the models, the scalar
 reference and the MuJoCo world, and how planning time grows with samples and candidates.
 
 All times are wall-clock on this process pinned to one core (os.sched_setaffinity), medians of

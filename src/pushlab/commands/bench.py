@@ -1,4 +1,4 @@
-"""`pushlab bench [--json]`: the speed figures of issue 7 (see `pushlab.bench`)."""
+"""`pushlab bench [--json]`: the speed figures (see `pushlab.bench`)."""
 
 from __future__ import annotations
 

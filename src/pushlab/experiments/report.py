@@ -171,7 +171,7 @@ def write_report(store_path, out_dir) -> dict:
          "td,th{border:1px solid #bbb;padding:3px 7px;text-align:right}td:first-child,td:nth-child(2)"
          "{text-align:left}tr.thesis{background:#f3f0e6}.note{color:#555;font-size:13px}"
          ".summary{font-size:16px;background:#eef4fb;padding:0.6em 0.9em;border-left:4px solid #1f6fd1}"
-         "table.overall td:last-child{background:#f3f0e6}"
+         "table.overall td{text-align:left}table.overall td:last-child{background:#f3f0e6}"
          "img{max-width:100%;border:1px solid #ddd;margin:0.3em 0}</style></head><body>",
          "<h1>Pushing with a physics-based model: Chapter 4 reproduced</h1>",
          f"<p class='summary'>{html.escape(intro[0])}</p>"]

@@ -37,7 +37,7 @@ from pushlab.push import DEFAULT_TIP_RADIUS, Push
 from pushlab.world.scene import PUSH_BITS, SceneConfig
 from pushlab.world.sim import Sim
 
-DEFAULT_SPEED = 0.05  # m/s along the push (the default)
+DEFAULT_SPEED = 0.05  # m/s along the push
 PUSH_HEIGHT = 0.02  # m, height of the tip's centre above the table: low, so the box does not tip
 APPROACH_SPEED = 0.25  # m/s for the descent and the retraction
 HOVER = 0.05  # m above the box top for the approach

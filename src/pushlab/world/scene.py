@@ -59,7 +59,7 @@ from pushlab.world.materials import Material, get_material
 TABLE_BITS = 1
 PUSH_BITS = 2
 
-TIMESTEP = 0.002  # s; the issue allows at most 2 ms
+TIMESTEP = 0.002  # s
 TABLE_HALF = (0.6, 0.6, 0.02)  # m, half sizes of the table slab
 TABLE_CENTRE = (0.1, 0.0)  # m, the table's centre in the world (x, y)
 SUPPORT_RADIUS = 0.003  # m, radius of each support sphere

@@ -73,7 +73,7 @@ class World:
         self.config = SceneConfig.make(material, box_size, support, grid_n, cof_offset)
         if pusher == "tip":
             pusher = TipPusher(tip_radius)
-        elif pusher == "panda":  # the Franka Panda arm (pushlab.world.panda), issue 5
+        elif pusher == "panda":  # the Franka Panda arm (pushlab.world.panda)
             from pushlab.world.panda import PandaPusher
 
             pusher = PandaPusher(seed=seed, tip_radius=tip_radius)
