@@ -241,3 +241,14 @@ def test_ctrl_c_prints_the_stored_count_and_the_resume_command(tmp_path):
     stored = int(line[0].split("interrupted; ")[1].split(" of ")[0])
     assert stored == len(ResultStore.open(out).done_keys())
     assert _gone_within(workers, 10.0)
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["--trials", "1000000000"], "--trials must be between 1 and 10000"),
+    (["--workers", "100000"], "--workers must be between 1 and 256"),
+    (["--samples", "0"], "--samples must be between 1 and 10000"),
+])
+def test_sizes_that_would_allocate_by_input_are_refused(tmp_path, capsys, argv, needle):
+    out = tmp_path / "big.sqlite"
+    _refused(capsys, ["campaign", "--out", str(out), *TINY, *argv], needle)
+    assert not out.exists()

@@ -52,13 +52,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-progress", action="store_true", help=argparse.SUPPRESS)
 
 
-def _int(text: str, what: str, low: int) -> int:
+# Upper bounds: a campaign's trial list, each planning batch and the worker pool are sized by these.
+MAX_TRIALS, MAX_SAMPLES, MAX_PUSHES, MAX_WORKERS = 10_000, 10_000, 1_000, 256
+
+
+def _int(text: str, what: str, low: int, high: int | None = None) -> int:
     try:
         value = int(text)
     except (TypeError, ValueError):
         raise PushlabError(f"malformed integer {text!r} for {what}") from None
-    if value < low:
-        raise PushlabError(f"{what} must be at least {low}, got {value}")
+    if value < low or (high is not None and value > high):
+        allowed = f"at least {low}" if high is None else f"between {low} and {high}"
+        raise PushlabError(f"{what} must be {allowed}, got {value}")
     return value
 
 
@@ -69,21 +74,21 @@ def config_from_args(args) -> CampaignConfig:
         materials=parse_names(args.materials, "material", MATERIALS),
         methods=parse_names(args.methods, "method", METHODS),
         costs=parse_names(args.costs, "cost", COSTS),
-        trials=_int(args.trials, "--trials", 1),
+        trials=_int(args.trials, "--trials", 1, MAX_TRIALS),
         seed=_int(args.seed, "--seed", 0),
         pusher=args.pusher,
         cof_offsets=offsets,
         push_distance_sets=parse_push_distances(args.push_distances),
         world=args.world,
         perception=args.perception,
-        samples=_int(args.samples, "--samples", 1),
-        max_pushes=_int(args.max_pushes, "--max-pushes", 1),
+        samples=_int(args.samples, "--samples", 1, MAX_SAMPLES),
+        max_pushes=_int(args.max_pushes, "--max-pushes", 1, MAX_PUSHES),
     )
 
 
 def run(args) -> int:
     config = config_from_args(args)
-    workers = _int(args.workers, "--workers", 1) if args.workers is not None else (os.cpu_count() or 1)
+    workers = _int(args.workers, "--workers", 1, MAX_WORKERS) if args.workers is not None else (os.cpu_count() or 1)
     argv = getattr(args, "argv", sys.argv[1:])
     out = Path(args.out)
     fresh = not out.exists()
