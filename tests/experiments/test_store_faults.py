@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import signal
 import sqlite3
@@ -252,3 +253,16 @@ def test_sizes_that_would_allocate_by_input_are_refused(tmp_path, capsys, argv, 
     out = tmp_path / "big.sqlite"
     _refused(capsys, ["campaign", "--out", str(out), *TINY, *argv], needle)
     assert not out.exists()
+
+
+def test_the_report_opens_with_a_summary_and_the_overall_table_beside_the_thesis(store_path, tmp_path):
+    out = tmp_path / "report"
+    assert run_cli("report", str(store_path), "--out", str(out)) == 0
+    page = (out / "report.html").read_text()
+    summary = page.index("class='summary'")
+    assert summary < page.index("<h2>Overall</h2>") < page.index("<h2>Tables</h2>")
+    assert "1 trials stored" in page[summary:summary + 200]
+    overall = page[page.index("<h2>Overall</h2>"):page.index("<h2>Tables</h2>")]
+    assert "<table class='overall'>" in overall and "<pre>" not in overall and "{" not in overall
+    assert "<th>thesis</th>" in overall and "49.3 % / 73.7 %" in overall  # Table 4.7's published rates
+    assert re.search(r"\bnan\b", (out / "report.md").read_text(), re.IGNORECASE) is None
