@@ -149,7 +149,8 @@ def _as_nobody() -> list[str]:
     return [setpriv, "--reuid=65534", "--regid=65534", "--clear-groups"]
 
 
-def test_report_reads_a_store_in_a_read_only_folder(store_path):
+@pytest.mark.parametrize("journal", ["delete", "wal"])  # wal: an older store, or one whose campaign was killed
+def test_report_reads_a_store_in_a_read_only_folder(store_path, journal):
     # Outside pytest's tmp folder, which only root may enter.
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
@@ -157,6 +158,9 @@ def test_report_reads_a_store_in_a_read_only_folder(store_path):
         folder.mkdir()
         store = folder / "r.sqlite"
         shutil.copy(store_path, store)
+        conn = sqlite3.connect(store)
+        assert conn.execute(f"PRAGMA journal_mode={journal}").fetchone()[0] == journal
+        conn.close()
         before = store.read_bytes()
         out = root / "out"
         out.mkdir()

@@ -52,8 +52,21 @@ def _connect(path: Path) -> sqlite3.Connection:
 
 
 def _connect_readonly(path: Path) -> sqlite3.Connection:
-    """Read without write access: never changes the file's journal mode or creates files beside it."""
-    return sqlite3.connect(f"file:{quote(str(path.resolve()))}?mode=ro", uri=True, timeout=30.0)
+    """Read without write access: never changes the file's journal mode or creates files beside it.
+
+    A store left in WAL mode (an older pushlab, or a campaign killed before it closed) in a folder
+    this process cannot write needs SQLite's -shm file; when there is no write-ahead log beside it
+    (nothing uncommitted to read), it is opened as immutable instead."""
+    uri = f"file:{quote(str(path.resolve()))}"
+    conn = sqlite3.connect(f"{uri}?mode=ro", uri=True, timeout=30.0)
+    try:
+        conn.execute("SELECT count(*) FROM sqlite_master").fetchone()
+    except sqlite3.OperationalError:
+        conn.close()
+        if Path(f"{path}-wal").exists():
+            raise
+        conn = sqlite3.connect(f"{uri}?immutable=1", uri=True)
+    return conn
 
 
 class ResultStore:
