@@ -125,6 +125,8 @@ def _batch(n=3):
     (lambda b: (*b[:3], np.full(3, -0.01)), "push distance -0.01 m is outside the allowed"),
     (lambda b: (*b[:3], np.full(3, 2.0)), "push distance 2 m is outside the allowed [0, 1] m"),
     (lambda b: (b[0], b[1][:2], *b[2:]), "starts must have shape (3, 2)"),
+    (lambda b: (b[0] + [1e300, 0, 0], *b[1:]), "pose positions must be within +-100 m, got 1e+300"),
+    (lambda b: (b[0] + [0, 0, 1e308], *b[1:]), "pose angles must be within +-10000 rad"),
     (lambda b: (*b[:3], np.full(2, 0.05)), "distances must have shape (3,)"),
 ])
 def test_rollout_refuses_bad_batches(model, change, needle):

@@ -3,28 +3,24 @@
 from __future__ import annotations
 
 import os
+import tempfile
 from pathlib import Path
 
 from pushlab.errors import PushlabError
 
 
-def _nearest_existing(path: Path) -> Path:
-    path = path.absolute()
-    while not path.exists() and path != path.parent:
-        path = path.parent
-    return path
-
-
 def check_output_folder(path, flag: str = "--out") -> Path:
-    """Refuse (PushlabError) an output folder that is a file or cannot be created or written; creates nothing."""
+    """The output folder, created if missing and checked writable by writing a scratch file in it;
+    refuses (PushlabError) a path that is a file or cannot be created or written."""
     path = Path(path)
     if path.exists() and not path.is_dir():
         raise PushlabError(f"{flag} {str(path)!r} is an existing file: expected a folder")
-    base = _nearest_existing(path)
-    if not base.is_dir():
-        raise PushlabError(f"{flag} {str(path)!r} cannot be created: {str(base)!r} is a file")
-    if not os.access(base, os.W_OK | os.X_OK):
-        raise PushlabError(f"{flag} {str(path)!r} is not writable")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=path):
+            pass
+    except OSError as exc:
+        raise PushlabError(f"{flag} {str(path)!r} cannot be created or written: {exc.strerror}") from None
     return path
 
 

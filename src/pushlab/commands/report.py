@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from pathlib import Path
 
 from pushlab.experiments.report import json_summary, write_report
 
@@ -21,6 +22,7 @@ def run(args) -> int:
     if args.json:
         print(json.dumps(json_summary(data)))
     else:
-        print(f"wrote {args.out}/report.md and {args.out}/report.html ({len(data['trials'])} trials, "
+        out = Path(args.out)
+        print(f"wrote {out / 'report.md'} and {out / 'report.html'} ({len(data['trials'])} trials, "
               f"{len(data['figures'])} figures)")
     return 0

@@ -49,6 +49,7 @@ def run_campaign(config: CampaignConfig, store: ResultStore, workers: int = 1, d
     done = store.done_keys()
     everything = config.trials_list()
     pending = [(c.to_dict(), i) for c, i in everything if (c.hash, i) not in done]
+    client = _dask_client(dask_address) if dask_address else None  # an unreachable scheduler fails here, first
     bar = tqdm(total=len(everything), initial=len(everything) - len(pending), file=sys.stderr, unit="trial",
                disable=not progress, dynamic_ncols=True, desc="campaign")
     ok = [0, 0]  # successes (true pose <= 0.05), trials finished in this run
@@ -64,8 +65,8 @@ def run_campaign(config: CampaignConfig, store: ResultStore, workers: int = 1, d
             on_result(result)
 
     try:
-        if dask_address:
-            _run_dask(pending, dask_address, finish)
+        if client is not None:
+            _run_dask(pending, client, finish)
         elif workers == 1 or len(pending) <= 1:
             for cell_dict, index in pending:
                 finish(run_trial(cell_dict, index))
@@ -104,16 +105,21 @@ def _run_pool(pending, workers: int, finish) -> None:
     pool.shutdown()
 
 
-def _run_dask(pending, address: str, finish) -> None:
+def _dask_client(address: str):
+    """A client of the Dask scheduler at `address`; PushlabError within DASK_CONNECT_TIMEOUT when none answers."""
     try:
         from distributed import Client
-        from distributed import as_completed as dask_completed
     except ImportError:  # pragma: no cover - distributed is a dependency
         raise PushlabError("--dask needs the 'distributed' package") from None
     try:
-        client = Client(address, timeout=DASK_CONNECT_TIMEOUT)
+        return Client(address, timeout=DASK_CONNECT_TIMEOUT)
     except (OSError, TimeoutError, ValueError) as exc:
         raise PushlabError(f"cannot reach the Dask scheduler at {address!r}: {exc}") from None
+
+
+def _run_dask(pending, client, finish) -> None:
+    from distributed import as_completed as dask_completed
+
     try:
         futures = [client.submit(run_trial, cell_dict, index, pure=False) for cell_dict, index in pending]
         for fut in dask_completed(futures):

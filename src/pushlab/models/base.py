@@ -34,6 +34,9 @@ STICKING, SLIDING_LEFT, SLIDING_RIGHT = range(5, 8)
 # Longest push a model accepts (m): a table-top push is centimetres; the bound keeps every compiled
 # loop and every mode record finite whatever the input.
 MAX_PUSH_DISTANCE = 1.0
+# Positions (m) and angles (rad) beyond these are refused: far outside any table, and where float
+# round-off would swamp millimetres (or, for angles, the wrap to one turn).
+MAX_COORDINATE, MAX_ANGLE = 100.0, 1.0e4
 # A tip centre this much (m) closer to the outline than the tip radius counts as starting inside.
 START_INSIDE_TOL = 1e-9
 
@@ -95,8 +98,9 @@ def check_batch(shape: Polygon, poses, starts, directions, distances, params: Ph
     """Validated rollout inputs as float arrays poses (B, 3), starts (B, 2), directions (B,), distances (B,).
 
     directions and distances may be one value for the whole batch; params must have 1 or B entries.
-    Refuses (PushlabError) non-finite values, mismatched shapes, negative distances or tip radius,
-    pushes longer than MAX_PUSH_DISTANCE, and a centre of friction outside the shape.
+    Refuses (PushlabError) non-finite values, mismatched shapes, positions and angles beyond
+    MAX_COORDINATE and MAX_ANGLE, negative distances or tip radius, pushes longer than
+    MAX_PUSH_DISTANCE, and a centre of friction outside the shape.
     """
     poses = np.array(poses, float, ndmin=2)
     starts = np.array(starts, float, ndmin=2)
@@ -113,6 +117,12 @@ def check_batch(shape: Polygon, poses, starts, directions, distances, params: Ph
     for label, arr in (("poses", poses), ("starts", starts), ("directions", directions), ("distances", distances)):
         if not np.all(np.isfinite(arr)):
             raise PushlabError(f"{label} must be finite, got {arr[~np.isfinite(arr)].reshape(-1)[0]}")
+    for label, arr, bound, unit in (("pose positions", poses[:, :2], MAX_COORDINATE, "m"),
+                                    ("starts", starts, MAX_COORDINATE, "m"),
+                                    ("pose angles", poses[:, 2], MAX_ANGLE, "rad"),
+                                    ("directions", directions, MAX_ANGLE, "rad")):
+        if np.any(np.abs(arr) > bound):
+            raise PushlabError(f"{label} must be within +-{bound:g} {unit}, got {arr[np.abs(arr) > bound][0]:g}")
     if np.any(distances < 0) or np.any(distances > MAX_PUSH_DISTANCE):
         bad = distances[(distances < 0) | (distances > MAX_PUSH_DISTANCE)][0]
         raise PushlabError(f"push distance {bad:g} m is outside the allowed [0, {MAX_PUSH_DISTANCE:g}] m")
@@ -145,10 +155,12 @@ def check_start_outside(shape: Polygon, pose: Pose, push: Push, tip_radius: floa
 
 def predict(model: PushModel, shape: Polygon, pose: Pose, push: Push, params: PhysicalParams,
             tip_radius: float = DEFAULT_TIP_RADIUS) -> tuple[Pose, list[str]]:
-    """One push through a batched model: the final pose and the modes pushed through."""
-    check_start_outside(shape, pose, push, tip_radius)
+    """One push through a batched model: the final pose and the modes pushed through; a push whose tip
+    starts overlapping the object is refused."""
     out = model.rollout(
         shape, pose.as_array()[None], np.asarray(push.start, float)[None], np.array([push.direction]),
         np.array([push.distance]), params.as_arrays(1), tip_radius, record_modes=True,
     )
+    if out.starts_inside[0]:  # the rollout has checked the inputs; this names the depth
+        check_start_outside(shape, pose, push, tip_radius)
     return Pose.from_array(out.poses[0]), out.mode_sequence(0)
