@@ -37,12 +37,13 @@ def add_markers(spec, shape: Polygon, goal: Pose) -> None:
     # The scene's one spot light leaves the table's far side dark and washes out the box below it:
     # dim it and add an even, soft light from above.
     for light in spec.lights:
-        light.diffuse = [0.35, 0.35, 0.35]
+        light.diffuse, light.specular = [0.35, 0.35, 0.35], [0.1, 0.1, 0.1]
     spec.worldbody.add_light(type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL, pos=[0.0, 0.0, 1.5],
-                             dir=[0.3, 0.4, -1.0], diffuse=[0.3, 0.3, 0.3], specular=[0.05, 0.05, 0.05],
+                             dir=[0.3, 0.4, -1.0], diffuse=[0.3, 0.3, 0.3], specular=[0.0, 0.0, 0.0],
                              castshadow=False)
-    spec.visual.headlight.ambient = [0.3, 0.3, 0.3]
+    spec.visual.headlight.ambient = [0.2, 0.2, 0.2]
     spec.visual.headlight.diffuse = [0.15, 0.15, 0.15]
+    spec.visual.headlight.specular = [0.0, 0.0, 0.0]  # no glare on the box's top face seen from above
     for name in ("tip_geom", "tip_rod"):
         geom = spec.geom(name)
         if geom is not None:
