@@ -170,9 +170,11 @@ def plot_demo(record: dict, shape: Polygon, path, *, title: str, views: tuple | 
     below, one panel per push with its perceived, predicted and true poses."""
     pushes = record.get("pushes", [])
     rows = -(-len(pushes) // PANEL_COLUMNS)
-    fig = plt.figure(figsize=(12.0, 5.8 + 2.3 * rows))
-    grid = fig.add_gridspec(2 + rows, PANEL_COLUMNS, height_ratios=(1.3, 1.3) + (1.0,) * rows, hspace=0.45)
-    plot_experiment_log(record, shape, fig.add_subplot(grid[:2, :3]), show_predicted=False)
+    height = 6.4 + 2.3 * rows  # inches; the top 1.1 hold the title and the legend
+    fig = plt.figure(figsize=(12.0, height))
+    grid = fig.add_gridspec(2 + rows, PANEL_COLUMNS, height_ratios=(1.3, 1.3) + (1.0,) * rows, hspace=0.45,
+                            top=1.0 - 1.1 / height)
+    plot_experiment_log(record, shape, fig.add_subplot(grid[:2, :3]), show_predicted=False, legend=False)
     for row, label in enumerate(("MuJoCo top view: start", "MuJoCo top view: end")):
         ax = fig.add_subplot(grid[row, 3:])
         ax.set_xticks([])
@@ -185,14 +187,14 @@ def plot_demo(record: dict, shape: Polygon, path, *, title: str, views: tuple | 
                     transform=ax.transAxes)
     for i, push in enumerate(pushes):
         _plot_push_panel(fig.add_subplot(grid[2 + i // PANEL_COLUMNS, i % PANEL_COLUMNS]), shape, push, i + 1)
+    handles = _legend_handles(show_true=False, safe_band=False, show_predicted=False)
     if pushes:
-        fig.legend(handles=[
-            Line2D([], [], color="0.6", linewidth=1.0, label="perceived before"),
-            Line2D([], [], color=PREDICTED_COLOUR, linestyle="--", linewidth=1.1, label="predicted"),
-            Line2D([], [], color="black", linewidth=1.1, label="perceived after"),
-            Line2D([], [], color=TRUE_COLOUR, linestyle=":", linewidth=1.5, label="true after"),
-            Line2D([], [], color=PUSH_COLOUR, linewidth=2, label="tip path")],
-            loc="lower center", ncol=5, fontsize=8, frameon=False, bbox_to_anchor=(0.5, 0.0))
-    fig.suptitle(title, fontsize=11)
+        handles += [Line2D([], [], color="0.6", linewidth=1.0, label="panels: perceived before"),
+                    Line2D([], [], color=PREDICTED_COLOUR, linestyle="--", linewidth=1.1, label="predicted"),
+                    Line2D([], [], color="black", linewidth=1.1, label="perceived after"),
+                    Line2D([], [], color=TRUE_COLOUR, linestyle=":", linewidth=1.5, label="true after")]
+    fig.legend(handles=handles, loc="upper center", ncol=4, fontsize=8, frameon=False,
+               bbox_to_anchor=(0.5, 1.0 - 0.35 / height))
+    fig.suptitle(title, fontsize=11, y=1.0 - 0.1 / height)
     fig.savefig(Path(path), dpi=110, bbox_inches="tight")
     plt.close(fig)
