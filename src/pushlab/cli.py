@@ -75,6 +75,9 @@ def main(argv: list[str] | None = None) -> int:
     except PushlabError as exc:
         print(f"pushlab {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:  # Ctrl-C: one line, no traceback (campaign says more: what is stored)
+        print(f"\npushlab {args.command}: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":
