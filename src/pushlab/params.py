@@ -67,9 +67,13 @@ class PhysicalParams:
         """Refuse a centre of friction outside `shape` (a Polygon, object frame): the support is the
         object's bottom, so its centre of friction lies within the outline."""
         cof = np.stack(np.broadcast_arrays(np.asarray(self.cof_x, float), np.asarray(self.cof_y, float)), axis=-1)
-        outside = np.asarray(shape.signed_distance(cof.reshape(-1, 2))) > 0
+        # A planning batch repeats each sample for every candidate: check each distinct point once
+        # (as complex numbers: a 1-D unique, several times faster than unique(axis=0)).
+        keys = np.unique(cof[..., 0].reshape(-1) + 1j * cof[..., 1].reshape(-1))
+        distinct = np.stack([keys.real, keys.imag], axis=1)
+        outside = np.asarray(shape.signed_distance(distinct)) > 0
         if np.any(outside):
-            x, y = cof.reshape(-1, 2)[int(np.argmax(outside))]
+            x, y = distinct[int(np.argmax(outside))]
             raise PushlabError(f"centre of friction cof_x={x:g}, cof_y={y:g} m lies outside the object "
                                f"{shape.name}: it must be inside its outline (object frame)")
 

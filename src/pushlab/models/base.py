@@ -139,7 +139,13 @@ def starts_inside(shape: Polygon, poses: np.ndarray, starts: np.ndarray, tip_rad
     c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
     d = starts - poses[:, :2]
     local = np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], axis=1)
-    return np.asarray(shape.signed_distance(local)) < tip_radius - START_INSIDE_TOL
+    # The largest distance beyond an edge's line is the signed distance inside the convex outline and a
+    # lower bound outside it: only the few starts within a tip radius of the outline need the exact one.
+    beyond = np.max(local @ shape.normals.T - np.sum(shape.normals * shape.vertices, axis=1), axis=1)
+    inside = beyond < tip_radius - START_INSIDE_TOL
+    near = np.nonzero(inside & (beyond >= 0.0))[0]
+    inside[near] = np.asarray(shape.signed_distance(local[near])) < tip_radius - START_INSIDE_TOL
+    return inside
 
 
 def check_start_outside(shape: Polygon, pose: Pose, push: Push, tip_radius: float) -> None:
