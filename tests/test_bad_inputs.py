@@ -160,3 +160,18 @@ def test_rollout_flags_pushes_that_start_inside(model):
     starts = np.array([[-0.10, 0.0], [-0.055, 0.0], [-0.054, 0.0]])
     out = model.rollout(BOX, poses, starts, np.zeros(3), np.full(3, 0.02), MEAN, tip_radius=0.005)
     assert out.starts_inside.tolist() == [False, False, True]
+
+
+@pytest.mark.parametrize("shape", [BOX, Polygon([[-0.04, -0.03], [0.06, -0.02], [0.0, 0.05]])], ids=["box", "triangle"])
+@pytest.mark.parametrize("tip_radius", [0.0, 0.005, 0.02])
+def test_starts_inside_agrees_with_the_exact_signed_distance(shape, tip_radius):
+    from pushlab.models.base import START_INSIDE_TOL, starts_inside
+
+    rng = np.random.default_rng(3)
+    n = 4000
+    poses = np.column_stack([rng.uniform(-0.1, 0.1, (n, 2)), rng.uniform(-np.pi, np.pi, n)])
+    starts = poses[:, :2] + rng.uniform(-0.12, 0.12, (n, 2))
+    expected = [float(shape.signed_distance(Pose(*p).to_object(s))) < tip_radius - START_INSIDE_TOL
+                for p, s in zip(poses, starts, strict=True)]
+    got = starts_inside(shape, poses, starts, tip_radius)
+    assert got.tolist() == expected and 0 < got.sum() < n
