@@ -51,6 +51,7 @@ def run_campaign(config: CampaignConfig, store: ResultStore, workers: int = 1, d
     done = store.done_keys()
     everything = config.trials_list()
     pending = [(c.to_dict(), i) for c, i in everything if (c.hash, i) not in done]
+    client = _dask_client(dask_address) if dask_address else None  # an unreachable scheduler fails here, first
     bar = tqdm(total=len(everything), initial=len(everything) - len(pending), file=sys.stderr, unit="trial",
                disable=not progress, dynamic_ncols=True, desc="campaign")
     ok = [0, 0]  # successes (true pose <= 0.05), trials finished in this run
@@ -66,8 +67,8 @@ def run_campaign(config: CampaignConfig, store: ResultStore, workers: int = 1, d
             on_result(result)
 
     try:
-        if dask_address:
-            _run_dask(pending, dask_address, finish, threads)
+        if client is not None:
+            _run_dask(pending, client, finish, threads)
         elif workers == 1 or len(pending) <= 1:
             set_threads(threads)
             for cell_dict, index in pending:
@@ -115,16 +116,21 @@ def _trial_on_threads(cell_dict: dict, index: int, threads: int) -> dict:
     return run_trial(cell_dict, index)
 
 
-def _run_dask(pending, address: str, finish, threads: int) -> None:
+def _dask_client(address: str):
+    """A client of the Dask scheduler at `address`; PushlabError within DASK_CONNECT_TIMEOUT when none answers."""
     try:
         from distributed import Client
-        from distributed import as_completed as dask_completed
     except ImportError:  # pragma: no cover - distributed is a dependency
         raise PushlabError("--dask needs the 'distributed' package") from None
     try:
-        client = Client(address, timeout=DASK_CONNECT_TIMEOUT)
+        return Client(address, timeout=DASK_CONNECT_TIMEOUT)
     except (OSError, TimeoutError, ValueError) as exc:
         raise PushlabError(f"cannot reach the Dask scheduler at {address!r}: {exc}") from None
+
+
+def _run_dask(pending, client, finish, threads: int) -> None:
+    from distributed import as_completed as dask_completed
+
     try:
         futures = [client.submit(_trial_on_threads, cell_dict, index, threads, pure=False)
                    for cell_dict, index in pending]
