@@ -8,6 +8,9 @@ vertex). Two causes, both checked here on a seeded batch of such pushes:
   G travels no farther than C does), and C sits on the disc's rim, not at its centre: while the box
   turns the vertex rolls round the rim, so C travels up to d plus r times the turn. A point tip
   (r = 0) starting outside never moves G farther than d.
+Both hold for the stuck reading (`thesis-literal`), checked here. The slip reading (`thesis`) moves the
+box along CG while the contact slides, at the speed that keeps the tip on the edge: when CG is more
+oblique to the edge than the push, G outruns the tip (3 of 17,577 of these pushes, up to 1.4 mm).
 """
 
 import numpy as np
@@ -18,14 +21,22 @@ from pushlab.models.thesis import ThesisModel
 from pushlab.params import PhysicalParams
 
 SHAPES, PER_SHAPE = 40, 600
+STUCK = ThesisModel(slip=False)  # the stuck reading, `thesis-literal`
+
+
+def _area(v: np.ndarray) -> float:
+    return 0.5 * abs(float(np.sum(v[:, 0] * np.roll(v[:, 1], -1) - v[:, 1] * np.roll(v[:, 0], -1))))
 
 
 def _batches(seed: int, tip_radius: float):
     rng = np.random.default_rng(seed)
     for _ in range(SHAPES):
-        k = rng.integers(3, 8)
-        ang, rad = np.sort(rng.uniform(0, 2 * np.pi, k)), rng.uniform(0.01, 0.04, k)
-        shape = Polygon(convex_hull(np.stack([rad * np.cos(ang), rad * np.sin(ang)], 1)))
+        hull = np.zeros((3, 2))
+        while _area(hull) < 1e-5:  # no sliver: outlines need an area
+            k = rng.integers(3, 8)
+            ang, rad = np.sort(rng.uniform(0, 2 * np.pi, k)), rng.uniform(0.01, 0.04, k)
+            hull = convex_hull(np.stack([rad * np.cos(ang), rad * np.sin(ang)], 1))
+        shape = Polygon(hull)
         n = PER_SHAPE
         vertex = shape.vertices[rng.integers(0, len(shape), n)]
         cof = vertex + (shape.centroid - vertex) * rng.uniform(0.001, 0.05, n)[:, None]  # just inside a vertex
@@ -37,7 +48,7 @@ def _batches(seed: int, tip_radius: float):
         dist = rng.uniform(0.0, 0.1, n)
         params = PhysicalParams(rng.uniform(0.2, 0.5, n), rng.uniform(0.0, 1.0, n), rng.uniform(0.0, 1.0, n),
                                 rng.uniform(0.1, 0.5, n), cof[:, 0], cof[:, 1])
-        out = ThesisModel().rollout(shape, poses, starts, dirs, dist, params, tip_radius)
+        out = STUCK.rollout(shape, poses, starts, dirs, dist, params, tip_radius)
         yield cof, poses, dist, out
 
 
