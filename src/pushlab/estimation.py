@@ -66,7 +66,9 @@ class TrackerErrorModel:
 
 
 # Measured by benchmarks/tracker_error.py (200 poses each, seeds 0 and 1): sd x 5.7 / 5.0 mm,
-# y 16.2 / 15.8 mm, theta 2.9 / 3.0 deg.
+# y 16.2 / 15.8 mm, theta 2.9 / 3.0 deg. The tracker also pulls headings toward the scan axes (seen
+# theta about 0.9 of the true one within 20 degrees of them); that share, left unmodelled, is covered
+# by the heavier tails (2.9 deg of scatter about the pull, 3.7 deg of spread in the model).
 TRACKER_ERROR = TrackerErrorModel((0.0055, 0.016, math.radians(3.0)), nu=6.0)
 
 
