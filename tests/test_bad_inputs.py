@@ -125,6 +125,8 @@ def _batch(n=3):
     (lambda b: (*b[:3], np.full(3, -0.01)), "push distance -0.01 m is outside the allowed"),
     (lambda b: (*b[:3], np.full(3, 2.0)), "push distance 2 m is outside the allowed [0, 1] m"),
     (lambda b: (b[0], b[1][:2], *b[2:]), "starts must have shape (3, 2)"),
+    (lambda b: (b[0] + [1e300, 0, 0], *b[1:]), "pose positions must be within +-100 m, got 1e+300"),
+    (lambda b: (b[0] + [0, 0, 1e308], *b[1:]), "pose angles must be within +-10000 rad"),
     (lambda b: (*b[:3], np.full(2, 0.05)), "distances must have shape (3,)"),
 ])
 def test_rollout_refuses_bad_batches(model, change, needle):
@@ -158,3 +160,18 @@ def test_rollout_flags_pushes_that_start_inside(model):
     starts = np.array([[-0.10, 0.0], [-0.055, 0.0], [-0.054, 0.0]])
     out = model.rollout(BOX, poses, starts, np.zeros(3), np.full(3, 0.02), MEAN, tip_radius=0.005)
     assert out.starts_inside.tolist() == [False, False, True]
+
+
+@pytest.mark.parametrize("shape", [BOX, Polygon([[-0.04, -0.03], [0.06, -0.02], [0.0, 0.05]])], ids=["box", "triangle"])
+@pytest.mark.parametrize("tip_radius", [0.0, 0.005, 0.02])
+def test_starts_inside_agrees_with_the_exact_signed_distance(shape, tip_radius):
+    from pushlab.models.base import START_INSIDE_TOL, starts_inside
+
+    rng = np.random.default_rng(3)
+    n = 4000
+    poses = np.column_stack([rng.uniform(-0.1, 0.1, (n, 2)), rng.uniform(-np.pi, np.pi, n)])
+    starts = poses[:, :2] + rng.uniform(-0.12, 0.12, (n, 2))
+    expected = [float(shape.signed_distance(Pose(*p).to_object(s))) < tip_radius - START_INSIDE_TOL
+                for p, s in zip(poses, starts, strict=True)]
+    got = starts_inside(shape, poses, starts, tip_radius)
+    assert got.tolist() == expected and 0 < got.sum() < n

@@ -5,7 +5,9 @@ perceived boxes before and after each push in grey (centre dots black), predicte
 blue, true poses (optional) dotted green, pushes as numbered red arrows (tip start to tip end),
 the start a blue circle, the goal's outline dashed black with a cross; a legend names each.
 Takes the `ExperimentRecord.to_dict()` form, so a stored trial can be drawn without the objects
-that made it. The demo figure adds top views of the MuJoCo table and one panel per push.
+that made it. The demo figure adds top views of the MuJoCo table and one panel per push; with the
+belief filter each panel also draws the posterior after the push (mean outline dash-dotted purple,
+its 2-sd position ellipse shaded).
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ matplotlib.use("Agg")  # files only; no display needed
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Ellipse  # noqa: E402
 from matplotlib.patches import Polygon as PolygonPatch  # noqa: E402
 
 from pushlab.geometry import Polygon, Pose  # noqa: E402
@@ -30,6 +33,7 @@ TRUE_COLOUR = "#1a9641"
 PUSH_COLOUR = "#d7191c"
 GOAL_COLOUR = "black"
 SAFE_BAND_COLOUR = "#2a9d3a"
+BELIEF_COLOUR = "#8e44ad"
 
 
 def _outline(shape: Polygon, pose) -> np.ndarray:
@@ -84,6 +88,13 @@ def _plot_push_panel(ax, shape: Polygon, push: dict, number: int) -> None:
         _draw_outline(ax, shape, push["perceived"], "black", "-", 1.1, 3)
         poses.append(push["perceived"])
     _draw_outline(ax, shape, push["true"], TRUE_COLOUR, ":", 1.5, 4)
+    belief = push.get("belief")
+    if belief:
+        _draw_outline(ax, shape, belief["pose"], BELIEF_COLOUR, "-.", 1.2, 4)
+        sx, sy, _ = belief["pose_sd"]
+        ax.add_patch(Ellipse(belief["pose"][:2], 4.0 * sx, 4.0 * sy, facecolor=BELIEF_COLOUR, alpha=0.25,
+                             edgecolor=BELIEF_COLOUR, zorder=4))
+        poses.append(belief["pose"])
     _draw_push(ax, push["push"], number)
     xy = np.vstack([_outline(shape, q) for q in poses] + [np.asarray(push["push"]["start"], float)[None]])
     pad = 0.01
@@ -94,7 +105,11 @@ def _plot_push_panel(ax, shape: Polygon, push: dict, number: int) -> None:
     states = " > ".join(s.replace("TRANSLATION", "T").replace("ROTATION", "R").replace("_AND_", "+")
                         for s in push.get("states", []) if s != "NO_CONTACT")
     fault = f", {push['fault']}" if push.get("fault") else ""
-    ax.set_title(f"push {number}: {states or 'no contact'}{fault}", fontsize=7)
+    spread = ""
+    if belief:
+        sx, sy, st = belief["pose_sd"]
+        spread = f"\nbelief sd {1000 * sx:.0f}, {1000 * sy:.0f} mm, {np.degrees(st):.1f} deg"
+    ax.set_title(f"push {number}: {states or 'no contact'}{fault}{spread}", fontsize=7)
 
 
 def plot_experiment_log(record: dict, shape: Polygon, path_or_ax=None, *, title: str | None = None,
@@ -155,7 +170,7 @@ def plot_experiment_log(record: dict, shape: Polygon, path_or_ax=None, *, title:
                   bbox_to_anchor=(0.5, -0.13), ncol=3, fontsize=7, frameon=False)
     if own_figure and path_or_ax is not None:
         fig.tight_layout()
-        fig.savefig(Path(path_or_ax), dpi=110)
+        fig.savefig(Path(path_or_ax), dpi=110, bbox_inches="tight")
         plt.close(fig)
     return ax
 
@@ -170,9 +185,11 @@ def plot_demo(record: dict, shape: Polygon, path, *, title: str, views: tuple | 
     below, one panel per push with its perceived, predicted and true poses."""
     pushes = record.get("pushes", [])
     rows = -(-len(pushes) // PANEL_COLUMNS)
-    fig = plt.figure(figsize=(12.0, 5.8 + 2.3 * rows))
-    grid = fig.add_gridspec(2 + rows, PANEL_COLUMNS, height_ratios=(1.3, 1.3) + (1.0,) * rows, hspace=0.45)
-    plot_experiment_log(record, shape, fig.add_subplot(grid[:2, :3]), show_predicted=False)
+    height = 6.4 + 2.3 * rows  # inches; the top 1.1 hold the title and the legend
+    fig = plt.figure(figsize=(12.0, height))
+    grid = fig.add_gridspec(2 + rows, PANEL_COLUMNS, height_ratios=(1.3, 1.3) + (1.0,) * rows, hspace=0.45,
+                            top=1.0 - 1.1 / height)
+    plot_experiment_log(record, shape, fig.add_subplot(grid[:2, :3]), show_predicted=False, legend=False)
     for row, label in enumerate(("MuJoCo top view: start", "MuJoCo top view: end")):
         ax = fig.add_subplot(grid[row, 3:])
         ax.set_xticks([])
@@ -185,14 +202,17 @@ def plot_demo(record: dict, shape: Polygon, path, *, title: str, views: tuple | 
                     transform=ax.transAxes)
     for i, push in enumerate(pushes):
         _plot_push_panel(fig.add_subplot(grid[2 + i // PANEL_COLUMNS, i % PANEL_COLUMNS]), shape, push, i + 1)
+    handles = _legend_handles(show_true=False, safe_band=False, show_predicted=False)
     if pushes:
-        fig.legend(handles=[
-            Line2D([], [], color="0.6", linewidth=1.0, label="perceived before"),
-            Line2D([], [], color=PREDICTED_COLOUR, linestyle="--", linewidth=1.1, label="predicted"),
-            Line2D([], [], color="black", linewidth=1.1, label="perceived after"),
-            Line2D([], [], color=TRUE_COLOUR, linestyle=":", linewidth=1.5, label="true after"),
-            Line2D([], [], color=PUSH_COLOUR, linewidth=2, label="tip path")],
-            loc="lower center", ncol=5, fontsize=8, frameon=False, bbox_to_anchor=(0.5, 0.0))
-    fig.suptitle(title, fontsize=11)
+        handles += [Line2D([], [], color="0.6", linewidth=1.0, label="panels: perceived before"),
+                    Line2D([], [], color=PREDICTED_COLOUR, linestyle="--", linewidth=1.1, label="predicted"),
+                    Line2D([], [], color="black", linewidth=1.1, label="perceived after"),
+                    Line2D([], [], color=TRUE_COLOUR, linestyle=":", linewidth=1.5, label="true after")]
+        if any(p.get("belief") for p in pushes):
+            handles.append(Line2D([], [], color=BELIEF_COLOUR, linestyle="-.", linewidth=1.2,
+                                  label="belief after (mean; shaded: 2 sd of x, y)"))
+    fig.legend(handles=handles, loc="upper center", ncol=4, fontsize=8, frameon=False,
+               bbox_to_anchor=(0.5, 1.0 - 0.35 / height))
+    fig.suptitle(title, fontsize=11, y=1.0 - 0.1 / height)
     fig.savefig(Path(path), dpi=110, bbox_inches="tight")
     plt.close(fig)

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import signal
 import sqlite3
@@ -148,7 +149,8 @@ def _as_nobody() -> list[str]:
     return [setpriv, "--reuid=65534", "--regid=65534", "--clear-groups"]
 
 
-def test_report_reads_a_store_in_a_read_only_folder(store_path):
+@pytest.mark.parametrize("journal", ["delete", "wal"])  # wal: an older store, or one whose campaign was killed
+def test_report_reads_a_store_in_a_read_only_folder(store_path, journal):
     # Outside pytest's tmp folder, which only root may enter.
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
@@ -156,6 +158,9 @@ def test_report_reads_a_store_in_a_read_only_folder(store_path):
         folder.mkdir()
         store = folder / "r.sqlite"
         shutil.copy(store_path, store)
+        conn = sqlite3.connect(store)
+        assert conn.execute(f"PRAGMA journal_mode={journal}").fetchone()[0] == journal
+        conn.close()
         before = store.read_bytes()
         out = root / "out"
         out.mkdir()
@@ -241,3 +246,27 @@ def test_ctrl_c_prints_the_stored_count_and_the_resume_command(tmp_path):
     stored = int(line[0].split("interrupted; ")[1].split(" of ")[0])
     assert stored == len(ResultStore.open(out).done_keys())
     assert _gone_within(workers, 10.0)
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["--trials", "1000000000"], "--trials must be between 1 and 10000"),
+    (["--workers", "100000"], "--workers must be between 1 and 256"),
+    (["--samples", "0"], "--samples must be between 1 and 10000"),
+])
+def test_sizes_that_would_allocate_by_input_are_refused(tmp_path, capsys, argv, needle):
+    out = tmp_path / "big.sqlite"
+    _refused(capsys, ["campaign", "--out", str(out), *TINY, *argv], needle)
+    assert not out.exists()
+
+
+def test_the_report_opens_with_a_summary_and_the_overall_table_beside_the_thesis(store_path, tmp_path):
+    out = tmp_path / "report"
+    assert run_cli("report", str(store_path), "--out", str(out)) == 0
+    page = (out / "report.html").read_text()
+    summary = page.index("class='summary'")
+    assert summary < page.index("<h2>Overall</h2>") < page.index("<h2>Tables</h2>")
+    assert "1 trials stored" in page[summary:summary + 200]
+    overall = page[page.index("<h2>Overall</h2>"):page.index("<h2>Tables</h2>")]
+    assert "<table class='overall'>" in overall and "<pre>" not in overall and "{" not in overall
+    assert "<th>thesis</th>" in overall and "49.3 % / 73.7 %" in overall  # Table 4.7's published rates
+    assert re.search(r"\bnan\b", (out / "report.md").read_text(), re.IGNORECASE) is None

@@ -10,6 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq, minimize_scalar
 
+from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon, Pose
 from pushlab.models import predict
 from pushlab.models.base import SLIDING_LEFT, SLIDING_RIGHT, STICKING
@@ -162,3 +163,16 @@ def test_results_converge_with_finer_steps_and_support():
     assert np.max(np.hypot(*(coarse[:, :2] - fine[:, :2]).T)) < 1e-3  # m
     assert np.max(np.abs(coarse[:, 2] - fine[:, 2])) < math.radians(1.0)
     assert np.max(np.abs(fine[:, 2])) > math.radians(10)  # the pushes do turn the box
+
+
+def test_bad_input_is_refused_by_name_as_for_every_model():
+    model = ExactLimitSurfaceModel()
+    params = PhysicalParams(0.3, 0.3, 0.5, 0.2, 0.0, 0.0)
+    with pytest.raises(PushlabError, match="push distance"):
+        model.rollout(BOX, np.zeros((1, 3)), [[-0.07, 0.0]], [0.0], [2.0], params)
+    with pytest.raises(PushlabError, match="starts"):
+        model.rollout(BOX, np.zeros((1, 3)), [[np.nan, 0.0]], [0.0], [0.05], params)
+    with pytest.raises(PushlabError, match="support_points"):
+        ExactLimitSurfaceModel(support_points=0)
+    out = model.rollout(BOX, np.zeros((2, 3)), [[-0.07, 0.0], [-0.045, 0.0]], [0.0, 0.0], [0.05, 0.05], params)
+    assert out.starts_inside.tolist() == [False, True]

@@ -57,6 +57,7 @@ def _print_row(i: int, rec: PushRecord, goal: Pose, order: int) -> None:
 def add_arguments(p) -> None:
     p.add_argument("--out", default="./pushlab-demo", help="output folder (default ./pushlab-demo)")
     p.add_argument("--seed", type=int, default=0, help="seed of the start pose, samples and noise (default 0)")
+    p.add_argument("--threads", default="1", help="threads for the planner's rollouts (default 1; same plan for any)")
     p.add_argument("--material", default="paper", help=f"box bottom: {', '.join(MATERIALS)} (default paper)")
     add_shape_arguments(p, default=DEFAULT_SHAPE)
     p.add_argument("--lookahead", default="auto", choices=LOOKAHEADS,
@@ -87,6 +88,9 @@ def run(args) -> int:
         raise PushlabError(f"--seed must be an integer >= 0, got {args.seed}")
     if args.method == "belief" and args.estimator != "filter":
         raise PushlabError("--method belief plans on the posterior: it needs --estimator filter")
+    from pushlab.models.threads import parse_threads, set_threads
+
+    set_threads(parse_threads(args.threads))
     if args.arm_safe and args.pusher != "panda":
         raise PushlabError("--arm-safe needs --pusher panda: the kinematic tip has no arm to check")
     calibration = check_calibration_offset(parse_cof_offset(args.calibration_offset, "--calibration-offset"))
@@ -128,7 +132,8 @@ def run(args) -> int:
     verdict = "reached the goal" if record.reached else f"stopped ({record.fault or 'push limit'})"
     plot_demo(result, world.shape, out / "experiment.png",
               title=f"{args.material} box, {args.pusher}, seed {args.seed}: {verdict} after {len(record.pushes)} "
-                    f"pushes (distance to the goal: perceived {record.final_perceived_distance:.3f}, "
+                    f"pushes (distance to the goal: {'believed' if estimator else 'perceived'} "
+                    f"{record.final_perceived_distance:.3f}, "
                     f"true {record.final_true_distance:.3f})",
               views=(start_view, world.render_top()) if can_render else None,
               note=f"No rendered view: {render_note}.")

@@ -24,7 +24,7 @@ import numpy as np
 
 from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon
-from pushlab.models.base import Rollout
+from pushlab.models.base import Rollout, check_batch, starts_inside
 from pushlab.params import PhysicalParams
 from pushlab.push import DEFAULT_TIP_RADIUS
 
@@ -74,22 +74,18 @@ class ExactLimitSurfaceModel:
         if not (int(self.support_points) == self.support_points and self.support_points >= 1):
             raise PushlabError(f"support_points must be a whole number >= 1, got {self.support_points}")
 
-    def rollout(self, shape, poses, starts, directions, distances, params: PhysicalParams,
+    def rollout(self, shape: Polygon, poses, starts, directions, distances, params: PhysicalParams,
                 tip_radius: float = DEFAULT_TIP_RADIUS, record_modes: bool = False) -> Rollout:
         """Push B objects: poses (B, 3) world (m, m, rad), tip starts (B, 2) world m, directions (B,) rad,
-        distances (B,) m, params arrays of shape (B,) (only mu_p is used); `shape` a Polygon, convex or not."""
+        distances (B,) m, params arrays of shape (B,) (only mu_p is used; inputs checked as every model's,
+        `pushlab.models.base.check_batch`); `shape` a Polygon, convex or not."""
         from pushlab.models.exact_limit_surface_kernel import rollout_batch
 
+        poses, starts, directions, distances = (np.ascontiguousarray(a) for a in check_batch(
+            shape, poses, starts, directions, distances, params, tip_radius))
+        n = len(poses)
         verts = np.ascontiguousarray(shape.vertices, dtype=float)
         pts, weights = uniform_support(shape if self.support is None else self.support, int(self.support_points))
-        poses = np.ascontiguousarray(np.array(poses, float, ndmin=2))
-        n = len(poses)
-        starts = np.ascontiguousarray(np.array(starts, float, ndmin=2).reshape(n, 2))
-        directions = np.ascontiguousarray(np.broadcast_to(np.asarray(directions, float).reshape(-1), (n,)))
-        distances = np.ascontiguousarray(np.broadcast_to(np.asarray(distances, float).reshape(-1), (n,)))
-        if not (np.all(np.isfinite(poses)) and np.all(np.isfinite(starts)) and np.all(np.isfinite(directions))
-                and np.all(np.isfinite(distances)) and np.all(distances >= 0)):
-            raise PushlabError("poses, starts, directions must be finite and distances finite and >= 0 m")
         mu = np.ascontiguousarray(np.broadcast_to(np.asarray(params.mu_p, float), (n,)))
         out = np.empty((n, 3))
         slips = np.zeros(n, dtype=np.int64)
@@ -104,4 +100,5 @@ class ExactLimitSurfaceModel:
             raise PushlabError("exact limit-surface integration did not finish: step too small for the push")
         if record_modes:
             modes = modes[:, :int(n_modes.max(initial=0))]
-        return Rollout(poses=out, slip_rule_steps=slips, modes=modes if record_modes else None)
+        return Rollout(poses=out, slip_rule_steps=slips, modes=modes if record_modes else None,
+                       starts_inside=starts_inside(shape, poses, starts, tip_radius))
