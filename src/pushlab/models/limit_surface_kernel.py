@@ -64,7 +64,12 @@ SLIDE_SEGMENT = 0.01  # m of tip travel: the longest Runge-Kutta segment of a co
 # Slides closer than this to their end (`_slide_margin`, unitless) take the midpoint rule: a margin at
 # round-off must not decide the method (mirror-image pushes take the same steps).
 SLIDE_MARGIN = 1e-9
-EVENT_UNDERSHOOT = 0.98  # a segment shortened to the end of a slide stops this fraction of the way there
+EVENT_UNDERSHOOT = 0.98
+# A sliding segment's error estimate (`sliding_segment`) must stay within these, per segment: m along the
+# edge and rad of turn; a longer one is shortened (at most SLIDE_ATTEMPTS tries, then a midpoint step).
+SLIDE_TOL = 1e-6
+SLIDE_TOL_TURN = 1e-5
+SLIDE_ATTEMPTS = 4  # a segment shortened to the end of a slide stops this fraction of the way there
 
 
 @njit(cache=True)
@@ -205,7 +210,9 @@ def _slide_margin(vxi, vyi, exi, eyi, nix, niy, t, th, ux, uy, left, mu, c2, cfx
 
 @njit(cache=True)
 def sliding_segment(vxi, vyi, exi, eyi, nix, niy, inv_lli, t, th, phi, side_mu, c2, cfx, cfy, r, h):
-    """One classical Runge-Kutta step of `_slide_rates` over h m of tip travel: (t, theta) at its end."""
+    """One classical Runge-Kutta step of `_slide_rates` over h m of tip travel: (t, theta) at its end and
+    the estimate of its error (in t and in theta) against the embedded third-order solution with
+    weights (1/6, 1/3, 1/3, 0, 1/6), whose fifth stage is the rate at the end: h (k4 - k5) / 6."""
     a_t, a_w = _slide_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t, th, phi, side_mu, c2, cfx, cfy, r)
     b_t, b_w = _slide_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t + 0.5 * h * a_t, th + 0.5 * h * a_w, phi,
                             side_mu, c2, cfx, cfy, r)
@@ -213,7 +220,10 @@ def sliding_segment(vxi, vyi, exi, eyi, nix, niy, inv_lli, t, th, phi, side_mu, 
                             side_mu, c2, cfx, cfy, r)
     d_t, d_w = _slide_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t + h * c_t, th + h * c_w, phi,
                             side_mu, c2, cfx, cfy, r)
-    return (t + h * (a_t + 2.0 * (b_t + c_t) + d_t) / 6.0, th + h * (a_w + 2.0 * (b_w + c_w) + d_w) / 6.0)
+    t1 = t + h * (a_t + 2.0 * (b_t + c_t) + d_t) / 6.0
+    th1 = th + h * (a_w + 2.0 * (b_w + c_w) + d_w) / 6.0
+    e_t, e_w = _slide_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t1, th1, phi, side_mu, c2, cfx, cfy, r)
+    return t1, th1, h * (d_t - e_t) / 6.0, h * (d_w - e_w) / 6.0
 
 
 @njit(cache=True)
@@ -332,16 +342,25 @@ def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x,
                                        uy, left, m, c2, cfx, cfy)
                 if g0 > SLIDE_MARGIN:
                     phi = math.atan2(uy, ux)
-                    for attempt in range(2):
-                        t1, th1 = sliding_segment(vx[edge], vy[edge], ex[edge], ey[edge], -enx[edge], -eny[edge],
-                                                  inv_ll[edge], te, th, phi, m if left else -m, c2, cfx, cfy, r,
-                                                  seg)
-                        g1 = _slide_margin(vx[edge], vy[edge], ex[edge], ey[edge], -enx[edge], -eny[edge], t1,
-                                           th1, ux, uy, left, m, c2, cfx, cfy)
-                        if g1 > SLIDE_MARGIN:
-                            near_end = attempt > 0
-                            break
-                        seg *= EVENT_UNDERSHOOT * g0 / (g0 - g1)
+                    elen = math.sqrt(ex[edge] * ex[edge] + ey[edge] * ey[edge])
+                    g1 = 0.0
+                    shortened = False
+                    for _attempt in range(SLIDE_ATTEMPTS):
+                        t1, th1, err_t, err_w = sliding_segment(vx[edge], vy[edge], ex[edge], ey[edge], -enx[edge],
+                                                                -eny[edge], inv_ll[edge], te, th, phi,
+                                                                m if left else -m, c2, cfx, cfy, r, seg)
+                        worst = max(abs(err_t) * elen / SLIDE_TOL, abs(err_w) / SLIDE_TOL_TURN)
+                        g1 = 0.0
+                        if worst > 1.0:  # too long for its accuracy (or stability): the usual step-size rule
+                            seg *= max(0.2, 0.9 * worst ** -0.25)
+                        else:
+                            g1 = _slide_margin(vx[edge], vy[edge], ex[edge], ey[edge], -enx[edge], -eny[edge], t1,
+                                               th1, ux, uy, left, m, c2, cfx, cfy)
+                            if g1 > SLIDE_MARGIN:
+                                near_end = shortened
+                                break
+                            seg *= EVENT_UNDERSHOOT * g0 / (g0 - g1)
+                            shortened = True
                         if seg <= h:
                             break
                     if g1 > SLIDE_MARGIN:
