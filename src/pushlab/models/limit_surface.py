@@ -16,9 +16,10 @@ so c = tau R.
 
 Reading of the integration (one line each, as DESIGN.md asks):
 - The tip moves in steps of `step` (m); the contact mode is re-decided every step. With
-  `exact` (the default) a sticking contact is instead one closed-form segment until the
-  tip's motion leaves the motion cone, and a contact sliding along one edge is integrated
-  in its own two coordinates by Runge-Kutta segments (`pushlab.models.limit_surface_kernel`).
+  `exact` (the default) a contact on one edge, sticking or sliding, is instead integrated
+  in its own two coordinates by Runge-Kutta segments under error control, and elsewhere a
+  sticking contact is one closed-form segment until the tip's motion leaves the motion
+  cone (`pushlab.models.limit_surface_kernel`).
 - Before contact the object does not move; the moment of contact is found exactly.
 - Contact point: the nearest boundary point to the tip centre; the normal turns
   continuously around a vertex (the disc rolls round the corner onto the next edge).
@@ -177,7 +178,7 @@ class LimitSurfaceModel:
 
     step: tip travel per integration step (m) with exact=False; slide_step: tip travel per
     midpoint-rule sliding step (m) with exact=True (near corners and the ends of slides); exact:
-    integrate sticking in closed form and slides along an edge by Runge-Kutta segments
+    integrate contacts on an edge by Runge-Kutta segments, sticking elsewhere in closed form
     (see `limit_surface_kernel`);
     torque_from: "pressure" (c from the pressure over the support, tau ignored) or "tau" (c = tau R); support: optional
     (V, 2) outline carrying the pressure (object frame, m; default the shape itself);
@@ -244,9 +245,9 @@ class LimitSurfaceModel:
         directions (B,) rad, distances (B,) m, params arrays of shape (B,).
 
         Runs the compiled kernel (`pushlab.models.limit_surface_kernel`, on `pushlab.models.threads`'s
-        threads): with `exact` (default) sticking is integrated in closed form, sliding along an edge by
-        Runge-Kutta segments (the midpoint rule in steps of `slide_step` near corners and the ends of
-        slides); with exact=False it is the fixed-step integration of `rollout_numpy`, to round-off.
+        threads): with `exact` (default) a contact on an edge is integrated by Runge-Kutta segments,
+        sticking elsewhere in closed form, sliding elsewhere by the midpoint rule in steps of `slide_step`;
+        with exact=False it is the fixed-step integration of `rollout_numpy`, to round-off.
         Modes are recorded one per integration segment (a closed-form sticking segment counts once)."""
         from pushlab.models.limit_surface_kernel import rollout_batch
         from pushlab.models.threads import run_chunked

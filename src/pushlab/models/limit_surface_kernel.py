@@ -7,25 +7,28 @@ rearranged for speed:
 - all vectors are pairs of float locals (no arrays inside the loop);
 - the boundary queries reuse the thesis kernel's `_nearest` and `_first_touch`;
 - free motion is one exact jump to the moment of contact (or the push's end);
-- with `exact=True`, a STICKING contact is integrated in closed form (below), one
-  segment until the push ends, the object has turned MAX_STICK_TURN or the tip's motion
-  leaves the motion cone; a contact SLIDING along one edge is integrated in (place along
-  the edge, object angle), the only state a slide has (below), by classical Runge-Kutta
-  segments of up to SLIDE_SEGMENT; near a corner or the end of a slide it takes a
-  midpoint-rule step of `slide_step` m (the twist of the half-way configuration, second
-  order; the mode is re-decided every step). Against a 0.05 mm fixed-step integration of
-  one planning step's 10100 pushes: 0.010 mm / 0.007 deg mean, 0.035 mm / 0.036 deg max
-  (0.5 mm fixed steps: 0.028 mm / 0.013 deg mean, 0.064 mm / 0.036 deg max).
+- with `exact=True`, a contact on one edge, sticking or sliding, is integrated in (place
+  along the edge, object angle), the only state it has (below), by classical Runge-Kutta
+  segments under error control; where that does not apply (at a vertex, a point tip, the
+  step after a segment stopped short of the end of its mode) a STICKING contact is one
+  closed-form segment (below) until the push ends, the object has turned MAX_STICK_TURN or
+  the tip's motion leaves the motion cone, and a SLIDING one takes a midpoint-rule step of
+  `slide_step` m (the twist of the half-way configuration, second order); the mode is
+  re-decided after every segment or step. Against a 0.05 mm fixed-step integration of one
+  planning step's 10100 pushes: 0.004 mm / 0.002 deg mean, 0.014 mm / 0.015 deg max (0.5 mm
+  fixed steps: 0.028 mm / 0.013 deg mean, 0.064 mm / 0.036 deg max).
 
-Sliding along an edge. The contact stays on the edge's line and the force on one edge of
-the friction cone, so the object's twist per metre of tip travel is a function of the
-contact's place t on the edge and the object's angle theta alone (`_slide_rates`, the
-scale set by the tip's normal velocity as in `contact_twist_scalar`), and the pose follows
-from (t, theta) and the tip's place: the tip centre is r out from the contact along the
-normal, so there is no drift to re-touch. A segment must end as it began, on the edge, in
-the same mode and still pushing (`_slide_margin` > 0); if it does not, it is shortened once
-to just short of the secant estimate of where the slide ends, and the step after it is a
-midpoint step across that end.
+On one edge. The contact stays on the edge's line, so the object's twist per metre of tip
+travel is a function of the contact's place t on the edge and the object's angle theta
+alone (`_edge_rates`: sticking, the contact point moves with the tip; sliding, the force on
+one edge of the friction cone, scaled so the contact's normal velocity is the tip's), and
+the pose follows from (t, theta) and the tip's place: the tip centre is r out from the
+contact along the normal, so there is no drift to re-touch. A segment (at most EDGE_SEGMENT)
+is shortened while its error estimate (`edge_segment`) exceeds EDGE_TOL along the edge or
+EDGE_TOL_TURN of turn, which also keeps it stable where the turn is stiff (a small ratio c);
+it must end as it began, on the edge, in the same mode and still pushing (`_edge_margin` > 0),
+else it is shortened to just short of the secant estimate of where the mode ends, and the
+step after it crosses that end by the closed form or the midpoint rule.
 
 Sticking in closed form. While the contact sticks, the contact point and the tip
 centre are fixed in the object frame, and the object's turn rate per metre of tip
@@ -59,17 +62,18 @@ from numba import njit
 from pushlab.models.base import NO_CONTACT, SLIDING_LEFT, SLIDING_RIGHT, STICKING
 from pushlab.models.thesis_kernel import _first_touch, _nearest, polygon_edges
 
-MAX_STICK_TURN = math.radians(10.0)  # rad: the most a closed-form sticking segment turns the object
-SLIDE_SEGMENT = 0.01  # m of tip travel: the longest Runge-Kutta segment of a contact sliding along one edge
-# Slides closer than this to their end (`_slide_margin`, unitless) take the midpoint rule: a margin at
-# round-off must not decide the method (mirror-image pushes take the same steps).
-SLIDE_MARGIN = 1e-9
-EVENT_UNDERSHOOT = 0.98
-# A sliding segment's error estimate (`sliding_segment`) must stay within these, per segment: m along the
-# edge and rad of turn; a longer one is shortened (at most SLIDE_ATTEMPTS tries, then a midpoint step).
-SLIDE_TOL = 1e-6
-SLIDE_TOL_TURN = 1e-5
-SLIDE_ATTEMPTS = 4  # a segment shortened to the end of a slide stops this fraction of the way there
+MAX_STICK_TURN = math.radians(2.0)  # rad: the most a closed-form sticking segment turns the object
+EDGE_SEGMENT = 0.05  # m of tip travel: the longest Runge-Kutta segment of a contact on one edge
+# Contacts closer than this to the end of their mode (`_edge_margin`, unitless) take the closed form or the
+# midpoint rule: a margin at round-off must not decide the method (mirror-image pushes take the same steps).
+EDGE_MARGIN = 1e-9
+EVENT_UNDERSHOOT = 0.98  # a segment shortened to the end of its mode stops this fraction of the way there
+# A segment's error estimate (`edge_segment`) must stay within these: m along the edge and rad of turn; a
+# longer one is shortened (at most EDGE_ATTEMPTS tries, then the closed form or a midpoint step).
+EDGE_TOL = 1e-5
+EDGE_TOL_TURN = 1e-4
+EDGE_ATTEMPTS = 4
+
 
 
 @njit(cache=True)
@@ -176,53 +180,67 @@ def sticking_segment(px, py, nx, ny, ulx, uly, mu, c2, rem, max_turn):
 
 
 @njit(cache=True)
-def _slide_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t, th, phi, side_mu, c2, cfx, cfy, r):
-    """Rates per metre of tip travel (dt, dtheta) of a contact sliding along one edge.
+def _edge_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t, th, phi, side, mu, c2, cfx, cfy, r):
+    """Rates per metre of tip travel (dt, dtheta) of a contact on one edge, sticking or sliding.
 
     The edge runs from (vxi, vyi) by (exi, eyi) (object frame, m; inv_lli = 1 / its length^2) with unit
     inward normal (nix, niy); t is the contact's place along it (0..1), th the object's angle and phi the
-    tip's direction (world, rad); side_mu = +mu_p sliding left, -mu_p sliding right; c2 = c^2 (m^2);
-    (cfx, cfy) the COF and r the tip radius (m). The force is on its cone edge, scaled so the contact's
-    normal velocity is the tip's (as in `contact_twist_scalar`); t moves with the tip's motion relative
-    to the object's body at the tip centre."""
+    tip's direction (world, rad); side: 0 sticking, +1 sliding left, -1 sliding right; mu the pusher
+    friction, c2 = c^2 (m^2), (cfx, cfy) the COF and r the tip radius (m). The object's twist is
+    `contact_twist_scalar`'s for that mode (sticking: the contact point moves with the tip; sliding: the
+    force on its cone edge, scaled so the contact's normal velocity is the tip's); t moves with the tip's
+    motion relative to the object's body at the tip centre (sticking: the disc rolling, r dtheta)."""
     px, py = vxi + t * exi - cfx, vyi + t * eyi - cfy  # contact point from the COF
     ulx, uly = math.cos(phi - th), math.sin(phi - th)
-    fx, fy = nix - side_mu * niy, niy + side_mu * nix
-    w = (px * fy - py * fx) / c2
-    lam = (ulx * nix + uly * niy) / ((fx - w * py) * nix + (fy + w * px) * niy)
+    if side == 0:
+        k = (ulx * -py + uly * px) / (c2 + px * px + py * py)
+        fx, fy = ulx + py * k, uly - px * k
+        w = (px * fy - py * fx) / c2
+    else:
+        fx, fy = nix - side * mu * niy, niy + side * mu * nix
+        w = (px * fy - py * fx) / c2
+        lam = (ulx * nix + uly * niy) / ((fx - w * py) * nix + (fy + w * px) * niy)
+        fx, fy, w = lam * fx, lam * fy, lam * w
     tx, ty = px - r * nix, py - r * niy  # tip centre from the COF
-    rel_x, rel_y = ulx - lam * (fx - w * ty), uly - lam * (fy + w * tx)
-    return (rel_x * exi + rel_y * eyi) * inv_lli, lam * w
+    rel_x, rel_y = ulx - (fx - w * ty), uly - (fy + w * tx)
+    return (rel_x * exi + rel_y * eyi) * inv_lli, w
 
 
 @njit(cache=True)
-def _slide_margin(vxi, vyi, exi, eyi, nix, niy, t, th, ux, uy, left, mu, c2, cfx, cfy):
-    """How far (> 0) a contact sliding along one edge (as in `_slide_rates`; (ux, uy) the tip's unit direction,
-    world; left: sliding left, else right) is from ending: the least of its place from either end of the edge
-    (0..1), the tip's inward motion and its motion beyond the motion cone's edge it slides along (unitless)."""
+def _edge_margin(vxi, vyi, exi, eyi, nix, niy, t, th, ux, uy, side, mu, c2, cfx, cfy):
+    """How far (> 0) a contact on one edge (as in `_edge_rates`; (ux, uy) the tip's unit direction, world)
+    is from leaving its mode: the least of its place from either end of the edge (0..1), the tip's inward
+    motion and, sliding, its motion beyond the motion cone's edge it slides along, sticking, its motion
+    inside both edges of the motion cone (unitless)."""
     c, s = math.cos(th), math.sin(th)
     ulx, uly = c * ux + s * uy, -s * ux + c * uy
     flx, fly, frx, fry, vlx, vly, vrx, vry = _motion_cone(vxi + t * exi - cfx, vyi + t * eyi - cfy, nix, niy,
                                                           mu, c2)
-    beyond = vlx * uly - vly * ulx if left else ulx * vry - uly * vrx
-    return min(t, 1.0 - t, ulx * nix + uly * niy, beyond)
+    beyond_left, beyond_right = vlx * uly - vly * ulx, ulx * vry - uly * vrx
+    if side > 0:
+        inside = beyond_left
+    elif side < 0:
+        inside = beyond_right
+    else:
+        inside = min(-beyond_left, -beyond_right)
+    return min(t, 1.0 - t, ulx * nix + uly * niy, inside)
 
 
 @njit(cache=True)
-def sliding_segment(vxi, vyi, exi, eyi, nix, niy, inv_lli, t, th, phi, side_mu, c2, cfx, cfy, r, h):
-    """One classical Runge-Kutta step of `_slide_rates` over h m of tip travel: (t, theta) at its end and
+def edge_segment(vxi, vyi, exi, eyi, nix, niy, inv_lli, t, th, phi, side, mu, c2, cfx, cfy, r, h):
+    """One classical Runge-Kutta step of `_edge_rates` over h m of tip travel: (t, theta) at its end and
     the estimate of its error (in t and in theta) against the embedded third-order solution with
     weights (1/6, 1/3, 1/3, 0, 1/6), whose fifth stage is the rate at the end: h (k4 - k5) / 6."""
-    a_t, a_w = _slide_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t, th, phi, side_mu, c2, cfx, cfy, r)
-    b_t, b_w = _slide_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t + 0.5 * h * a_t, th + 0.5 * h * a_w, phi,
-                            side_mu, c2, cfx, cfy, r)
-    c_t, c_w = _slide_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t + 0.5 * h * b_t, th + 0.5 * h * b_w, phi,
-                            side_mu, c2, cfx, cfy, r)
-    d_t, d_w = _slide_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t + h * c_t, th + h * c_w, phi,
-                            side_mu, c2, cfx, cfy, r)
+    a_t, a_w = _edge_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t, th, phi, side, mu, c2, cfx, cfy, r)
+    b_t, b_w = _edge_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t + 0.5 * h * a_t, th + 0.5 * h * a_w, phi,
+                            side, mu, c2, cfx, cfy, r)
+    c_t, c_w = _edge_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t + 0.5 * h * b_t, th + 0.5 * h * b_w, phi,
+                            side, mu, c2, cfx, cfy, r)
+    d_t, d_w = _edge_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t + h * c_t, th + h * c_w, phi,
+                            side, mu, c2, cfx, cfy, r)
     t1 = t + h * (a_t + 2.0 * (b_t + c_t) + d_t) / 6.0
     th1 = th + h * (a_w + 2.0 * (b_w + c_w) + d_w) / 6.0
-    e_t, e_w = _slide_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t1, th1, phi, side_mu, c2, cfx, cfy, r)
+    e_t, e_w = _edge_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t1, th1, phi, side, mu, c2, cfx, cfy, r)
     return t1, th1, h * (d_t - e_t) / 6.0, h * (d_w - e_w) / 6.0
 
 
@@ -298,6 +316,61 @@ def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x,
                     modes[b, k] = NO_CONTACT
                 k += 1
                 continue
+            if exact:
+                # On one edge, sticking or sliding: Runge-Kutta segments in (t, theta) under error control, of
+                # up to EDGE_SEGMENT; if the mode would end within one (a change of mode, the tip leaving, a
+                # corner), a shorter one to just short of where it ends (secant estimate), and the step after
+                # it the closed form (sticking) or the midpoint rule (sliding).
+                edge = -1
+                for i in range(vx.shape[0]):
+                    if enx[i] == nlx and eny[i] == nly:  # an edge contact carries that edge's own normal
+                        edge = i
+                te = 0.0
+                if edge >= 0:
+                    te = ((pcx + cfx - vx[edge]) * ex[edge] + (pcy + cfy - vy[edge]) * ey[edge]) * inv_ll[edge]
+                seg = min(EDGE_SEGMENT, dist - travelled)
+                side = 0 if mode == STICKING else (1 if mode == SLIDING_LEFT else -1)
+                g0 = 0.0
+                # (A point tip sticks at a fixed contact point, where the closed form is exact.)
+                if not short_of_end and edge >= 0 and 0.0 < te < 1.0 and seg > h and (side != 0 or r > 0.0):
+                    g0 = _edge_margin(vx[edge], vy[edge], ex[edge], ey[edge], -enx[edge], -eny[edge], te, th, ux,
+                                      uy, side, m, c2, cfx, cfy)
+                if g0 > EDGE_MARGIN:
+                    phi = math.atan2(uy, ux)
+                    elen = math.sqrt(ex[edge] * ex[edge] + ey[edge] * ey[edge])
+                    g1 = 0.0
+                    shortened = False
+                    for _attempt in range(EDGE_ATTEMPTS):
+                        t1, th1, err_t, err_w = edge_segment(vx[edge], vy[edge], ex[edge], ey[edge], -enx[edge],
+                                                             -eny[edge], inv_ll[edge], te, th, phi, side, m, c2, cfx,
+                                                             cfy, r, seg)
+                        worst = max(abs(err_t) * elen / EDGE_TOL, abs(err_w) / EDGE_TOL_TURN)
+                        g1 = 0.0
+                        if worst > 1.0:  # too long for its accuracy (or stability): the usual step-size rule
+                            seg *= max(0.2, 0.9 * worst ** -0.25)
+                        else:
+                            g1 = _edge_margin(vx[edge], vy[edge], ex[edge], ey[edge], -enx[edge], -eny[edge], t1,
+                                              th1, ux, uy, side, m, c2, cfx, cfy)
+                            if g1 > EDGE_MARGIN:
+                                near_end = shortened
+                                break
+                            seg *= EVENT_UNDERSHOOT * g0 / (g0 - g1)
+                            shortened = True
+                        if seg <= h:
+                            break
+                    if g1 > EDGE_MARGIN:
+                        travelled += seg
+                        th = th1
+                        c, s = math.cos(th), math.sin(th)
+                        # The tip stays on the edge's offset line: the pose follows from t and theta.
+                        lx = vx[edge] + t1 * ex[edge] + r * enx[edge]
+                        ly = vy[edge] + t1 * ey[edge] + r * eny[edge]
+                        tex, tey = sx + travelled * ux, sy + travelled * uy
+                        x, y = tex - (c * lx - s * ly), tey - (s * lx + c * ly)
+                        if record and k < cap:
+                            modes[b, k] = mode
+                        k += 1
+                        continue
             if exact and mode == STICKING:
                 rem = dist - travelled
                 seg, turn = sticking_segment(pcx, pcy, -nlx, -nly, dlx, dly, m, c2, rem, MAX_STICK_TURN)
@@ -324,58 +397,6 @@ def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x,
                     k += 1
                     continue
             if exact and mode != STICKING:
-                # Sliding along one edge: one Runge-Kutta segment of up to SLIDE_SEGMENT; if the slide
-                # would end within it (a change of mode, the tip leaving, a corner), a second one to just
-                # short of where it ends (secant estimate), and the step after it the midpoint rule.
-                edge = -1
-                for i in range(vx.shape[0]):
-                    if enx[i] == nlx and eny[i] == nly:  # an edge contact carries that edge's own normal
-                        edge = i
-                te = 0.0
-                if edge >= 0:
-                    te = ((pcx + cfx - vx[edge]) * ex[edge] + (pcy + cfy - vy[edge]) * ey[edge]) * inv_ll[edge]
-                seg = min(SLIDE_SEGMENT, dist - travelled)
-                left = mode == SLIDING_LEFT
-                g0 = 0.0
-                if not short_of_end and edge >= 0 and 0.0 < te < 1.0 and seg > h:
-                    g0 = _slide_margin(vx[edge], vy[edge], ex[edge], ey[edge], -enx[edge], -eny[edge], te, th, ux,
-                                       uy, left, m, c2, cfx, cfy)
-                if g0 > SLIDE_MARGIN:
-                    phi = math.atan2(uy, ux)
-                    elen = math.sqrt(ex[edge] * ex[edge] + ey[edge] * ey[edge])
-                    g1 = 0.0
-                    shortened = False
-                    for _attempt in range(SLIDE_ATTEMPTS):
-                        t1, th1, err_t, err_w = sliding_segment(vx[edge], vy[edge], ex[edge], ey[edge], -enx[edge],
-                                                                -eny[edge], inv_ll[edge], te, th, phi,
-                                                                m if left else -m, c2, cfx, cfy, r, seg)
-                        worst = max(abs(err_t) * elen / SLIDE_TOL, abs(err_w) / SLIDE_TOL_TURN)
-                        g1 = 0.0
-                        if worst > 1.0:  # too long for its accuracy (or stability): the usual step-size rule
-                            seg *= max(0.2, 0.9 * worst ** -0.25)
-                        else:
-                            g1 = _slide_margin(vx[edge], vy[edge], ex[edge], ey[edge], -enx[edge], -eny[edge], t1,
-                                               th1, ux, uy, left, m, c2, cfx, cfy)
-                            if g1 > SLIDE_MARGIN:
-                                near_end = shortened
-                                break
-                            seg *= EVENT_UNDERSHOOT * g0 / (g0 - g1)
-                            shortened = True
-                        if seg <= h:
-                            break
-                    if g1 > SLIDE_MARGIN:
-                        travelled += seg
-                        th = th1
-                        c, s = math.cos(th), math.sin(th)
-                        # The tip stays on the edge's offset line: the pose follows from t and theta.
-                        lx = vx[edge] + t1 * ex[edge] + r * enx[edge]
-                        ly = vy[edge] + t1 * ey[edge] + r * eny[edge]
-                        tex, tey = sx + travelled * ux, sy + travelled * uy
-                        x, y = tex - (c * lx - s * ly), tey - (s * lx + c * ly)
-                        if record and k < cap:
-                            modes[b, k] = mode
-                        k += 1
-                        continue
                 # The midpoint rule: the twist of the half-way configuration.
                 gx, gy = x + c * cfx - s * cfy, y + s * cfx + c * cfy
                 ddx, ddy = _se2(0.5 * dx, 0.5 * dy, 0.5 * dth)
