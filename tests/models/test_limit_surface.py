@@ -303,6 +303,24 @@ def test_closed_form_sticking_converges_to_fine_fixed_steps(seed):
     assert pe.mean() <= 1.5 * pf.mean() + 1e-6 and ae.mean() <= 1.5 * af.mean() + 1e-5
 
 
+@pytest.mark.parametrize("seed", [0, 2])
+def test_stiff_turns_of_a_small_torque_ratio_stay_close_to_fine_steps(seed):
+    """Small tau (c of 4-15 mm): the object's turn settles within a few mm of travel, stiff for long
+    Runge-Kutta segments; the exact integration must stay near fine fixed steps over 20 cm pushes."""
+    rng = np.random.default_rng(seed)
+    n = 64
+    box = Polygon.box(0.10, 0.15)
+    starts = np.column_stack([np.full(n, -0.07), rng.uniform(-0.06, 0.06, n)])
+    params = PhysicalParams(np.full(n, 0.4), rng.uniform(0.1, 0.8, n), rng.uniform(0.05, 0.2, n), np.full(n, 0.2),
+                            rng.uniform(-0.01, 0.01, n), rng.uniform(-0.01, 0.01, n))
+    args = (box, np.zeros((n, 3)), starts, rng.uniform(-0.5, 0.5, n), np.full(n, 0.2), params, R_TIP)
+    fine = LimitSurfaceModel(step=0.0001, exact=False, torque_from="tau").rollout(*args).poses
+    fixed = LimitSurfaceModel(exact=False, torque_from="tau").rollout(*args).poses
+    exact = LimitSurfaceModel(torque_from="tau").rollout(*args).poses
+    err = [np.hypot(*(p[:, :2] - fine[:, :2]).T) for p in (exact, fixed)]
+    assert err[0].mean() < 5 * err[1].mean() and err[0].mean() < 5e-4
+
+
 def test_closed_form_sticking_of_a_point_pusher_is_one_segment_and_matches_fine_steps():
     # r = 0, high friction, off-centre: the contact sticks and the object turns towards the push line.
     box = Polygon.box(0.10, 0.10)
