@@ -20,18 +20,19 @@ from pushlab.geometry import Pose, wrap_angle
 from pushlab.world import World
 
 
-def measure(n: int, seed: int, material: str = "paper") -> np.ndarray:
-    """Errors (n, 3): perceived minus true pose (m, m, rad), world frame."""
+def measure(n: int, seed: int, material: str = "paper") -> tuple[np.ndarray, np.ndarray]:
+    """Errors (n, 3): perceived minus true pose (m, m, rad), world frame; and the true poses (n, 3)."""
     rng = np.random.default_rng(seed)
     world = World(material=material, seed=seed, perception="laser", actuation_noise=False)
-    errors = []
+    errors, truths = [], []
     for _ in range(n):
         pose = Pose(rng.uniform(-0.01, 0.22), rng.uniform(-0.03, 0.03), rng.uniform(-1, 1) * math.radians(20))
         world.reset(pose)
         world._estimate = Pose(pose.x - 0.04, pose.y, pose.theta + rng.choice([-1, 1]) * math.radians(3))
         seen, true = world.observe(), world.true_pose()
         errors.append([seen.x - true.x, seen.y - true.y, float(wrap_angle(seen.theta - true.theta))])
-    return np.array(errors)
+        truths.append(true.as_array())
+    return np.array(errors), np.array(truths)
 
 
 def main() -> None:
@@ -39,7 +40,12 @@ def main() -> None:
     ap.add_argument("--n", type=int, default=200)
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args()
-    err = measure(args.n, args.seed)
+    err, truth = measure(args.n, args.seed)
+    gain = np.polyfit(truth[:, 2], err[:, 2], 1)[0]
+    # The heading error grows with the heading: seen theta ~ (1 + slope) theta; the rest is noise.
+    err = err.copy()
+    err[:, 2] -= gain * truth[:, 2]
+    print(f"heading gain (seen theta / true theta): {1.0 + gain:.3f}; the figures below are after it")
     for name, col, unit, k in (("x", 0, "mm", 1000), ("y", 1, "mm", 1000), ("theta", 2, "deg", 180 / math.pi)):
         e = err[:, col]
         nu, _, scale = stats.t.fit(e, floc=0.0)

@@ -34,6 +34,7 @@ from pushlab.experiments.config import (
 )
 from pushlab.experiments.runner import run_campaign
 from pushlab.experiments.store import ResultStore
+from pushlab.models.threads import parse_threads
 from pushlab.planner import LOOKAHEADS
 
 HELP = "Run the thesis Chapter 4 campaign (methods x costs x materials, plus the baseline) into SQLite."
@@ -45,6 +46,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--workers", default=None, help="local worker processes (default: the number of cores)")
     parser.add_argument("--dask", default=None, metavar="ADDRESS",
                         help="run on this Dask scheduler instead (default: local processes)")
+    parser.add_argument("--threads", default="1", help="threads per worker for the planner's rollouts (default 1)")
     parser.add_argument("--resume", action="store_true", help="continue an existing store, skipping finished trials")
     parser.add_argument("--seed", default="0", help="campaign seed (default 0)")
     parser.add_argument("--materials", default=",".join(MATERIALS), help=f"subset of {','.join(MATERIALS)}")
@@ -84,13 +86,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-progress", action="store_true", help=argparse.SUPPRESS)
 
 
-def _int(text: str, what: str, low: int) -> int:
+# Upper bounds: a campaign's trial list, each planning batch and the worker pool are sized by these.
+MAX_TRIALS, MAX_SAMPLES, MAX_PUSHES, MAX_WORKERS = 10_000, 10_000, 1_000, 256
+
+
+def _int(text: str, what: str, low: int, high: int | None = None) -> int:
     try:
         value = int(text)
     except (TypeError, ValueError):
         raise PushlabError(f"malformed integer {text!r} for {what}") from None
-    if value < low:
-        raise PushlabError(f"{what} must be at least {low}, got {value}")
+    if value < low or (high is not None and value > high):
+        allowed = f"at least {low}" if high is None else f"between {low} and {high}"
+        raise PushlabError(f"{what} must be {allowed}, got {value}")
     return value
 
 
@@ -103,15 +110,15 @@ def config_from_args(args) -> CampaignConfig:
         materials=parse_names(args.materials, "material", MATERIALS),
         methods=parse_names(args.methods, "method", METHODS),
         costs=parse_names(args.costs, "cost", COSTS),
-        trials=_int(args.trials, "--trials", 1),
+        trials=_int(args.trials, "--trials", 1, MAX_TRIALS),
         seed=_int(args.seed, "--seed", 0),
         pusher=args.pusher,
         cof_offsets=offsets,
         push_distance_sets=parse_push_distances(args.push_distances),
         world=args.world,
         perception=args.perception,
-        samples=_int(args.samples, "--samples", 1),
-        max_pushes=_int(args.max_pushes, "--max-pushes", 1),
+        samples=_int(args.samples, "--samples", 1, MAX_SAMPLES),
+        max_pushes=_int(args.max_pushes, "--max-pushes", 1, MAX_PUSHES),
         calibration_offsets=calibration,
         model=planning_model(args.model, args.estimator),
         estimator=args.estimator,
@@ -133,7 +140,8 @@ def _goal(args) -> tuple[float, float, float]:
 
 def run(args) -> int:
     config = config_from_args(args)
-    workers = _int(args.workers, "--workers", 1) if args.workers is not None else (os.cpu_count() or 1)
+    workers = _int(args.workers, "--workers", 1, MAX_WORKERS) if args.workers is not None else (os.cpu_count() or 1)
+    threads = parse_threads(args.threads)
     argv = getattr(args, "argv", sys.argv[1:])
     out = Path(args.out)
     fresh = not out.exists()
@@ -141,7 +149,8 @@ def run(args) -> int:
     try:
         store.claim_campaign({**config.__dict__, "argv": argv})
         t0 = time.perf_counter()
-        counts = run_campaign(config, store, workers=workers, dask_address=args.dask, progress=not args.no_progress)
+        counts = run_campaign(config, store, workers=workers, dask_address=args.dask, progress=not args.no_progress,
+                              threads=threads)
         wall = time.perf_counter() - t0
     except KeyboardInterrupt:
         stored = len(store.done_keys())

@@ -17,7 +17,8 @@ so c = tau R.
 Reading of the integration (one line each, as DESIGN.md asks):
 - The tip moves in steps of `step` (m); the contact mode is re-decided every step. With
   `exact` (the default) a sticking contact is instead one closed-form segment until the
-  tip's motion leaves the motion cone (`pushlab.models.limit_surface_kernel`).
+  tip's motion leaves the motion cone, and a contact sliding along one edge is integrated
+  in its own two coordinates by Runge-Kutta segments (`pushlab.models.limit_surface_kernel`).
 - Before contact the object does not move; the moment of contact is found exactly.
 - Contact point: the nearest boundary point to the tip centre; the normal turns
   continuously around a vertex (the disc rolls round the corner onto the next edge).
@@ -76,24 +77,45 @@ def torque_ratio(support: np.ndarray, cof: np.ndarray, pressure=None) -> np.ndar
     a = support[None, :, :] - cof[:, None, :]  # (B, V, 2)
     b = np.roll(support, -1, axis=0)[None, :, :] - cof[:, None, :]
     area2 = _cross(a, b)  # (B, V) twice the signed triangle areas
-    edge_pt = a[:, :, None, :] + t_nodes[None, None, :, None] * (b - a)[:, :, None, :]  # (B, V, T, 2)
+    # The edge's quadrature points a + t (b - a), x and y apart (B, V, T): a third of the time of (B, V, T, 2).
+    edge_x = a[:, :, None, 0] + t_nodes * (b - a)[:, :, None, 0]
+    edge_y = a[:, :, None, 1] + t_nodes * (b - a)[:, :, None, 1]
+    edge_r = np.sqrt(edge_x * edge_x + edge_y * edge_y)
     if pressure is None:
         # p = 1: the radial integral of s^2 is 1/3 and of s is 1/2, in closed form.
-        radial = np.linalg.norm(edge_pt, axis=-1) @ t_w  # (B, V)
+        radial = edge_r @ t_w  # (B, V)
         num = np.sum(area2 * radial, axis=1) / 3.0
         den = np.sum(area2, axis=1) / 2.0
     else:
+        edge_pt = np.stack([edge_x, edge_y], axis=-1)  # (B, V, T, 2)
         pts = cof[:, None, None, None, :] + s_nodes[None, None, None, :, None] * edge_pt[:, :, :, None, :]
         p = np.asarray(pressure(pts), float)  # (B, V, T, S)
         if np.any(p < 0) or not np.all(np.isfinite(p)):
             raise PushlabError("pressure must be finite and >= 0 over the support")
-        r = s_nodes[None, None, None, :] * np.linalg.norm(edge_pt, axis=-1)[..., None]
+        r = s_nodes[None, None, None, :] * edge_r[..., None]
         w = t_w[:, None] * (s_w * s_nodes)[None, :]  # Jacobian s
         num = np.sum(area2 * np.einsum("bvts,ts->bv", p * r, w), axis=1)
         den = np.sum(area2 * np.einsum("bvts,ts->bv", p, w), axis=1)
     if np.any(np.abs(den) <= 0):
         raise PushlabError("the support carries no pressure: the limit surface is undefined")
     return num / den
+
+
+def _distinct_points(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The distinct rows (U, 2) of points (B, 2) and the index (B,) of each row among them.
+
+    As complex numbers: a 1-D unique, several times faster than unique(axis=0), same groups. A batch
+    that is one block repeated (a planning step: the parameter samples once per candidate) is found
+    first, in O(B), so only the block is sorted."""
+    key = points[:, 0] + 1j * points[:, 1]
+    n = len(key)
+    period = n
+    for p in np.flatnonzero(key[1:] == key[0])[:3] + 1:  # a few candidate periods: where key[0] recurs
+        if n % p == 0 and np.array_equal(key[p:], key[:-p]):
+            period = int(p)
+            break
+    keys, inverse = np.unique(key[:period], return_inverse=True)
+    return np.stack([keys.real, keys.imag], axis=1), np.tile(inverse.reshape(-1), n // period)
 
 
 def _perp(v):
@@ -162,7 +184,8 @@ class LimitSurfaceModel:
     """Batched ellipsoidal limit-surface model (see the module docstring).
 
     step: tip travel per integration step (m) with exact=False; slide_step: tip travel per
-    midpoint-rule sliding step (m) with exact=True; exact: integrate sticking in closed form
+    midpoint-rule sliding step (m) with exact=True (near corners and the ends of slides); exact:
+    integrate sticking in closed form and slides along an edge by Runge-Kutta segments
     (see `limit_surface_kernel`);
     torque_from: "pressure" (c from the pressure over the support, tau ignored) or "tau" (c = tau R); support: optional
     (V, 2) outline carrying the pressure (object frame, m; default the shape itself);
@@ -192,10 +215,8 @@ class LimitSurfaceModel:
             radius = np.max(np.linalg.norm(support[None] - cof[:, None], axis=-1), axis=1)
             return np.asarray(tau, float) * radius
         # The ratio depends only on the COF: compute it once per distinct COF.
-        # (As complex numbers: a 1-D unique, several times faster than unique(axis=0), same groups.)
-        keys, inverse = np.unique(cof[:, 0] + 1j * cof[:, 1], return_inverse=True)
-        unique = np.stack([keys.real, keys.imag], axis=1)
-        return torque_ratio(support, unique, self.pressure)[inverse.reshape(-1)]
+        unique, inverse = _distinct_points(cof)
+        return torque_ratio(support, unique, self.pressure)[inverse]
 
     def _inputs(self, shape: Polygon, poses, starts, directions, distances, params: PhysicalParams,
                 tip_radius: float):
@@ -205,8 +226,8 @@ class LimitSurfaceModel:
                                                            tip_radius)
         n = len(poses)
         params = params.as_arrays(n) if len(params) != n else params
-        cof = np.stack([np.broadcast_to(np.asarray(params.cof_x, float), (n,)),
-                        np.broadcast_to(np.asarray(params.cof_y, float), (n,))], axis=1)
+        cof = np.empty((n, 2))
+        cof[:, 0], cof[:, 1] = params.cof_x, params.cof_y
         c = self.ratio(shape, cof, params.tau)
         if np.any(~np.isfinite(c) | (c <= 0)):
             raise PushlabError("torque ratio must be > 0: tau must be > 0 with torque_from='tau'")
@@ -218,12 +239,13 @@ class LimitSurfaceModel:
         """Push B objects: poses (B, 3) world (m, m, rad), tip starts (B, 2) world m,
         directions (B,) rad, distances (B,) m, params arrays of shape (B,).
 
-        Runs the compiled kernel (`pushlab.models.limit_surface_kernel`): with `exact` (default)
-        sticking is integrated in closed form, sliding by the midpoint rule in steps of
-        `slide_step`; with exact=False it is the fixed-step integration of `rollout_numpy`, to
-        round-off. Modes are recorded one per
-        integration segment (a closed-form sticking segment counts once)."""
+        Runs the compiled kernel (`pushlab.models.limit_surface_kernel`, on `pushlab.models.threads`'s
+        threads): with `exact` (default) sticking is integrated in closed form, sliding along an edge by
+        Runge-Kutta segments (the midpoint rule in steps of `slide_step` near corners and the ends of
+        slides); with exact=False it is the fixed-step integration of `rollout_numpy`, to round-off.
+        Modes are recorded one per integration segment (a closed-form sticking segment counts once)."""
         from pushlab.models.limit_surface_kernel import rollout_batch
+        from pushlab.models.threads import run_chunked
 
         poses, starts, directions, distances, cof, c, mu = self._inputs(
             shape, poses, starts, directions, distances, params, tip_radius)
@@ -234,13 +256,18 @@ class LimitSurfaceModel:
         finest = min(self.step, self.slide_step)
         cap = 2 * int(np.ceil(np.max(distances, initial=0.0) / finest)) + 6 if record_modes else 0
         modes = np.full((n, cap), -1, dtype=np.int64)
-        unfinished = rollout_batch(
-            np.ascontiguousarray(shape.vertices, dtype=float), np.ascontiguousarray(poses),
-            np.ascontiguousarray(starts), np.ascontiguousarray(directions), np.ascontiguousarray(distances),
-            np.ascontiguousarray(mu), np.ascontiguousarray(c), np.ascontiguousarray(cof[:, 0]),
-            np.ascontiguousarray(cof[:, 1]), float(tip_radius), float(self.step), float(self.slide_step),
-            bool(self.exact), CONTACT_TOL,
-            SLIP_RULE_FRACTION, out, slips, modes, n_modes, bool(record_modes))
+        verts = np.ascontiguousarray(shape.vertices, dtype=float)
+        poses, starts, directions, distances, mu, c = (np.ascontiguousarray(a) for a in
+                                                       (poses, starts, directions, distances, mu, c))
+        cof_x, cof_y = np.ascontiguousarray(cof[:, 0]), np.ascontiguousarray(cof[:, 1])
+
+        def push(lo, hi):
+            return rollout_batch(verts, poses[lo:hi], starts[lo:hi], directions[lo:hi], distances[lo:hi], mu[lo:hi],
+                                 c[lo:hi], cof_x[lo:hi], cof_y[lo:hi], float(tip_radius), float(self.step),
+                                 float(self.slide_step), bool(self.exact), CONTACT_TOL, SLIP_RULE_FRACTION,
+                                 out[lo:hi], slips[lo:hi], modes[lo:hi], n_modes[lo:hi], bool(record_modes))
+
+        unfinished = sum(run_chunked(n, push))
         if unfinished:
             raise PushlabError("limit-surface integration did not finish: step too small for the push")
         if record_modes:
