@@ -162,7 +162,12 @@ def test_rollout_flags_pushes_that_start_inside(model):
     assert out.starts_inside.tolist() == [False, False, True]
 
 
-@pytest.mark.parametrize("shape", [BOX, Polygon([[-0.04, -0.03], [0.06, -0.02], [0.0, 0.05]])], ids=["box", "triangle"])
+U_SHAPE = Polygon([[-0.05, -0.05], [0.05, -0.05], [0.05, -0.01], [0, -0.01], [0, 0.01], [0.05, 0.01], [0.05, 0.05],
+                   [-0.05, 0.05]])  # m, a 2 cm slot: inside its walls a point lies far beyond the slot bottom's line
+
+
+@pytest.mark.parametrize("shape", [BOX, Polygon([[-0.04, -0.03], [0.06, -0.02], [0.0, 0.05]]), U_SHAPE],
+                         ids=["box", "triangle", "u"])
 @pytest.mark.parametrize("tip_radius", [0.0, 0.005, 0.02])
 def test_starts_inside_agrees_with_the_exact_signed_distance(shape, tip_radius):
     from pushlab.models.base import START_INSIDE_TOL, starts_inside

@@ -141,9 +141,11 @@ def starts_inside(shape: Polygon, poses: np.ndarray, starts: np.ndarray, tip_rad
     local = np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], axis=1)
     # The largest distance beyond an edge's line is the signed distance inside the convex outline and a
     # lower bound outside it: only the few starts within a tip radius of the outline need the exact one.
+    # (Inside a non-convex outline a point can lie far beyond a concave edge's line: there every start
+    # beyond some edge's line needs the exact distance.)
     beyond = np.max(local @ shape.normals.T - np.sum(shape.normals * shape.vertices, axis=1), axis=1)
     inside = beyond < tip_radius - START_INSIDE_TOL
-    near = np.nonzero(inside & (beyond >= 0.0))[0]
+    near = np.nonzero((inside | (not shape.is_convex)) & (beyond >= 0.0))[0]
     inside[near] = np.asarray(shape.signed_distance(local[near])) < tip_radius - START_INSIDE_TOL
     return inside
 
