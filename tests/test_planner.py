@@ -95,10 +95,10 @@ TURN = Pose(0.10, 0.10, math.radians(90))
 
 def test_auto_rules_keep_the_thesis_far_edge_without_a_turn_and_use_every_edge_for_one():
     straight = Planner(BOX, PRIOR, PlannerConfig(samples=5), rng=np.random.default_rng(0))
-    assert straight.edge_rule(Pose(0, 0, 0), GOAL) == "far" and not straight.looks_ahead(Pose(0, 0, 0), GOAL)
+    assert straight.edge_rule(Pose(0, 0, 0), GOAL) == "far" and not straight.looks_ahead()
     turning = Planner(BOX, PRIOR, PlannerConfig(samples=5), rng=np.random.default_rng(0))
     cands = turning.candidates(Pose(0, 0, 0), TURN)
-    assert turning.looks_ahead(Pose(0, 0, 0), TURN)
+    assert not turning.looks_ahead() and Planner(BOX, PRIOR, PlannerConfig(lookahead="two")).looks_ahead()
     assert {c.edge for c in cands} == {0, 1, 2, 3} and len(cands) == 400
     # A half turn of the box is no turn at all: its outline maps onto itself.
     assert Planner(BOX, PRIOR).edge_rule(Pose(0, 0, 0), Pose(0.2, 0, math.pi)) == "far"

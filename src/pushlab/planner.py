@@ -19,10 +19,13 @@ Beyond the thesis, for any outline and goals that turn the object:
   of the first lookahead_samples samples' own predicted pose with the same sample (one
   batched call); a first push is scored by its best two-push expected cost, or by its
   own when that alone already ends within LOOKAHEAD_DONE of the goal.
-- "auto" (the default of both): when the goal needs turning (its heading differs from
-  the start's by more than TURN_THRESHOLD modulo the object's symmetry), edges "all"
-  and look-ahead "two"; otherwise the thesis's far edge and one push ahead, so Chapter
-  4's task (no turn) plans as the thesis does. Decided at the first plan of an experiment.
+- edges "auto" (the default): when the goal needs turning (its heading differs from
+  the start's by more than TURN_THRESHOLD modulo the object's symmetry), edges "all",
+  otherwise the thesis's far edge, so Chapter 4's task (no turn) plans as the thesis
+  does (decided at the first plan of an experiment). Look-ahead is greedy by default: on
+  the turn task (12 shapes x 5 trials, MuJoCo) two pushes ahead did not pay (80 % of
+  trials truly within 0.03 in 8.0 pushes against greedy's 82 % in 7.4, at 1.3-2.3 x
+  the planning time; README), so "two" is there to ask for.
 - an outline of more than PLAN_MAX_VERTICES vertices is planned on its simplification to
   within PLAN_OUTLINE_TOLERANCE (butter 636 -> 44 edges: the kernels loop over edges).
 - costs compare headings modulo the object's rotational symmetry.
@@ -54,7 +57,7 @@ from pushlab.push import APPROACH_CLEARANCE, DEFAULT_TIP_RADIUS, Push
 
 METHODS = ("sampling", "mean", "belief")
 EDGE_RULES = ("auto", "far", "all")
-LOOKAHEADS = ("auto", "greedy", "two")
+LOOKAHEADS = ("greedy", "two")
 TURN_THRESHOLD = math.radians(10.0)  # rad: a goal this far from the start's heading needs turning
 LOOKAHEAD_DONE = 0.03  # a first push expected to end this close (the loop's tolerance) needs no second
 PLAN_MAX_VERTICES = 40
@@ -93,7 +96,7 @@ def edge_pushes_to_world(shape: Polygon, pose: Pose, pushes: list[EdgePush], tip
 @dataclass
 class PlannerConfig:
     """Settings of the planner; defaults are those of thesis 4.1.3. Beyond it (module docstring): edges
-    "auto" | "far" | "all" (candidate contacts), lookahead "auto" | "greedy" | "two" (two-push sequences over
+    "auto" | "far" | "all" (candidate contacts), lookahead "greedy" | "two" (two-push sequences over
     the num_lookahead best first pushes, lookahead_samples samples each)."""
 
     num_locations: int = 10
@@ -107,7 +110,7 @@ class PlannerConfig:
     tip_radius: float = DEFAULT_TIP_RADIUS
     reuse_last: bool = True
     edges: str = "auto"
-    lookahead: str = "auto"
+    lookahead: str = "greedy"
     num_lookahead: int = 12
     lookahead_samples: int = 10
 
@@ -169,7 +172,7 @@ class Planner:
         self.cost = get_cost(self.config.cost)
         self.candidate_filter = candidate_filter
         self.last_best: EdgePush | None = None
-        self.turning: bool | None = None  # the "auto" rules' decision for this experiment
+        self.turning: bool | None = None  # the "auto" edge rule's decision for this experiment
 
     def parameter_samples(self) -> PhysicalParams:
         """The prior's samples ("sampling") or its mean ("mean")."""
@@ -189,7 +192,7 @@ class Planner:
         return BeliefSamples(np.tile(pose.as_array(), (n, 1)), params, np.zeros((n, 2)))
 
     def _needs_turning(self, pose: Pose, goal: Pose) -> bool:
-        """The "auto" rules' test, made at the experiment's first plan: does the goal turn the object?"""
+        """The "auto" edge rule's test, made at the experiment's first plan: does the goal turn the object?"""
         if self.turning is None:
             turn = angle_difference(goal.theta - pose.theta, self.shape.symmetry_order)
             self.turning = bool(abs(turn) > TURN_THRESHOLD)
@@ -201,10 +204,9 @@ class Planner:
             return self.config.edges
         return "all" if self._needs_turning(pose, goal) else "far"
 
-    def looks_ahead(self, pose: Pose, goal: Pose) -> bool:
-        if self.config.lookahead != "auto":
-            return self.config.lookahead == "two"
-        return self._needs_turning(pose, goal)
+    def looks_ahead(self) -> bool:
+        """Whether to score first pushes by two-push sequences (lookahead "two", module docstring)."""
+        return self.config.lookahead == "two"
 
     def _angles(self) -> np.ndarray:
         cfg = self.config
@@ -275,7 +277,7 @@ class Planner:
         finals = out.poses.reshape(n_c, n_s, 3)
         costs = self.cost(finals, goal.as_array(), self.shape.symmetry_order).mean(axis=1)
         best = int(np.argmin(costs))
-        if self.looks_ahead(pose, goal):
+        if self.looks_ahead():
             best = self._best_of_two(goal, costs, finals, samples, self.edge_rule(pose, goal))
         self.last_best = cands[best]
         push = cands[best].to_world(self.shape, pose, self.config.tip_radius)
@@ -315,7 +317,7 @@ class Planner:
         return int(firsts[int(np.argmin(value))])
 
     def reset(self) -> None:
-        """Forget the last best push and the "auto" rules' decision (a new experiment)."""
+        """Forget the last best push and the "auto" edge rule's decision (a new experiment)."""
         self.last_best = None
         self.turning = None
 

@@ -73,9 +73,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "(default thesis)")
     parser.add_argument("--goal", default=None, metavar="X,Y,THETA_DEG",
                         help=f"goal pose (m, m, degrees) instead of a --task; {WORKSPACE_TEXT}")
-    parser.add_argument("--lookahead", default="auto", choices=LOOKAHEADS,
-                        help="greedy: one push ahead; two: two-push sequences; auto: two when the goal turns the "
-                             "object (default auto)")
+    parser.add_argument("--lookahead", default="greedy", choices=LOOKAHEADS,
+                        help="greedy: one push ahead (default); two: two-push sequences")
     parser.add_argument("--push-distances", default="0.04", metavar="D[,D...]",
                         help="push distances in m (5.2.2): one cell per item; '+' joins a candidate list")
     # Hidden: test and quick-run settings (they are part of the configuration hash).

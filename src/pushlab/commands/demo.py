@@ -60,8 +60,8 @@ def add_arguments(p) -> None:
     p.add_argument("--threads", default="1", help="threads for the planner's rollouts (default 1; same plan for any)")
     p.add_argument("--material", default="paper", help=f"box bottom: {', '.join(MATERIALS)} (default paper)")
     add_shape_arguments(p, default=DEFAULT_SHAPE)
-    p.add_argument("--lookahead", default="auto", choices=LOOKAHEADS,
-                   help="greedy: one push ahead; two: two-push sequences; auto: two when the goal turns the object")
+    p.add_argument("--lookahead", default="greedy", choices=LOOKAHEADS,
+                   help="greedy: one push ahead (default); two: two-push sequences")
     p.add_argument("--goal", default=None, metavar="X,Y,THETA_DEG",
                    help=f"goal pose (m, m, degrees; default {GOAL_TEXT}); {WORKSPACE_TEXT}")
     p.add_argument("--pusher", default="tip", choices=("tip", "panda"), help="kinematic tip or the Panda arm")

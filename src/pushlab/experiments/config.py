@@ -88,7 +88,7 @@ class Cell:
     shape: str = DEFAULT_SHAPE
     outline: tuple[tuple[float, float], ...] = ()  # the shape's vertices (object frame, m); () for the default
     goal: tuple[float, float, float] = TASKS["thesis"]
-    lookahead: str = "auto"  # the planner's look-ahead (pushlab.planner.LOOKAHEADS)
+    lookahead: str = "greedy"  # the planner's look-ahead (pushlab.planner.LOOKAHEADS)
 
     def grid_values(self) -> dict:
         """The values that name the cell within a campaign (no seed, no campaign-wide settings)."""
@@ -115,7 +115,7 @@ class Cell:
         d["outline"] = [list(v) for v in self.outline]
         # The default shape and goal stay out of the dict, so Chapter 4's cells keep their hashes.
         for name, default in (("shape", DEFAULT_SHAPE), ("outline", []), ("goal", list(TASKS["thesis"])),
-                              ("lookahead", "auto")):
+                              ("lookahead", "greedy")):
             if d[name] == default:
                 del d[name]
         return d
@@ -182,7 +182,7 @@ class CampaignConfig:
     # (shape text, its vertices (object frame, m)), one cell each; () vertices for the default box
     shapes: tuple[tuple[str, tuple[tuple[float, float], ...]], ...] = ((DEFAULT_SHAPE, ()),)
     goal: tuple[float, float, float] = TASKS["thesis"]
-    lookahead: str = "auto"
+    lookahead: str = "greedy"
 
     def __post_init__(self):
         _check_names("material", self.materials, MATERIALS)
