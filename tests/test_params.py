@@ -1,5 +1,7 @@
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from pushlab.errors import PushlabError
 from pushlab.params import PARAM_NAMES, ParamPrior, PhysicalParams, parse_params
@@ -44,3 +46,16 @@ def test_parse_params_and_refusals():
         PhysicalParams(0.3, 0.5, 0.5, -0.2, 0.0, 0.0)
     with pytest.raises(PushlabError, match="kind"):
         ParamPrior.table_4_2(0.1, "cauchy")
+
+
+@given(st.floats(0.0, 1.5), st.floats(0.0, 1.0), st.floats(-0.004, 0.004))
+@settings(max_examples=60, deadline=None)
+def test_a_prior_centred_on_fitted_values_keeps_its_widths_and_physical_ranges(mu_p, tau, cof_x):
+    prior = ParamPrior.table_4_2(0.10)
+    moved = prior.centred_on({"mu_p": mu_p, "tau": tau, "cof_x": cof_x})
+    assert float(moved.mean().cof_x) == pytest.approx(cof_x)
+    assert float(moved.high.cof_x - moved.low.cof_x) == pytest.approx(float(prior.high.cof_x - prior.low.cof_x))
+    assert moved.low.mu_p >= 0.0 and moved.low.tau >= 0.0 and moved.high.tau <= 1.0
+    if mu_p >= 0.2:  # the interval fits above 0: centred exactly
+        assert float(moved.mean().mu_p) == pytest.approx(mu_p)
+    assert moved.low.mu_s == prior.low.mu_s and moved.high.mass == prior.high.mass  # others untouched

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from pushlab.errors import PushlabError
-from pushlab.params import PhysicalParams
+from pushlab.params import ParamPrior, PhysicalParams
 
 FIT_NAMES = ("mu_p", "tau", "cof_x", "cof_y")  # the fitted PhysicalParams fields
 DEFAULT_TRAIN_PUSHES = 100  # the learning curve flattens by 100 pushes (README)
@@ -59,6 +59,28 @@ def fitted_params(path, base: PhysicalParams) -> PhysicalParams:
     """`base` (e.g. a prior's mean) with the fitted fields of the file at `path` put in; use it as the
     planner's prior centre or as `predict`'s parameters."""
     return base.with_values(**read_fitted(path)["params"])
+
+
+def read_fitted_for(path, shapes) -> dict[str, float]:
+    """The fitted parameters of the file at `path`, refused unless every shape name in `shapes` is the
+    fitted object's (its centre of friction is in that outline's frame)."""
+    doc = read_fitted(path)
+    other = sorted({str(s) for s in shapes} - {str(doc.get("shape"))})
+    if other:
+        raise PushlabError(f"{path} fits the object {doc.get('shape')!r}, but the shape pushed is "
+                           f"{', '.join(map(repr, other))}: give --shape {doc.get('shape')}")
+    return doc["params"]
+
+
+def planning_prior_and_model(prior: ParamPrior, model_name: str, fitted: dict[str, float] | None = None):
+    """The planner's (and the filter's) prior and batched model. With `fitted` (the "params" of a
+    fitted-object file, `read_fitted`), the prior's intervals are centred on the fitted values (the
+    planner's belief about the object, not the world's truth) and the model reads tau as the fit did."""
+    from pushlab.models import get_model
+
+    if not fitted:
+        return prior, get_model(model_name)
+    return prior.centred_on(fitted), model_reading_tau(model_name)
 
 
 def fit_object(data_dir, shape: str, model: str = "limit-surface", pushes: int = DEFAULT_TRAIN_PUSHES,

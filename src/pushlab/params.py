@@ -138,6 +138,21 @@ class ParamPrior:
         of its area centroid, W the outline's extent along the object's x (the box's REC_W)."""
         return cls.table_4_2(shape.width, kind, shape.centroid)
 
+    def centred_on(self, values: dict[str, float]) -> ParamPrior:
+        """The same prior with each named parameter's interval moved, width kept, to be centred on its
+        value (for example an object's fitted parameters, `pushlab.fitted`); frictions and tau stay
+        within their physical ranges (>= 0; tau <= 1), which may narrow an interval there."""
+        low, high = {}, {}
+        for name, value in values.items():
+            half = 0.5 * (float(getattr(self.high, name)) - float(getattr(self.low, name)))
+            lo, hi = float(value) - half, float(value) + half
+            if name in ("mu_s", "mu_p", "tau", "mass"):
+                lo = max(lo, 0.0 if name != "mass" else 1e-3)
+            if name == "tau":
+                hi = min(hi, 1.0)
+            low[name], high[name] = lo, max(hi, lo)
+        return replace(self, low=self.low.with_values(**low), high=self.high.with_values(**high))
+
     def mean(self) -> PhysicalParams:
         """The prior's mean (the thesis's "mean" method)."""
         return PhysicalParams(**{n: 0.5 * (getattr(self.low, n) + getattr(self.high, n)) for n in PARAM_NAMES})

@@ -1,10 +1,12 @@
+import argparse
+import json
 import math
 
 import numpy as np
 import pytest
 
 from pushlab.errors import PushlabError
-from pushlab.experiments.config import CampaignConfig, parse_cof_offset, parse_push_distances
+from pushlab.experiments.config import CampaignConfig, Cell, parse_cof_offset, parse_push_distances
 
 
 def test_default_grid_is_the_thesis_grid():
@@ -98,3 +100,21 @@ def test_goals_are_checked_against_the_workspace():
         parse_goal("0.5,0,0")
     with pytest.raises(PushlabError, match="X,Y,THETA_DEG"):
         parse_goal("0.1,0.1")
+
+
+def test_a_fitted_object_centres_the_campaign_prior_and_must_match_the_shape(tmp_path):
+    from pushlab.commands.campaign import add_arguments, config_from_args
+
+    fit = tmp_path / "rect1.json"
+    fit.write_text(json.dumps({"model": "limit-surface", "shape": "rect1",
+                               "params": {"mu_p": 0.14, "tau": 0.5, "cof_x": -0.002, "cof_y": 0.001}}))
+    parser = argparse.ArgumentParser()
+    add_arguments(parser)
+    with pytest.raises(PushlabError, match="give --shape rect1"):
+        config_from_args(parser.parse_args(["--out", "x.sqlite", "--params", str(fit)]))
+    cfg = config_from_args(parser.parse_args(["--out", "x.sqlite", "--params", str(fit), "--shape", "rect1"]))
+    cell = cfg.cells()[0]
+    assert dict(cell.prior_centre) == {"mu_p": 0.14, "tau": 0.5, "cof_x": -0.002, "cof_y": 0.001}
+    assert Cell.from_dict(cell.to_dict()) == cell
+    plain = config_from_args(parser.parse_args(["--out", "x.sqlite", "--shape", "rect1"])).cells()[0]
+    assert plain.hash != cell.hash and plain.trial_seed(0).entropy == cell.trial_seed(0).entropy

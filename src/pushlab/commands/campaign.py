@@ -34,6 +34,7 @@ from pushlab.experiments.config import (
 )
 from pushlab.experiments.runner import run_campaign
 from pushlab.experiments.store import ResultStore
+from pushlab.fitted import read_fitted_for
 from pushlab.models.threads import parse_threads
 from pushlab.planner import LOOKAHEADS
 
@@ -75,6 +76,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help=f"goal pose (m, m, degrees) instead of a --task; {WORKSPACE_TEXT}")
     parser.add_argument("--lookahead", default="greedy", choices=LOOKAHEADS,
                         help="greedy: one push ahead (default); two: two-push sequences")
+    parser.add_argument("--params", default=None, metavar="OBJ.json",
+                        help="a fitted object (`pushlab fit`): the planner's prior is centred on its parameters "
+                             "(its belief; the world keeps its own truth). Default: Table 4.2")
     parser.add_argument("--push-distances", default="0.04", metavar="D[,D...]",
                         help="push distances in m (5.2.2): one cell per item; '+' joins a candidate list")
     # Hidden: test and quick-run settings (they are part of the configuration hash).
@@ -124,6 +128,7 @@ def config_from_args(args) -> CampaignConfig:
         shapes=tuple(dict.fromkeys(resolve_shape(t, args.shapes_file) for t in (args.shape or [DEFAULT_SHAPE]))),
         goal=_goal(args),
         lookahead=args.lookahead,
+        prior_centre=tuple(read_fitted_for(args.params, args.shape or [DEFAULT_SHAPE]).items()) if args.params else (),
     )
 
 

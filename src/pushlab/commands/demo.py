@@ -22,9 +22,9 @@ from pushlab.experiments.config import (
     planning_model,
 )
 from pushlab.experiments.trial import start_pose
+from pushlab.fitted import planning_prior_and_model, read_fitted_for
 from pushlab.geometry import Pose, parse_shape, pose_distance
 from pushlab.loop import PushRecord, run_experiment
-from pushlab.models import get_model
 from pushlab.outputs import check_output_folder
 from pushlab.params import ParamPrior
 from pushlab.planner import LOOKAHEADS, Planner, PlannerConfig
@@ -78,6 +78,9 @@ def add_arguments(p) -> None:
     p.add_argument("--calibration-offset", default="0,0", metavar="DX,DY",
                    help="the pusher lands this far (m, world frame) from where it was commanded, unknown to the "
                         "planner (5.1.2; default 0,0)")
+    p.add_argument("--params", default=None, metavar="OBJ.json",
+                   help="a fitted object (`pushlab fit`): the planner's prior is centred on its parameters "
+                        "(its belief about the object; the world keeps its own truth). Default: Table 4.2")
     p.add_argument("--arm-safe", action="store_true",
                    help="with --pusher panda: reject candidate pushes whose arm motion would touch the box "
                         "elsewhere (5.1.3; about 40 ms per candidate)")
@@ -95,6 +98,7 @@ def run(args) -> int:
         raise PushlabError("--arm-safe needs --pusher panda: the kinematic tip has no arm to check")
     calibration = check_calibration_offset(parse_cof_offset(args.calibration_offset, "--calibration-offset"))
     model = planning_model(args.model, args.estimator)
+    fitted = read_fitted_for(args.params, [args.shape or DEFAULT_SHAPE]) if args.params else None
     out = check_output_folder(args.out)  # before the experiment, not after it
     can_render, render_note = video_available()
     video = args.video and can_render
@@ -109,15 +113,14 @@ def run(args) -> int:
                   perception="laser", actuation_noise=True, pusher=args.pusher, video=video, goal_marker=goal,
                   calibration_offset=calibration, shape=shape)
     start_view = world.render_top() if can_render else None
-    prior = ParamPrior.for_shape(world.shape)
+    prior, planning = planning_prior_and_model(ParamPrior.for_shape(world.shape), model, fitted)
     candidate_filter = ArmSafetyFilter(world.config) if args.arm_safe else None
     planner = Planner(world.shape, prior, PlannerConfig(method=args.method, cost="distance", model=model,
                                                     lookahead=args.lookahead),
-                      rng=np.random.default_rng(plan_seq), candidate_filter=candidate_filter)
+                      rng=np.random.default_rng(plan_seq), model=planning, candidate_filter=candidate_filter)
     estimator = None
     if args.estimator == "filter":
-        estimator = ParticleFilter(world.shape, prior, get_model(model), FilterConfig(),
-                                   np.random.default_rng(filter_seq))
+        estimator = ParticleFilter(world.shape, prior, planning, FilterConfig(), np.random.default_rng(filter_seq))
     print(f"pushlab demo: {args.material} {world.shape.name} ({world.shape.width:.3f} x {world.shape.length:.3f} m), "
           f"pusher {args.pusher}, seed {args.seed}; start ({start.x:.3f}, {start.y:.3f}) m, goal ({goal.x:.2f}, "
           f"{goal.y:.2f}, {math.degrees(goal.theta):.0f} deg); "
@@ -125,7 +128,7 @@ def run(args) -> int:
     print(_HEADER)
     order = world.shape.symmetry_order
     record = run_experiment(world, planner, goal, mean_params=prior.mean(), estimator=estimator,
-                            on_push=lambda i, rec: _print_row(i, rec, goal, order), state_model=get_model(model))
+                            on_push=lambda i, rec: _print_row(i, rec, goal, order), state_model=planning)
     out.mkdir(parents=True, exist_ok=True)
     result = record.to_dict()
     (out / "experiment.json").write_text(json.dumps(result, indent=1))

@@ -89,6 +89,7 @@ class Cell:
     outline: tuple[tuple[float, float], ...] = ()  # the shape's vertices (object frame, m); () for the default
     goal: tuple[float, float, float] = TASKS["thesis"]
     lookahead: str = "greedy"  # the planner's look-ahead (pushlab.planner.LOOKAHEADS)
+    prior_centre: tuple[tuple[str, float], ...] = ()  # a fitted object's (name, value): the prior's centres
 
     def grid_values(self) -> dict:
         """The values that name the cell within a campaign (no seed, no campaign-wide settings)."""
@@ -114,8 +115,9 @@ class Cell:
             d[name] = list(getattr(self, name))
         d["outline"] = [list(v) for v in self.outline]
         # The default shape and goal stay out of the dict, so Chapter 4's cells keep their hashes.
+        d["prior_centre"] = [list(v) for v in self.prior_centre]
         for name, default in (("shape", DEFAULT_SHAPE), ("outline", []), ("goal", list(TASKS["thesis"])),
-                              ("lookahead", "greedy")):
+                              ("lookahead", "greedy"), ("prior_centre", [])):
             if d[name] == default:
                 del d[name]
         return d
@@ -128,6 +130,8 @@ class Cell:
                 d[name] = tuple(float(v) for v in d[name])
         if "outline" in d:
             d["outline"] = tuple(tuple(float(c) for c in v) for v in d["outline"])
+        if "prior_centre" in d:
+            d["prior_centre"] = tuple((str(k), float(v)) for k, v in d["prior_centre"])
         return cls(**d)
 
     @property
@@ -183,6 +187,7 @@ class CampaignConfig:
     shapes: tuple[tuple[str, tuple[tuple[float, float], ...]], ...] = ((DEFAULT_SHAPE, ()),)
     goal: tuple[float, float, float] = TASKS["thesis"]
     lookahead: str = "greedy"
+    prior_centre: tuple[tuple[str, float], ...] = ()
 
     def __post_init__(self):
         _check_names("material", self.materials, MATERIALS)
@@ -215,7 +220,7 @@ class CampaignConfig:
         common = {"pusher": self.pusher, "world": self.world, "perception": self.perception,
                   "samples": self.samples, "max_pushes": self.max_pushes, "seed": self.seed,
                   "model": self.model, "estimator": self.estimator, "goal": tuple(self.goal),
-                  "lookahead": self.lookahead}
+                  "lookahead": self.lookahead, "prior_centre": tuple(self.prior_centre)}
         out = []
         for shape, outline in self.shapes:
             out += self._cells_of_shape({**common, "shape": shape, "outline": tuple(outline)})

@@ -19,9 +19,9 @@ import numpy as np
 from pushlab.estimation import FilterConfig, ParticleFilter
 from pushlab.experiments.config import Cell
 from pushlab.experiments.worlds import make_world, world_truth
+from pushlab.fitted import planning_prior_and_model
 from pushlab.geometry import Pose
 from pushlab.loop import GOAL_TOLERANCE, run_experiment
-from pushlab.models import get_model
 from pushlab.params import ParamPrior
 from pushlab.planner import BaselinePlanner, Planner, PlannerConfig
 
@@ -34,20 +34,21 @@ def start_pose(rng: np.random.Generator) -> Pose:
                 float(rng.uniform(-START_HALF_RANGE[1], START_HALF_RANGE[1])), 0.0)
 
 
-def make_planner(cell: Cell, shape, prior: ParamPrior, rng: np.random.Generator):
+def make_planner(cell: Cell, shape, prior: ParamPrior, model, rng: np.random.Generator):
+    """The cell's planner on `prior` with the batched `model` (the baseline uses neither)."""
     if cell.method == "baseline":
         return BaselinePlanner(shape)
     config = PlannerConfig(method=cell.method, cost=cell.cost, push_distances=tuple(cell.push_distances),
                            samples=cell.samples, model=cell.model, lookahead=cell.lookahead)
-    return Planner(shape, prior, config, rng)
+    return Planner(shape, prior, config, rng, model=model)
 
 
-def make_estimator(cell: Cell, shape, prior: ParamPrior, rng: np.random.Generator) -> ParticleFilter | None:
+def make_estimator(cell: Cell, shape, prior: ParamPrior, model, rng: np.random.Generator) -> ParticleFilter | None:
     """The cell's belief filter (its motion model the planning model), or None for the thesis's loop.
     The baseline never filters: it plans one long push from the scan."""
     if cell.estimator == "none" or cell.method == "baseline":
         return None
-    return ParticleFilter(shape, prior, get_model(cell.model), FilterConfig(), rng)
+    return ParticleFilter(shape, prior, model, FilterConfig(), rng)
 
 
 def run_trial(cell_dict: dict, index: int) -> dict:
@@ -63,11 +64,11 @@ def run_trial(cell_dict: dict, index: int) -> dict:
     start_seq, planner_seq, world_seq, filter_seq = seq.spawn(4)
     start = start_pose(np.random.default_rng(start_seq))
     world, shape = make_world(cell, start, int(world_seq.generate_state(1)[0]))
-    prior = ParamPrior.for_shape(shape)
-    planner = make_planner(cell, shape, prior, np.random.default_rng(planner_seq))
-    estimator = make_estimator(cell, shape, prior, np.random.default_rng(filter_seq))
+    prior, model = planning_prior_and_model(ParamPrior.for_shape(shape), cell.model, dict(cell.prior_centre))
+    planner = make_planner(cell, shape, prior, model, np.random.default_rng(planner_seq))
+    estimator = make_estimator(cell, shape, prior, model, np.random.default_rng(filter_seq))
     record = run_experiment(world, planner, Pose(*cell.goal), mean_params=prior.mean(), max_pushes=cell.max_pushes,
-                            tolerance=GOAL_TOLERANCE, estimator=estimator, state_model=get_model(cell.model))
+                            tolerance=GOAL_TOLERANCE, estimator=estimator, state_model=model)
     return {
         "cell_hash": cell.hash,
         "trial_index": int(index),
