@@ -10,17 +10,15 @@ import sys
 import time
 from pathlib import Path
 
+from pushlab.commands.loop_args import add_loop_arguments
 from pushlab.commands.shape_args import add_shape_arguments
 from pushlab.errors import PushlabError
-from pushlab.estimation import ESTIMATORS
 from pushlab.experiments.config import (
     COSTS,
     DEFAULT_METHODS,
     DEFAULT_SHAPE,
-    FILTER_DEFAULT_MODEL,
     MATERIALS,
     METHODS,
-    PLANNING_MODELS,
     PUSHERS,
     TASKS,
     WORKSPACE_TEXT,
@@ -59,15 +57,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--cof-offset", action="append", default=None, metavar="DX,DY",
                         help="true centre-of-friction offset in m, box frame (5.2.1); repeat for a grid dimension "
                              "(default 0,0)")
-    parser.add_argument("--calibration-offset", action="append", default=None, metavar="DX,DY",
-                        help="the pusher lands this far (m, world frame) from where it was commanded, unknown to "
-                             "the planner (5.1.2; default 0,0); repeat for a grid dimension")
-    parser.add_argument("--estimator", default="none", choices=ESTIMATORS,
-                        help="none: the thesis's loop (plan from the latest scan, stop on one scan); filter: the "
-                             "particle-filter belief over pose, parameters and calibration offset (default none)")
-    parser.add_argument("--model", default=None, choices=PLANNING_MODELS,
-                        help=f"planning (and filtering) model (default thesis; {FILTER_DEFAULT_MODEL} with "
-                             "--estimator filter, the model the filter works best with)")
+    add_loop_arguments(parser, repeat=True)
     add_shape_arguments(parser, repeat=True, default=DEFAULT_SHAPE)
     parser.add_argument("--task", default=None, choices=tuple(TASKS),
                         help="goal preset: thesis (0.20, 0, 0), Chapter 4's; turn (0.10, 0.10, 90 deg) "
@@ -76,9 +66,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help=f"goal pose (m, m, degrees) instead of a --task; {WORKSPACE_TEXT}")
     parser.add_argument("--lookahead", default="greedy", choices=LOOKAHEADS,
                         help="greedy: one push ahead (default); two: two-push sequences")
-    parser.add_argument("--params", default=None, metavar="OBJ.json",
-                        help="a fitted object (`pushlab fit`): the planner's prior is centred on its parameters "
-                             "(its belief; the world keeps its own truth). Default: Table 4.2")
     parser.add_argument("--push-distances", default="0.04", metavar="D[,D...]",
                         help="push distances in m (5.2.2): one cell per item; '+' joins a candidate list")
     # Hidden: test and quick-run settings (they are part of the configuration hash).

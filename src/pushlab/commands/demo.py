@@ -8,14 +8,13 @@ import sys
 
 import numpy as np
 
+from pushlab.commands.loop_args import add_loop_arguments
 from pushlab.commands.shape_args import add_shape_arguments
 from pushlab.errors import PushlabError
-from pushlab.estimation import ESTIMATORS, FilterConfig, ParticleFilter
+from pushlab.estimation import FilterConfig, ParticleFilter
 from pushlab.experiments.config import (
     DEFAULT_SHAPE,
-    FILTER_DEFAULT_MODEL,
     GOAL_TEXT,
-    PLANNING_MODELS,
     WORKSPACE_TEXT,
     parse_cof_offset,
     parse_goal,
@@ -69,18 +68,7 @@ def add_arguments(p) -> None:
     p.add_argument("--method", default="sampling", choices=PLANNER_METHODS,
                    help="sampling: parameter samples from the prior (thesis 3.2.3); mean: the prior's mean; "
                         "belief: joint samples of the posterior, needs --estimator filter (default sampling)")
-    p.add_argument("--estimator", default="none", choices=ESTIMATORS,
-                   help="none: plan from the latest scan and stop on one scan (the thesis's loop); filter: a "
-                        "particle filter over pose, parameters and calibration offset (default none)")
-    p.add_argument("--model", default=None, choices=PLANNING_MODELS,
-                   help=f"planning (and filtering) model (default thesis; {FILTER_DEFAULT_MODEL} with --estimator "
-                        "filter, the model the filter works best with)")
-    p.add_argument("--calibration-offset", default="0,0", metavar="DX,DY",
-                   help="the pusher lands this far (m, world frame) from where it was commanded, unknown to the "
-                        "planner (5.1.2; default 0,0)")
-    p.add_argument("--params", default=None, metavar="OBJ.json",
-                   help="a fitted object (`pushlab fit`): the planner's prior is centred on its parameters "
-                        "(its belief about the object; the world keeps its own truth). Default: Table 4.2")
+    add_loop_arguments(p)
     p.add_argument("--arm-safe", action="store_true",
                    help="with --pusher panda: reject candidate pushes whose arm motion would touch the box "
                         "elsewhere (5.1.3; about 40 ms per candidate)")
@@ -96,7 +84,7 @@ def run(args) -> int:
     set_threads(parse_threads(args.threads))
     if args.arm_safe and args.pusher != "panda":
         raise PushlabError("--arm-safe needs --pusher panda: the kinematic tip has no arm to check")
-    calibration = check_calibration_offset(parse_cof_offset(args.calibration_offset, "--calibration-offset"))
+    calibration = check_calibration_offset(parse_cof_offset(args.calibration_offset or "0,0", "--calibration-offset"))
     model = planning_model(args.model, args.estimator)
     fitted = read_fitted_for(args.params, [args.shape or DEFAULT_SHAPE]) if args.params else None
     out = check_output_folder(args.out)  # before the experiment, not after it
