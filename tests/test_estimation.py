@@ -193,3 +193,12 @@ def test_same_seed_same_belief():
     a = _belief_trial(3)[2].to_dict()
     b = _belief_trial(3)[2].to_dict()
     assert a == b
+
+
+def test_headings_are_compared_modulo_the_symmetry():
+    poses = np.array([[0.0, 0.0, 0.1], [0.0, 0.0, 0.1 + math.pi / 3], [0.0, 0.0, 0.1 + math.pi / 6]])
+    seen = np.array([0.0, 0.0, 0.1])
+    hexagon = TRACKER_ERROR.log_likelihood(poses, seen, order=6)
+    assert hexagon[0] == pytest.approx(hexagon[1]) and hexagon[2] < hexagon[0]
+    plain = TRACKER_ERROR.log_likelihood(poses, seen)
+    assert plain[1] < plain[0]

@@ -15,10 +15,11 @@ was commanded (m, world frame), constant over an experiment, the same quantity a
   |turn|` (rad). A push that would start inside a particle's object is started further back along its
   line, as the real tip runs up to the object from behind its start.
 - Measurement update (`update`): weights times the tracker's error density, independent Student-t per
-  axis (TRACKER_ERROR, measured from the tracker with benchmarks/tracker_error.py: one observe() of 5
-  scans errs by sd 5.0-5.7 mm in x, 15.8-16.2 mm in y, 2.9-3.0 deg in theta, correlations <= 0.14,
-  near-Gaussian tails; nu = 6 gives heavier tails and a 22 % wider spread than measured, so the filter
-  is not overconfident when the scan misses).
+  axis, headings compared modulo the object's rotational symmetry (TRACKER_ERROR, measured from the
+  tracker with benchmarks/tracker_error.py: one observe() of 5 scans errs by sd 5.0-5.7 mm in x,
+  15.8-16.2 mm in y, 2.7-3.0 deg in theta, correlations <= 0.19, near-Gaussian tails; nu = 6 gives
+  heavier tails and a 22 % wider spread than measured, so the filter is not overconfident when the
+  scan misses).
 - Resampling: systematic, when the effective sample size falls below `resample_ess` x N; then the
   parameters and offsets are jittered by the Liu-West kernel (shrink by a = sqrt(1 - h^2) toward the
   weighted mean, add N(0, h^2 var)), which keeps their spread while letting them move, and reflected
@@ -36,7 +37,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from pushlab.errors import PushlabError
-from pushlab.geometry import Polygon, Pose, pose_distance, wrap_angle
+from pushlab.geometry import Polygon, Pose, angle_difference, pose_distance, wrap_angle
 from pushlab.models import PushModel
 from pushlab.params import PARAM_NAMES, ParamPrior, PhysicalParams
 from pushlab.push import DEFAULT_TIP_RADIUS, DIRECTION_NOISE, START_NOISE, Push
@@ -53,10 +54,12 @@ class TrackerErrorModel:
     scale: tuple[float, float, float]
     nu: float = 6.0
 
-    def log_likelihood(self, poses: np.ndarray, seen: np.ndarray) -> np.ndarray:
-        """Log density (up to a constant) of seeing `seen` (3,) when the object is at each of poses (N, 3)."""
+    def log_likelihood(self, poses: np.ndarray, seen: np.ndarray, order: int = 1) -> np.ndarray:
+        """Log density (up to a constant) of seeing `seen` (3,) when the object is at each of poses (N, 3).
+        Headings compare modulo the object's `order`-fold symmetry (the tracker reports any of the
+        equivalent headings; a disc's not at all)."""
         d = np.asarray(seen, float) - poses
-        d[:, 2] = wrap_angle(d[:, 2])
+        d[:, 2] = angle_difference(d[:, 2], order)
         z = d / np.asarray(self.scale)
         return -0.5 * (self.nu + 1.0) * np.sum(np.log1p(z * z / self.nu), axis=1)
 
@@ -189,8 +192,8 @@ class ParticleFilter:
     def update(self, seen: Pose) -> None:
         """Measurement update by the tracker's error model; resample when the sample size falls."""
         self._require_particles()
-        logw = np.log(np.maximum(self.weights, 1e-300)) + self.config.tracker.log_likelihood(self.poses,
-                                                                                             seen.as_array())
+        logw = np.log(np.maximum(self.weights, 1e-300)) + self.config.tracker.log_likelihood(
+            self.poses, seen.as_array(), self.shape.symmetry_order)
         w = np.exp(logw - logw.max())
         self.weights = w / w.sum()
         if self.effective_sample_size() < self.config.resample_ess * len(self.weights):
