@@ -80,3 +80,25 @@ def test_bad_threads_text_is_refused_by_name(text):
     with pytest.raises(PushlabError, match="--threads must be a whole number >= 1"):
         parse_threads(text)
     assert parse_threads("3") == 3
+
+
+def _chunks_in_child(queue):
+    queue.put(run_chunked(4 * MIN_CHUNK, lambda lo, hi: (lo, hi)))
+
+
+def test_a_forked_child_starts_its_own_pool():
+    """A child forked after the parent used its pool (whose threads it does not have) still runs batches."""
+    import multiprocessing
+
+    set_threads(2)
+    assert len(run_chunked(4 * MIN_CHUNK, lambda lo, hi: (lo, hi))) == 2  # the parent's pool exists
+    ctx = multiprocessing.get_context("fork")
+    queue = ctx.Queue()
+    child = ctx.Process(target=_chunks_in_child, args=(queue,))
+    child.start()
+    child.join(120)  # a guard against a hang, not a speed limit
+    if child.is_alive():
+        child.terminate()
+        child.join()
+    assert child.exitcode == 0
+    assert queue.get(timeout=10) == [(0, 2 * MIN_CHUNK), (2 * MIN_CHUNK, 4 * MIN_CHUNK)]

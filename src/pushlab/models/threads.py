@@ -8,6 +8,8 @@ commands set it once, a campaign in each worker process.
 
 from __future__ import annotations
 
+import os
+import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from typing import TypeVar
@@ -21,6 +23,17 @@ T = TypeVar("T")
 
 _threads = 1
 _pool: ThreadPoolExecutor | None = None
+_lock = threading.Lock()  # callers on several threads (a Dask worker's tasks) share one pool
+
+
+def _forget_pool_in_child() -> None:
+    """A forked child has none of the parent's pool threads: it starts its own when it needs one."""
+    global _pool, _lock
+    _pool, _lock = None, threading.Lock()
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_forget_pool_in_child)
 
 
 def set_threads(n: int) -> None:
@@ -28,10 +41,11 @@ def set_threads(n: int) -> None:
     global _threads, _pool
     if isinstance(n, bool) or not isinstance(n, int) or n < 1:
         raise PushlabError(f"--threads must be a whole number >= 1, got {n!r}")
-    if n != _threads and _pool is not None:
-        _pool.shutdown()
-        _pool = None
-    _threads = n
+    with _lock:
+        if n != _threads and _pool is not None:
+            _pool.shutdown()
+            _pool = None
+        _threads = n
 
 
 def get_threads() -> int:
@@ -58,7 +72,9 @@ def run_chunked(n: int, push_chunk: Callable[[int, int], T]) -> list[T]:
     if chunks == 1:
         return [push_chunk(0, n)]
     bounds = [n * i // chunks for i in range(chunks + 1)]
-    if _pool is None:
-        _pool = ThreadPoolExecutor(max_workers=_threads - 1, thread_name_prefix="pushlab-batch")
-    futures = [_pool.submit(push_chunk, lo, hi) for lo, hi in zip(bounds[1:-1], bounds[2:], strict=True)]
+    with _lock:
+        if _pool is None:
+            _pool = ThreadPoolExecutor(max_workers=_threads - 1, thread_name_prefix="pushlab-batch")
+        pool = _pool
+    futures = [pool.submit(push_chunk, lo, hi) for lo, hi in zip(bounds[1:-1], bounds[2:], strict=True)]
     return [push_chunk(bounds[0], bounds[1])] + [f.result() for f in futures]
