@@ -1,3 +1,5 @@
+import math
+
 import numpy as np
 import pytest
 
@@ -50,3 +52,49 @@ def test_parsers():
         parse_push_distances("0.02,0.0x")
     with pytest.raises(PushlabError, match="push distances"):
         CampaignConfig(push_distance_sets=((-0.02,),))
+
+
+def test_common_random_numbers_across_methods_models_and_estimators():
+    plain = CampaignConfig(methods=("sampling", "mean", "baseline")).cells()
+    belief = CampaignConfig(methods=("belief",), estimator="filter", model="limit-surface").cells()
+    paper = [c for c in plain + belief if c.material == "paper"]
+    seeds = {tuple(c.trial_seed(2).generate_state(4)) for c in paper}
+    assert len(seeds) == 1  # every row of a comparison sees the same starts and noise
+    assert len({c.hash for c in paper}) == len(paper)  # while the cells stay distinct
+    moved = CampaignConfig(calibration_offsets=((0.01, 0.0),)).cells()[0]
+    assert tuple(moved.trial_seed(2).generate_state(4)) not in seeds
+
+
+def test_belief_method_needs_the_filter_and_offsets_are_bounded():
+    with pytest.raises(PushlabError, match="estimator filter"):
+        CampaignConfig(methods=("belief",))
+    with pytest.raises(PushlabError, match="calibration offset"):
+        CampaignConfig(calibration_offsets=((0.2, 0.0),))
+    with pytest.raises(PushlabError, match="estimator"):
+        CampaignConfig(estimator="kalman")
+
+
+def test_shapes_are_a_grid_dimension_and_the_default_box_keeps_its_hashes():
+    from pushlab.experiments.config import DEFAULT_SHAPE, TASKS, Cell, resolve_shape
+
+    tri = resolve_shape("polygon:0,0,0.12,0,0,0.12")
+    cfg = CampaignConfig(materials=("paper",), methods=("sampling",), costs=("distance",),
+                         shapes=(resolve_shape(DEFAULT_SHAPE), tri), goal=TASKS["turn"])
+    box_cell, tri_cell = cfg.cells()
+    assert tri_cell.polygon().area == pytest.approx(0.0072) and "polygon" in tri_cell.label()
+    assert box_cell.world_code != tri_cell.world_code
+    # The default shape and goal leave a cell's dict (hash) and seed as they were.
+    plain = Cell("paper", "sampling", "distance")
+    assert "shape" not in plain.to_dict() and "goal" not in plain.to_dict()
+    assert Cell.from_dict(tri_cell.to_dict()) == tri_cell
+    assert box_cell.world_code == plain.world_code
+
+
+def test_goals_are_checked_against_the_workspace():
+    from pushlab.experiments.config import parse_goal
+
+    assert parse_goal("0.10,0.10,90").theta == pytest.approx(math.pi / 2)
+    with pytest.raises(PushlabError, match="outside the workspace"):
+        parse_goal("0.5,0,0")
+    with pytest.raises(PushlabError, match="X,Y,THETA_DEG"):
+        parse_goal("0.1,0.1")

@@ -5,23 +5,37 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shlex
 import sys
 import time
+from pathlib import Path
 
+from pushlab.commands.shape_args import add_shape_arguments
 from pushlab.errors import PushlabError
+from pushlab.estimation import ESTIMATORS
 from pushlab.experiments.config import (
     COSTS,
+    DEFAULT_METHODS,
+    DEFAULT_SHAPE,
+    FILTER_DEFAULT_MODEL,
     MATERIALS,
     METHODS,
+    PLANNING_MODELS,
     PUSHERS,
+    TASKS,
+    WORKSPACE_TEXT,
     CampaignConfig,
     parse_cof_offset,
+    parse_goal,
     parse_names,
     parse_push_distances,
+    planning_model,
+    resolve_shape,
 )
 from pushlab.experiments.runner import run_campaign
 from pushlab.experiments.store import ResultStore
 from pushlab.models.threads import parse_threads
+from pushlab.planner import LOOKAHEADS
 
 HELP = "Run the thesis Chapter 4 campaign (methods x costs x materials, plus the baseline) into SQLite."
 
@@ -30,16 +44,37 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", required=True, help="result store (SQLite); refused if it exists, unless --resume")
     parser.add_argument("--trials", default="10", help="trials per cell (default 10)")
     parser.add_argument("--workers", default=None, help="local worker processes (default: the number of cores)")
-    parser.add_argument("--dask", default=None, metavar="ADDRESS", help="run on this Dask scheduler instead")
+    parser.add_argument("--dask", default=None, metavar="ADDRESS",
+                        help="run on this Dask scheduler instead (default: local processes)")
     parser.add_argument("--threads", default="1", help="threads per worker for the planner's rollouts (default 1)")
     parser.add_argument("--resume", action="store_true", help="continue an existing store, skipping finished trials")
     parser.add_argument("--seed", default="0", help="campaign seed (default 0)")
     parser.add_argument("--materials", default=",".join(MATERIALS), help=f"subset of {','.join(MATERIALS)}")
-    parser.add_argument("--methods", default=",".join(METHODS), help=f"subset of {','.join(METHODS)}")
+    parser.add_argument("--methods", default=",".join(DEFAULT_METHODS),
+                        help=f"subset of {','.join(METHODS)} (default {','.join(DEFAULT_METHODS)}; "
+                             "belief needs --estimator filter)")
     parser.add_argument("--costs", default=",".join(COSTS), help=f"subset of {','.join(COSTS)}")
     parser.add_argument("--pusher", default="tip", help=f"one of {', '.join(PUSHERS)} (default tip)")
     parser.add_argument("--cof-offset", action="append", default=None, metavar="DX,DY",
-                        help="true centre-of-friction offset in m, box frame (5.2.1); repeat for a grid dimension")
+                        help="true centre-of-friction offset in m, box frame (5.2.1); repeat for a grid dimension "
+                             "(default 0,0)")
+    parser.add_argument("--calibration-offset", action="append", default=None, metavar="DX,DY",
+                        help="the pusher lands this far (m, world frame) from where it was commanded, unknown to "
+                             "the planner (5.1.2; default 0,0); repeat for a grid dimension")
+    parser.add_argument("--estimator", default="none", choices=ESTIMATORS,
+                        help="none: the thesis's loop (plan from the latest scan, stop on one scan); filter: the "
+                             "particle-filter belief over pose, parameters and calibration offset (default none)")
+    parser.add_argument("--model", default=None, choices=PLANNING_MODELS,
+                        help=f"planning (and filtering) model (default thesis; {FILTER_DEFAULT_MODEL} with "
+                             "--estimator filter, the model the filter works best with)")
+    add_shape_arguments(parser, repeat=True, default=DEFAULT_SHAPE)
+    parser.add_argument("--task", default=None, choices=tuple(TASKS),
+                        help="goal preset: thesis (0.20, 0, 0), Chapter 4's; turn (0.10, 0.10, 90 deg) "
+                             "(default thesis)")
+    parser.add_argument("--goal", default=None, metavar="X,Y,THETA_DEG",
+                        help=f"goal pose (m, m, degrees) instead of a --task; {WORKSPACE_TEXT}")
+    parser.add_argument("--lookahead", default="greedy", choices=LOOKAHEADS,
+                        help="greedy: one push ahead (default); two: two-push sequences")
     parser.add_argument("--push-distances", default="0.04", metavar="D[,D...]",
                         help="push distances in m (5.2.2): one cell per item; '+' joins a candidate list")
     # Hidden: test and quick-run settings (they are part of the configuration hash).
@@ -50,46 +85,83 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-progress", action="store_true", help=argparse.SUPPRESS)
 
 
-def _int(text: str, what: str, low: int) -> int:
+# Upper bounds: a campaign's trial list, each planning batch and the worker pool are sized by these.
+MAX_TRIALS, MAX_SAMPLES, MAX_PUSHES, MAX_WORKERS = 10_000, 10_000, 1_000, 256
+
+
+def _int(text: str, what: str, low: int, high: int | None = None) -> int:
     try:
         value = int(text)
     except (TypeError, ValueError):
         raise PushlabError(f"malformed integer {text!r} for {what}") from None
-    if value < low:
-        raise PushlabError(f"{what} must be at least {low}, got {value}")
+    if value < low or (high is not None and value > high):
+        allowed = f"at least {low}" if high is None else f"between {low} and {high}"
+        raise PushlabError(f"{what} must be {allowed}, got {value}")
     return value
 
 
 def config_from_args(args) -> CampaignConfig:
     """The campaign configuration named by the arguments; bad input raises PushlabError naming it."""
     offsets = tuple(dict.fromkeys(parse_cof_offset(t) for t in (args.cof_offset or ["0,0"])))
+    calibration = tuple(dict.fromkeys(parse_cof_offset(t, "--calibration-offset")
+                                      for t in (args.calibration_offset or ["0,0"])))
     return CampaignConfig(
         materials=parse_names(args.materials, "material", MATERIALS),
         methods=parse_names(args.methods, "method", METHODS),
         costs=parse_names(args.costs, "cost", COSTS),
-        trials=_int(args.trials, "--trials", 1),
+        trials=_int(args.trials, "--trials", 1, MAX_TRIALS),
         seed=_int(args.seed, "--seed", 0),
         pusher=args.pusher,
         cof_offsets=offsets,
         push_distance_sets=parse_push_distances(args.push_distances),
         world=args.world,
         perception=args.perception,
-        samples=_int(args.samples, "--samples", 1),
-        max_pushes=_int(args.max_pushes, "--max-pushes", 1),
+        samples=_int(args.samples, "--samples", 1, MAX_SAMPLES),
+        max_pushes=_int(args.max_pushes, "--max-pushes", 1, MAX_PUSHES),
+        calibration_offsets=calibration,
+        model=planning_model(args.model, args.estimator),
+        estimator=args.estimator,
+        shapes=tuple(dict.fromkeys(resolve_shape(t, args.shapes_file) for t in (args.shape or [DEFAULT_SHAPE]))),
+        goal=_goal(args),
+        lookahead=args.lookahead,
     )
+
+
+def _goal(args) -> tuple[float, float, float]:
+    """The campaign's goal (m, m, rad): --goal, else the --task preset (thesis by default)."""
+    if args.goal is not None and args.task is not None:
+        raise PushlabError("give --task or --goal, not both")
+    if args.goal is not None:
+        return tuple(float(v) for v in parse_goal(args.goal).as_array())
+    return TASKS[args.task or "thesis"]
+
 
 
 def run(args) -> int:
     config = config_from_args(args)
-    workers = _int(args.workers, "--workers", 1) if args.workers is not None else (os.cpu_count() or 1)
+    workers = _int(args.workers, "--workers", 1, MAX_WORKERS) if args.workers is not None else (os.cpu_count() or 1)
     threads = parse_threads(args.threads)
-    store = ResultStore.create(args.out, resume=args.resume)
+    argv = getattr(args, "argv", sys.argv[1:])
+    out = Path(args.out)
+    fresh = not out.exists()
+    store = ResultStore.create(out, resume=args.resume)
     try:
-        store.set_meta("campaign", {**config.__dict__, "argv": sys.argv[1:]})
+        store.claim_campaign({**config.__dict__, "argv": argv})
         t0 = time.perf_counter()
         counts = run_campaign(config, store, workers=workers, dask_address=args.dask, progress=not args.no_progress,
                               threads=threads)
         wall = time.perf_counter() - t0
+    except KeyboardInterrupt:
+        stored = len(store.done_keys())
+        resume = shlex.join(["pushlab", *argv] + ([] if "--resume" in argv else ["--resume"]))
+        print(f"pushlab campaign: interrupted; {stored} of {len(config.trials_list())} trials are stored in "
+              f"{str(out)!r}. Continue with: {resume}", file=sys.stderr)
+        return 130
+    except PushlabError:
+        if fresh and not store.done_keys():  # a refused run leaves no store behind
+            store.close()
+            out.unlink(missing_ok=True)
+        raise
     finally:
         store.close()
     print(json.dumps({**counts, "wall_s": round(wall, 1), "out": str(args.out)}))

@@ -16,9 +16,10 @@ HELP = "Replay real pushes (MIT push dataset) through the models; report final p
 def add_arguments(p) -> None:
     p.add_argument("--data", required=True, help="the MIT push data folder (holding eval/ and shapes.json)")
     p.add_argument("--model", default="all",
-                   help=f"one of {', '.join(MODEL_NAMES)}, limit-surface-outline (the limit surface against the "
-                        "true, possibly non-convex outline), mujoco (the MuJoCo world on a sample of the box "
-                        "pushes), a comma-separated list of them, or all (default: the models, not mujoco)")
+                   help=f"one of {', '.join(MODEL_NAMES)}, limit-surface-exact (the exact limit surface of "
+                        "uniform pressure; physics-only, unfitted under --fit), mujoco (the MuJoCo world on a "
+                        "sample of the box pushes), a comma-separated list of them, or all (default: the models "
+                        "and limit-surface-exact, not mujoco)")
     p.add_argument("--mujoco-sample", type=int, default=DEFAULT_MUJOCO_SAMPLE,
                    help=f"pushes per shape and speed simulated with --model mujoco (seeded; default "
                         f"{DEFAULT_MUJOCO_SAMPLE})")
@@ -35,6 +36,10 @@ def run(args) -> int:
 
     if args.figure and not args.fit:
         raise PushlabError("--figure draws the learning curve of --fit: add --fit")
+    if args.seed < 0:
+        raise PushlabError(f"--seed must be an integer >= 0, got {args.seed}")
+    if args.mujoco_sample < 1:
+        raise PushlabError(f"--mujoco-sample must be at least 1, got {args.mujoco_sample}")
     allowed = (*EVAL_MODELS, "mujoco")
     if args.model == "all":
         models = list(EVAL_MODELS)

@@ -3,12 +3,18 @@
 Every trial is `run_trial(cell_dict, index)`, a pure function, so where it runs
 never changes its numbers. Results come back to this process, which alone
 writes them to the store, one transaction per trial, as they finish.
+
+Local workers die with this process: they ask Linux for SIGKILL when their
+parent dies (prctl PR_SET_PDEATHSIG), so a `kill -9` of the campaign leaves
+none behind; they ignore Ctrl-C, which this process handles (it stops them).
 """
 
 from __future__ import annotations
 
+import ctypes
 import multiprocessing
 import os
+import signal
 import sys
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -23,7 +29,8 @@ from pushlab.experiments.trial import run_trial
 from pushlab.models.threads import set_threads
 
 # One BLAS/OpenMP thread per worker: the pool is the parallelism (the machine is shared).
-DASK_CONNECT_TIMEOUT = 30.0  # s to reach the scheduler before giving up
+DASK_CONNECT_TIMEOUT = 5.0  # s to reach the scheduler before giving up
+_PR_SET_PDEATHSIG = 1  # from <linux/prctl.h>
 
 _THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS")
 
@@ -44,6 +51,7 @@ def run_campaign(config: CampaignConfig, store: ResultStore, workers: int = 1, d
     done = store.done_keys()
     everything = config.trials_list()
     pending = [(c.to_dict(), i) for c, i in everything if (c.hash, i) not in done]
+    client = _dask_client(dask_address) if dask_address else None  # an unreachable scheduler fails here, first
     bar = tqdm(total=len(everything), initial=len(everything) - len(pending), file=sys.stderr, unit="trial",
                disable=not progress, dynamic_ncols=True, desc="campaign")
     ok = [0, 0]  # successes (true pose <= 0.05), trials finished in this run
@@ -59,8 +67,8 @@ def run_campaign(config: CampaignConfig, store: ResultStore, workers: int = 1, d
             on_result(result)
 
     try:
-        if dask_address:
-            _run_dask(pending, dask_address, finish, threads)
+        if client is not None:
+            _run_dask(pending, client, finish, threads)
         elif workers == 1 or len(pending) <= 1:
             set_threads(threads)
             for cell_dict, index in pending:
@@ -72,19 +80,34 @@ def run_campaign(config: CampaignConfig, store: ResultStore, workers: int = 1, d
     return {"total": len(everything), "skipped": len(everything) - len(pending), "ran": ok[1]}
 
 
+def _worker_init(parent_pid: int, threads: int) -> None:
+    """In each pool worker: die with the parent (even on its kill -9), leave Ctrl-C to the parent, and run
+    the models' batches on `threads` threads."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if sys.platform.startswith("linux"):
+        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    if os.getppid() != parent_pid:  # the parent died before the request took effect
+        os._exit(1)
+    set_threads(threads)
+
+
 def _run_pool(pending, workers: int, finish, threads: int) -> None:
     _single_threaded()
     ctx = multiprocessing.get_context("spawn")  # no forked MuJoCo or thread state
-    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=set_threads,
-                             initargs=(threads,)) as pool:
-        futures = [pool.submit(run_trial, cell_dict, index) for cell_dict, index in pending]
-        try:
-            for fut in as_completed(futures):
-                finish(fut.result())
-        except BaseException:
-            for fut in futures:
-                fut.cancel()
-            raise
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_worker_init,
+                               initargs=(os.getpid(), threads))
+    futures = [pool.submit(run_trial, cell_dict, index) for cell_dict, index in pending]
+    try:
+        for fut in as_completed(futures):
+            finish(fut.result())
+    except BaseException:
+        # Interrupted or failed: stop at once rather than wait for the running trials to finish.
+        running = list((getattr(pool, "_processes", None) or {}).values())  # no public way to stop them
+        for proc in running:
+            proc.kill()
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown()
 
 
 def _trial_on_threads(cell_dict: dict, index: int, threads: int) -> dict:
@@ -93,16 +116,21 @@ def _trial_on_threads(cell_dict: dict, index: int, threads: int) -> dict:
     return run_trial(cell_dict, index)
 
 
-def _run_dask(pending, address: str, finish, threads: int) -> None:
+def _dask_client(address: str):
+    """A client of the Dask scheduler at `address`; PushlabError within DASK_CONNECT_TIMEOUT when none answers."""
     try:
         from distributed import Client
-        from distributed import as_completed as dask_completed
     except ImportError:  # pragma: no cover - distributed is a dependency
         raise PushlabError("--dask needs the 'distributed' package") from None
     try:
-        client = Client(address, timeout=DASK_CONNECT_TIMEOUT)
+        return Client(address, timeout=DASK_CONNECT_TIMEOUT)
     except (OSError, TimeoutError, ValueError) as exc:
         raise PushlabError(f"cannot reach the Dask scheduler at {address!r}: {exc}") from None
+
+
+def _run_dask(pending, client, finish, threads: int) -> None:
+    from distributed import as_completed as dask_completed
+
     try:
         futures = [client.submit(_trial_on_threads, cell_dict, index, threads, pure=False)
                    for cell_dict, index in pending]

@@ -2,9 +2,9 @@
 
 `make_world(cell, start, seed)` returns (world, shape). The ModelWorld's hidden
 truth is the thesis model itself with the material's friction and mass
-(pushlab.world.materials), tau 0.54 for a flat bottom and 1.0 for corner feet
-(the reading of params.py), the centre of friction at the cell's offset (m,
-box frame), and Gaussian perception noise of 5 mm and 2 deg ("laser") or none
+(pushlab.world.materials; the mass by the outline's area), tau 0.54 for a flat bottom and 1.0 for corner feet
+(the reading of params.py), the centre of friction at the area centroid plus the cell's offset (m,
+box frame), the cell's calibration offset, and Gaussian perception noise of 5 mm and 2 deg ("laser") or none
 ("perfect").
 """
 
@@ -15,11 +15,27 @@ import math
 import numpy as np
 
 from pushlab.experiments.config import Cell
-from pushlab.geometry import Polygon, Pose
+from pushlab.geometry import Pose
 
-MODEL_WORLD_BOX = (0.10, 0.15)  # m: footprint along the push (object x) and across (object y)
 MODEL_WORLD_NOISE = (0.005, math.radians(2.0))  # m, rad: perception noise of the "laser" ModelWorld
-TAU_BY_SUPPORT = {"grid": 0.54, "feet": 1.0}
+# tau of each support as measured in the MuJoCo world (tests/world: grid 0.549, corner feet 1.00 of R).
+TAU_BY_SUPPORT = {"grid": 0.549, "feet": 1.0}
+
+
+def world_truth(cell: Cell) -> dict:
+    """The world's true parameters and offsets by the filter's names (pushlab.estimation.STATE_NAMES):
+    the material's friction and mass (its areal density times the outline's area), tau of its support as
+    measured, the centre of friction (m, object frame: the area centroid plus the cell's offset) and the
+    calibration offset (m, world frame)."""
+    from pushlab.world.materials import get_material
+    from pushlab.world.scene import areal_density
+
+    m = get_material(cell.material)
+    shape = cell.polygon()
+    cof = shape.centroid + np.asarray(cell.cof_offset, float)  # the offset is from the area centroid
+    return {"mu_s": m.mu_s, "mu_p": m.mu_p, "tau": TAU_BY_SUPPORT[m.support], "mass": areal_density(m) * shape.area,
+            "cof_x": float(cof[0]), "cof_y": float(cof[1]),
+            "offset_x": cell.calibration_offset[0], "offset_y": cell.calibration_offset[1]}
 
 
 def make_world(cell: Cell, start: Pose, seed: int):
@@ -29,18 +45,19 @@ def make_world(cell: Cell, start: Pose, seed: int):
     from pushlab.world import World  # imported late: MuJoCo is only needed here
 
     world = World(material=cell.material, seed=seed, start_pose=start, perception=cell.perception,
-                  actuation_noise=True, pusher=cell.pusher, cof_offset=tuple(cell.cof_offset))
+                  actuation_noise=True, pusher=cell.pusher, cof_offset=tuple(cell.cof_offset),
+                  calibration_offset=tuple(cell.calibration_offset), shape=cell.polygon())
     return world, world.shape
 
 
 def _model_world(cell: Cell, start: Pose, seed: int):
     from pushlab.loop import ModelWorld
     from pushlab.params import PhysicalParams
-    from pushlab.world.materials import get_material
 
-    m = get_material(cell.material)
-    shape = Polygon.box(*MODEL_WORLD_BOX)
-    truth = PhysicalParams(m.mu_s, m.mu_p, TAU_BY_SUPPORT[m.support], m.mass, cell.cof_offset[0], cell.cof_offset[1])
+    t = world_truth(cell)
+    shape = cell.polygon()
+    truth = PhysicalParams(t["mu_s"], t["mu_p"], t["tau"], t["mass"], t["cof_x"], t["cof_y"])
     sigma_xy, sigma_theta = MODEL_WORLD_NOISE if cell.perception == "laser" else (0.0, 0.0)
-    world = ModelWorld(shape, start, truth, np.random.default_rng(seed), sigma_xy=sigma_xy, sigma_theta=sigma_theta)
+    world = ModelWorld(shape, start, truth, np.random.default_rng(seed), sigma_xy=sigma_xy, sigma_theta=sigma_theta,
+                       calibration_offset=tuple(cell.calibration_offset))
     return world, shape

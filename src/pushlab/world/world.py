@@ -4,29 +4,27 @@ Deterministic for a seed: every random draw (actuation noise, scan phase, pointi
 noise) comes from one `numpy.random.Generator` seeded by `seed`.
 
 Actuation noise (on by default as in the experiments, off in tests): the push
-start gets Gaussian noise of `START_NOISE` m per axis and the direction
+start gets Gaussian noise of `pushlab.push.START_NOISE` m per axis and the direction
 `DIRECTION_NOISE` rad -- the order of a PR2 arm's repeatability under Cartesian
 control of the gripper knuckle.
 """
 
 from __future__ import annotations
 
-import math
 import os
 
 import numpy as np
 
 from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon, Pose
-from pushlab.push import DEFAULT_TIP_RADIUS, Push
+from pushlab.push import DEFAULT_TIP_RADIUS, DIRECTION_NOISE, START_NOISE, Push, check_calibration_offset
 from pushlab.world.pusher import Pusher, TipPusher
 from pushlab.world.scanner import DEFAULT_RANGE_NOISE, LaserScanner
 from pushlab.world.scene import DEFAULT_BOX_SIZE, SceneConfig, build_scene, compile_scene
 from pushlab.world.sim import Sim
 from pushlab.world.tracker import TopFaceTracker
+from pushlab.world.video import add_markers, render_top, with_caption
 
-START_NOISE = 0.002  # m, standard deviation per axis of the push start
-DIRECTION_NOISE = math.radians(1.0)  # rad, standard deviation of the push direction
 SCANS_PER_OBSERVATION = 5  # thesis 4.2 averages five perceived poses
 PERCEPTIONS = ("laser", "perfect")
 ORIGIN = Pose(0.0, 0.0, 0.0)
@@ -55,22 +53,31 @@ class World:
     material: paper | acrylic | cotton | rubber; seed: int; start_pose: world frame
     (m, rad); perception: "laser" (scanner + tracker, 5 scans averaged) or
     "perfect" (the true pose); actuation_noise: bool; tip_radius (m); box_size
-    (width, length, height) in m; support: "grid" | "feet" | None (feet for rubber);
-    cof_offset: centre of friction in the object frame (m); pusher: "tip" or a
-    `Pusher` object; video: record frames for `save_gif`.
+    (width, length, height) in m (only the height when `shape` is given); support: "grid" | "feet" | None
+    (feet for rubber); cof_offset: centre of friction from the outline's area centroid, object frame (m);
+    pusher: "tip" or a `Pusher` object; video: record frames for `save_gif`; calibration_offset: (dx, dy) m,
+    world frame, a constant error of the robot's calibration: every push's whole path lands
+    displaced by it from where it was commanded, unknown to the planner (thesis 5.1.2); shape: the object's
+    outline (a `pushlab.geometry.Polygon`, default the box of box_size); mass: kg (default the material's
+    areal density times the outline's area, see `pushlab.world.scene`);
+    the push number is drawn over each video frame;
+    goal_marker: a pose (world frame) to draw the box's outline at, flat on the table, with
+    lights for the camera (inert: `pushlab.world.video`).
     """
 
     def __init__(self, material: str = "paper", seed: int = 0, start_pose: Pose = ORIGIN,
                  perception: str = "laser", actuation_noise: bool = True, tip_radius: float = DEFAULT_TIP_RADIUS,
                  box_size=DEFAULT_BOX_SIZE, support: str | None = None, cof_offset=(0.0, 0.0),
                  pusher: str | Pusher = "tip", video: bool = False, range_noise: float = DEFAULT_RANGE_NOISE,
-                 grid_n: int = 6):
+                 grid_n: int = 6, calibration_offset=(0.0, 0.0), shape: Polygon | None = None,
+                 mass: float | None = None, goal_marker: Pose | None = None):
         if perception not in PERCEPTIONS:
             raise PushlabError(f"unknown perception {perception!r}: allowed {', '.join(PERCEPTIONS)}")
-        self.config = SceneConfig.make(material, box_size, support, grid_n, cof_offset)
+        self.config = SceneConfig.make(material, box_size, support, grid_n, cof_offset, shape, mass)
+        self.calibration_offset = check_calibration_offset(calibration_offset)
         if pusher == "tip":
             pusher = TipPusher(tip_radius)
-        elif pusher == "panda":  # the Franka Panda arm (pushlab.world.panda), issue 5
+        elif pusher == "panda":  # the Franka Panda arm (pushlab.world.panda)
             from pushlab.world.panda import PandaPusher
 
             pusher = PandaPusher(seed=seed, tip_radius=tip_radius)
@@ -79,16 +86,19 @@ class World:
         self.pusher = pusher
         self.rng = np.random.default_rng(seed)
         self.perception, self.actuation_noise = perception, bool(actuation_noise)
-        w, l, h = self.config.box_size
-        self.shape = Polygon.box(w, l)
+        self.shape = self.config.footprint
         self.spec = build_scene(self.config)
         self.pusher.attach(self.spec, self.config)
+        if goal_marker is not None:
+            add_markers(self.spec, self.shape, goal_marker)
         model, data = compile_scene(self.spec)
         self.sim = Sim(model, data)
         self.pusher.bind(self.sim)
         self.scanner = LaserScanner(range_noise)
-        self.tracker = TopFaceTracker(w, l, h, origin=self.scanner.position, range_noise=range_noise)
+        self.tracker = TopFaceTracker(self.shape, self.config.box_size[2], origin=self.scanner.position,
+                                      range_noise=range_noise)
         self.frames: list[np.ndarray] = []
+        self.pushes = 0  # pushes executed, shown over the video frames
         self._renderer = None
         if video:
             ok, reason = video_available()
@@ -106,6 +116,7 @@ class World:
         self.sim.set_box_pose(pose)
         self.sim.settle(max_time=0.3)
         self._estimate = pose
+        self._lost = False
 
     def true_pose(self) -> Pose:
         """The box's true planar pose (world frame, m, rad)."""
@@ -119,19 +130,28 @@ class World:
         m, d = self.sim.model, self.sim.data
         fits = [self.tracker.fit(self.scanner.scan(m, d, self.rng), self._estimate)
                 for _ in range(SCANS_PER_OBSERVATION)]
-        self._estimate = self.tracker.average([f for f in fits if f is not None], self._estimate)
+        found = [f for f in fits if f is not None]
+        self._lost = not found  # no scan saw enough of the top face: out of view, not a pose to fit
+        self._estimate = self.tracker.average(found, self._estimate)
         return self._estimate
 
+    def object_lost(self) -> bool:
+        """Whether the last observation lost the box (no scan saw its top face); the loop then stops."""
+        return self._lost
+
     def noisy(self, push: Push) -> Push:
-        """The push the pusher really makes: start and direction perturbed when actuation noise is on."""
-        if not self.actuation_noise:
-            return push
-        dx, dy = self.rng.normal(0.0, START_NOISE, 2)
-        ddir = self.rng.normal(0.0, DIRECTION_NOISE)
+        """The push the pusher really makes: displaced by the calibration offset, and start and direction
+        perturbed when actuation noise is on."""
+        dx, dy = self.calibration_offset
+        ddir = 0.0
+        if self.actuation_noise:
+            nx, ny = self.rng.normal(0.0, START_NOISE, 2)
+            dx, dy, ddir = dx + nx, dy + ny, self.rng.normal(0.0, DIRECTION_NOISE)
         return Push((push.start[0] + dx, push.start[1] + dy), push.direction + ddir, push.distance)
 
     def execute(self, push: Push) -> str | None:
         """Run one push, retract, let the box settle; a fault text or None."""
+        self.pushes += 1
         # The pusher plans on what the robot perceived last, as the PR2 did (3.3).
         fault = self.pusher.execute(self.sim, self.noisy(push), believed_box=self._estimate)
         self.sim.settle()
@@ -145,7 +165,11 @@ class World:
 
     def _grab(self, sim: Sim) -> None:
         self._renderer.update_scene(sim.data, camera="overview")
-        self.frames.append(self._renderer.render().copy())
+        self.frames.append(with_caption(self._renderer.render(), f"push {self.pushes}"))
+
+    def render_top(self) -> np.ndarray:
+        """A top view of the table now (H, W, 3 uint8); needs `video_available()`."""
+        return render_top(self.sim.model, self.sim.data)
 
     def save_gif(self, path, fps: int = 25) -> None:
         """Write the recorded frames (World(video=True)) as a GIF at `path`."""
