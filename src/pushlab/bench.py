@@ -78,7 +78,10 @@ def planner_for(model_name: str, samples: int = 100, num_locations: int = 10, nu
     from pushlab.models import get_model
 
     shape = Polygon.box(*BOX)
-    config = PlannerConfig(samples=samples, num_locations=num_locations, num_angles=num_angles, model=model_name)
+    # The far edge only (thesis 4.1.4): GOAL turns the box, for which the planner's "auto" rule would lay
+    # candidates on every edge (4 x as many); the planning step measured is the thesis's 101 x samples.
+    config = PlannerConfig(samples=samples, num_locations=num_locations, num_angles=num_angles, model=model_name,
+                           edges="far")
     return Planner(shape, ParamPrior.table_4_2(BOX[0]), config, np.random.default_rng(seed),
                    model=get_model(model_name))
 

@@ -11,7 +11,7 @@ from scipy.optimize import minimize
 from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon, convex_hull
 from pushlab.models import get_model
-from pushlab.models.base import NO_CONTACT, SLIDING_LEFT, SLIDING_RIGHT, STICKING
+from pushlab.models.base import NO_CONTACT, SLIDING_LEFT, SLIDING_RIGHT, STICKING, starts_inside
 from pushlab.models.limit_surface import LimitSurfaceModel, _distinct_points, contact_twist, torque_ratio
 from pushlab.models.limit_surface_kernel import contact_twist_scalar
 from pushlab.params import PhysicalParams
@@ -238,6 +238,20 @@ def test_random_valid_pushes_give_finite_poses_and_the_tip_never_ends_inside(see
     rel = end - out.poses[:, :2]
     local = np.column_stack([c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]])
     assert np.all(shape.signed_distance(local) >= R_TIP - 1e-7)
+
+
+def test_the_kernels_start_check_is_starts_inside():
+    """The compiled loop flags tip discs that start overlapping the object as `starts_inside` does."""
+    rng = np.random.default_rng(3)
+    n = 400
+    shape = Polygon.box(0.10, 0.15)
+    poses = np.column_stack([rng.uniform(-0.05, 0.05, (n, 2)), rng.uniform(-np.pi, np.pi, n)])
+    starts = poses[:, :2] + rng.uniform(-0.09, 0.09, (n, 2))
+    out = LimitSurfaceModel().rollout(shape, poses, starts, rng.uniform(-np.pi, np.pi, n), np.full(n, 0.02),
+                                      _params(n), R_TIP)
+    expected = starts_inside(shape, poses, starts, R_TIP)
+    assert 0 < expected.sum() < n
+    np.testing.assert_array_equal(out.starts_inside, expected)
 
 
 def test_same_input_same_numbers_and_batch_independence():

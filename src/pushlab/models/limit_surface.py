@@ -40,6 +40,7 @@ from pushlab.models.base import (
     NO_CONTACT,
     SLIDING_LEFT,
     SLIDING_RIGHT,
+    START_INSIDE_TOL,
     STICKING,
     Rollout,
     check_batch,
@@ -254,6 +255,7 @@ class LimitSurfaceModel:
         out = np.empty((n, 3))
         slips = np.zeros(n, dtype=np.int64)
         n_modes = np.zeros(n, dtype=np.int64)
+        inside = np.zeros(n, dtype=np.bool_)
         finest = min(self.step, self.slide_step)
         cap = 2 * int(np.ceil(np.max(distances, initial=0.0) / finest)) + 6 if record_modes else 0
         modes = np.full((n, cap), -1, dtype=np.int64)
@@ -266,7 +268,8 @@ class LimitSurfaceModel:
             return rollout_batch(verts, poses[lo:hi], starts[lo:hi], directions[lo:hi], distances[lo:hi], mu[lo:hi],
                                  c[lo:hi], cof_x[lo:hi], cof_y[lo:hi], float(tip_radius), float(self.step),
                                  float(self.slide_step), bool(self.exact), CONTACT_TOL, SLIP_RULE_FRACTION,
-                                 out[lo:hi], slips[lo:hi], modes[lo:hi], n_modes[lo:hi], bool(record_modes))
+                                 START_INSIDE_TOL, out[lo:hi], slips[lo:hi], inside[lo:hi], modes[lo:hi],
+                                 n_modes[lo:hi], bool(record_modes))
 
         unfinished = sum(run_chunked(n, push))
         if unfinished:
@@ -276,8 +279,10 @@ class LimitSurfaceModel:
             if used > cap:
                 raise RuntimeError(f"mode record overflow: {used} segments > {cap}")
             modes = modes[:, :used]
+        if not shape.is_convex:  # the kernel's signed distance is a convex polygon's
+            inside = starts_inside(shape, poses, starts, tip_radius)
         return Rollout(poses=out, slip_rule_steps=slips, modes=modes if record_modes else None,
-                       starts_inside=starts_inside(shape, poses, starts, tip_radius))
+                       starts_inside=inside)
 
     def rollout_numpy(self, shape: Polygon, poses, starts, directions, distances, params: PhysicalParams,
                       tip_radius: float = DEFAULT_TIP_RADIUS, record_modes: bool = False) -> Rollout:

@@ -256,9 +256,11 @@ def _se2(vx, vy, w):
 
 @njit(cache=True, nogil=True)
 def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x, cof_y, r, step, slide_step, exact,
-                  contact_tol, slip_fraction, out_poses, out_slips, modes, n_modes, record):
-    """Push every object of the batch: fills out_poses (B, 3), out_slips (B,), n_modes (B,) and, if record,
-    modes (B, S) (pre-filled with -1; entries beyond S are counted in n_modes, not written).
+                  contact_tol, slip_fraction, inside_tol, out_poses, out_slips, out_inside, modes, n_modes, record):
+    """Push every object of the batch: fills out_poses (B, 3), out_slips (B,), n_modes (B,), out_inside (B,)
+    (the tip disc starts overlapping the object by more than inside_tol m: a convex polygon's signed
+    distance) and, if record, modes (B, S) (pre-filled with -1; entries beyond S are counted in n_modes,
+    not written).
     mu, ratio (c, m), cof_x, cof_y (object frame, m): (B,). Returns the number of pushes that did not finish
     within the iteration guard (0 normally)."""
     vx, vy, ex, ey, enx, eny, inv_ll = polygon_edges(verts)
@@ -281,6 +283,7 @@ def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x,
         wx, wy = sx - x, sy - y
         lx, ly = c * wx + s * wy, -s * wx + c * wy
         sd, _, _ = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, lx, ly)
+        out_inside[b] = sd < r - inside_tol
         if sd > r + 1e-12:
             hit = _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, lx, ly, c * ux + s * uy, -s * ux + c * uy, r)
             travelled = hit if hit <= dist else dist
