@@ -35,6 +35,24 @@ def _shown(value: np.ndarray, bad: np.ndarray):
     return f"{float(value.reshape(-1)[int(np.argmax(bad.reshape(-1)))])} (one of {value.size})"
 
 
+def distinct_points(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The distinct rows (U, 2) of points (B, 2) and the index (B,) of each row among them.
+
+    As complex numbers: a 1-D unique, several times faster than unique(axis=0), same groups. A batch
+    that is one block repeated (a planning step: the parameter samples once per candidate) is found
+    first, in O(B), so only the block is sorted."""
+    key = points[:, 0] + 1j * points[:, 1]
+    n = len(key)
+    period = n
+    recur = np.flatnonzero(key[1:] == key[0])[:3] + 1 if n else []  # a few candidate periods: where key[0] recurs
+    for p in recur:
+        if n % p == 0 and np.array_equal(key[p:], key[:-p]):
+            period = int(p)
+            break
+    keys, inverse = np.unique(key[:period], return_inverse=True)
+    return np.stack([keys.real, keys.imag], axis=1), np.tile(inverse.reshape(-1), n // max(period, 1))
+
+
 @dataclass(frozen=True)
 class PhysicalParams:
     """Physical parameters; each field a float or an array of shape (B,).
@@ -67,10 +85,8 @@ class PhysicalParams:
         """Refuse a centre of friction outside `shape` (a Polygon, object frame): the support is the
         object's bottom, so its centre of friction lies within the outline."""
         cof = np.stack(np.broadcast_arrays(np.asarray(self.cof_x, float), np.asarray(self.cof_y, float)), axis=-1)
-        # A planning batch repeats each sample for every candidate: check each distinct point once
-        # (as complex numbers: a 1-D unique, several times faster than unique(axis=0)).
-        keys = np.unique(cof[..., 0].reshape(-1) + 1j * cof[..., 1].reshape(-1))
-        distinct = np.stack([keys.real, keys.imag], axis=1)
+        # A planning batch repeats each sample for every candidate: check each distinct point once.
+        distinct = distinct_points(cof.reshape(-1, 2))[0]
         outside = np.asarray(shape.signed_distance(distinct)) > 0
         if np.any(outside):
             x, y = distinct[int(np.argmax(outside))]

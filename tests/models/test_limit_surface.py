@@ -12,9 +12,9 @@ from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon, convex_hull
 from pushlab.models import get_model
 from pushlab.models.base import NO_CONTACT, SLIDING_LEFT, SLIDING_RIGHT, STICKING, starts_inside
-from pushlab.models.limit_surface import LimitSurfaceModel, _distinct_points, contact_twist, torque_ratio
+from pushlab.models.limit_surface import LimitSurfaceModel, contact_twist, torque_ratio
 from pushlab.models.limit_surface_kernel import contact_twist_scalar
-from pushlab.params import PhysicalParams
+from pushlab.params import PhysicalParams, distinct_points
 
 R_TIP = 0.005
 
@@ -62,7 +62,7 @@ def test_distinct_points_groups_as_numpy_unique(block, repeats, tail):
     """Repeated blocks (the planner's samples per candidate), with or without a tail that breaks the period,
     give the same groups as np.unique over rows."""
     points = np.array(block * repeats + tail, float)
-    unique, inverse = _distinct_points(points)
+    unique, inverse = distinct_points(points)
     np.testing.assert_array_equal(unique[inverse], points + 0.0)  # -0.0 and 0.0 are one point
     expected = np.unique(points + 0.0, axis=0)
     assert len(unique) == len(expected)
@@ -217,10 +217,7 @@ def _cof_inside(shape, rng, n):
 def test_random_valid_pushes_give_finite_poses_and_the_tip_never_ends_inside(seed):
     rng = np.random.default_rng(seed)
     n = 16
-    k = rng.integers(3, 9)
-    ang = np.sort(rng.uniform(0, 2 * np.pi, k))
-    radius = rng.uniform(0.03, 0.08, k)
-    shape = Polygon(convex_hull(np.stack([radius * np.cos(ang), radius * np.sin(ang)], 1)))
+    shape = _random_convex(rng)
     poses = np.column_stack([rng.uniform(-0.1, 0.1, (n, 2)), rng.uniform(-np.pi, np.pi, n)])
     bearing = rng.uniform(-np.pi, np.pi, n)
     starts = poses[:, :2] + 0.2 * np.column_stack([np.cos(bearing), np.sin(bearing)])
@@ -278,12 +275,22 @@ def test_bad_input_is_refused_by_name():
 
 # --- the compiled kernel against the numpy oracle -------------------------------------------------------
 
+def _random_convex(rng):
+    """A random convex polygon of 3-8 vertices 3-8 cm from the origin, redrawn while it is a sliver
+    (which Polygon refuses)."""
+    while True:
+        k = rng.integers(3, 9)
+        ang = np.sort(rng.uniform(0, 2 * np.pi, k))
+        radius = rng.uniform(0.03, 0.08, k)
+        hull = convex_hull(np.stack([radius * np.cos(ang), radius * np.sin(ang)], 1))
+        x, y = hull[:, 0], hull[:, 1]
+        if len(hull) >= 3 and 0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))) > 1e-4:
+            return Polygon(hull)
+
+
 def _random_batch(seed, n=24):
     rng = np.random.default_rng(seed)
-    k = rng.integers(3, 9)
-    ang = np.sort(rng.uniform(0, 2 * np.pi, k))
-    radius = rng.uniform(0.03, 0.08, k)
-    shape = Polygon(convex_hull(np.stack([radius * np.cos(ang), radius * np.sin(ang)], 1)))
+    shape = _random_convex(rng)
     poses = np.column_stack([rng.uniform(-0.1, 0.1, (n, 2)), rng.uniform(-np.pi, np.pi, n)])
     bearing = rng.uniform(-np.pi, np.pi, n)
     starts = poses[:, :2] + 0.12 * np.column_stack([np.cos(bearing), np.sin(bearing)])

@@ -47,7 +47,7 @@ from pushlab.models.base import (
     starts_inside,
 )
 from pushlab.models.contact import first_contact_distance, nearest_boundary
-from pushlab.params import PhysicalParams
+from pushlab.params import PhysicalParams, distinct_points
 from pushlab.push import DEFAULT_TIP_RADIUS
 
 # A tip this close to the offset boundary (m) counts as touching.
@@ -101,23 +101,6 @@ def torque_ratio(support: np.ndarray, cof: np.ndarray, pressure=None) -> np.ndar
     if np.any(np.abs(den) <= 0):
         raise PushlabError("the support carries no pressure: the limit surface is undefined")
     return num / den
-
-
-def _distinct_points(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The distinct rows (U, 2) of points (B, 2) and the index (B,) of each row among them.
-
-    As complex numbers: a 1-D unique, several times faster than unique(axis=0), same groups. A batch
-    that is one block repeated (a planning step: the parameter samples once per candidate) is found
-    first, in O(B), so only the block is sorted."""
-    key = points[:, 0] + 1j * points[:, 1]
-    n = len(key)
-    period = n
-    for p in np.flatnonzero(key[1:] == key[0])[:3] + 1:  # a few candidate periods: where key[0] recurs
-        if n % p == 0 and np.array_equal(key[p:], key[:-p]):
-            period = int(p)
-            break
-    keys, inverse = np.unique(key[:period], return_inverse=True)
-    return np.stack([keys.real, keys.imag], axis=1), np.tile(inverse.reshape(-1), n // period)
 
 
 def _perp(v):
@@ -217,7 +200,7 @@ class LimitSurfaceModel:
             radius = np.max(np.linalg.norm(support[None] - cof[:, None], axis=-1), axis=1)
             return np.asarray(tau, float) * radius
         # The ratio depends only on the COF: compute it once per distinct COF.
-        unique, inverse = _distinct_points(cof)
+        unique, inverse = distinct_points(cof)
         return torque_ratio(support, unique, self.pressure)[inverse]
 
     def _inputs(self, shape: Polygon, poses, starts, directions, distances, params: PhysicalParams,
