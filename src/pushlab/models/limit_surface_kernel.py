@@ -15,7 +15,7 @@ rearranged for speed:
   the tip's motion leaves the motion cone, and a SLIDING one takes a midpoint-rule step of
   `slide_step` m (the twist of the half-way configuration, second order); the mode is
   re-decided after every segment or step. Against a 0.05 mm fixed-step integration of one
-  planning step's 10100 pushes: 0.004 mm / 0.002 deg mean, 0.014 mm / 0.015 deg max (0.5 mm
+  planning step's 10100 pushes: 0.005 mm / 0.002 deg mean, 0.014 mm / 0.015 deg max (0.5 mm
   fixed steps: 0.028 mm / 0.013 deg mean, 0.064 mm / 0.036 deg max).
 
 On one edge. The contact stays on the edge's line, so the object's twist per metre of tip
@@ -70,8 +70,8 @@ EDGE_MARGIN = 1e-9
 EVENT_UNDERSHOOT = 0.98  # a segment shortened to the end of its mode stops this fraction of the way there
 # A segment's error estimate (`edge_segment`) must stay within these: m along the edge and rad of turn; a
 # longer one is shortened (at most EDGE_ATTEMPTS tries, then the closed form or a midpoint step).
-EDGE_TOL = 1e-5
-EDGE_TOL_TURN = 1e-4
+EDGE_TOL = 3e-5
+EDGE_TOL_TURN = 3e-4
 EDGE_ATTEMPTS = 4
 
 
