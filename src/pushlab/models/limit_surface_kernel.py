@@ -269,7 +269,8 @@ def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x,
     for b in range(poses.shape[0]):
         x, y, th = poses[b, 0], poses[b, 1], poses[b, 2]
         sx, sy = starts[b, 0], starts[b, 1]
-        ux, uy = math.cos(directions[b]), math.sin(directions[b])
+        phi = directions[b]  # rad, world
+        ux, uy = math.cos(phi), math.sin(phi)
         dist = distances[b]
         cfx, cfy = cof_x[b], cof_y[b]
         c2 = ratio[b] * ratio[b]
@@ -339,7 +340,6 @@ def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x,
                     g0 = _edge_margin(vx[edge], vy[edge], ex[edge], ey[edge], -enx[edge], -eny[edge], te, th, ux,
                                       uy, side, m, c2, cfx, cfy)
                 if g0 > EDGE_MARGIN:
-                    phi = math.atan2(uy, ux)
                     elen = math.sqrt(ex[edge] * ex[edge] + ey[edge] * ey[edge])
                     g1 = 0.0
                     shortened = False
