@@ -40,13 +40,14 @@ from pushlab.models.base import (
     NO_CONTACT,
     SLIDING_LEFT,
     SLIDING_RIGHT,
+    START_INSIDE_TOL,
     STICKING,
     Rollout,
     check_batch,
     starts_inside,
 )
 from pushlab.models.contact import first_contact_distance, nearest_boundary
-from pushlab.params import PhysicalParams
+from pushlab.params import PhysicalParams, distinct_points
 from pushlab.push import DEFAULT_TIP_RADIUS
 
 # A tip this close to the offset boundary (m) counts as touching.
@@ -100,23 +101,6 @@ def torque_ratio(support: np.ndarray, cof: np.ndarray, pressure=None) -> np.ndar
     if np.any(np.abs(den) <= 0):
         raise PushlabError("the support carries no pressure: the limit surface is undefined")
     return num / den
-
-
-def _distinct_points(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The distinct rows (U, 2) of points (B, 2) and the index (B,) of each row among them.
-
-    As complex numbers: a 1-D unique, several times faster than unique(axis=0), same groups. A batch
-    that is one block repeated (a planning step: the parameter samples once per candidate) is found
-    first, in O(B), so only the block is sorted."""
-    key = points[:, 0] + 1j * points[:, 1]
-    n = len(key)
-    period = n
-    for p in np.flatnonzero(key[1:] == key[0])[:3] + 1:  # a few candidate periods: where key[0] recurs
-        if n % p == 0 and np.array_equal(key[p:], key[:-p]):
-            period = int(p)
-            break
-    keys, inverse = np.unique(key[:period], return_inverse=True)
-    return np.stack([keys.real, keys.imag], axis=1), np.tile(inverse.reshape(-1), n // period)
 
 
 def _perp(v):
@@ -216,7 +200,7 @@ class LimitSurfaceModel:
             radius = np.max(np.linalg.norm(support[None] - cof[:, None], axis=-1), axis=1)
             return np.asarray(tau, float) * radius
         # The ratio depends only on the COF: compute it once per distinct COF.
-        unique, inverse = _distinct_points(cof)
+        unique, inverse = distinct_points(cof)
         return torque_ratio(support, unique, self.pressure)[inverse]
 
     def _inputs(self, shape: Polygon, poses, starts, directions, distances, params: PhysicalParams,
@@ -254,6 +238,7 @@ class LimitSurfaceModel:
         out = np.empty((n, 3))
         slips = np.zeros(n, dtype=np.int64)
         n_modes = np.zeros(n, dtype=np.int64)
+        inside = np.zeros(n, dtype=np.bool_)
         finest = min(self.step, self.slide_step)
         cap = 2 * int(np.ceil(np.max(distances, initial=0.0) / finest)) + 6 if record_modes else 0
         modes = np.full((n, cap), -1, dtype=np.int64)
@@ -266,7 +251,8 @@ class LimitSurfaceModel:
             return rollout_batch(verts, poses[lo:hi], starts[lo:hi], directions[lo:hi], distances[lo:hi], mu[lo:hi],
                                  c[lo:hi], cof_x[lo:hi], cof_y[lo:hi], float(tip_radius), float(self.step),
                                  float(self.slide_step), bool(self.exact), CONTACT_TOL, SLIP_RULE_FRACTION,
-                                 out[lo:hi], slips[lo:hi], modes[lo:hi], n_modes[lo:hi], bool(record_modes))
+                                 START_INSIDE_TOL, out[lo:hi], slips[lo:hi], inside[lo:hi], modes[lo:hi],
+                                 n_modes[lo:hi], bool(record_modes))
 
         unfinished = sum(run_chunked(n, push))
         if unfinished:
@@ -276,8 +262,10 @@ class LimitSurfaceModel:
             if used > cap:
                 raise RuntimeError(f"mode record overflow: {used} segments > {cap}")
             modes = modes[:, :used]
+        if not shape.is_convex:  # the kernel's signed distance is a convex polygon's
+            inside = starts_inside(shape, poses, starts, tip_radius)
         return Rollout(poses=out, slip_rule_steps=slips, modes=modes if record_modes else None,
-                       starts_inside=starts_inside(shape, poses, starts, tip_radius))
+                       starts_inside=inside)
 
     def rollout_numpy(self, shape: Polygon, poses, starts, directions, distances, params: PhysicalParams,
                       tip_radius: float = DEFAULT_TIP_RADIUS, record_modes: bool = False) -> Rollout:
