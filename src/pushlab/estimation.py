@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from pushlab.errors import PushlabError
-from pushlab.geometry import Polygon, Pose, angle_difference, pose_distance, wrap_angle
+from pushlab.geometry import DISC_ORDER, Polygon, Pose, angle_difference, pose_distance, wrap_angle
 from pushlab.models import PushModel
 from pushlab.params import PARAM_NAMES, ParamPrior, PhysicalParams
 from pushlab.push import DEFAULT_TIP_RADIUS, DIRECTION_NOISE, START_NOISE, Push
@@ -196,6 +196,10 @@ class ParticleFilter:
             self.poses, seen.as_array(), self.shape.symmetry_order)
         w = np.exp(logw - logw.max())
         self.weights = w / w.sum()
+        # Equivalent headings of a symmetric object are one pose: keep every particle's heading in the
+        # class nearest the mean, so the cloud stays one cloud.
+        heading = self.mean_pose().theta
+        self.poses[:, 2] = heading + angle_difference(self.poses[:, 2] - heading, self._heading_order())
         if self.effective_sample_size() < self.config.resample_ess * len(self.weights):
             self._resample()
 
@@ -208,16 +212,21 @@ class ParticleFilter:
         return PhysicalParams(**{name: self.states[:, i].copy() for i, name in enumerate(PARAM_NAMES)})
 
     def mean_pose(self) -> Pose:
-        """The posterior mean pose (world frame), the angle averaged on the circle."""
-        w = self.weights
-        theta = math.atan2(float(w @ np.sin(self.poses[:, 2])), float(w @ np.cos(self.poses[:, 2])))
-        return Pose(float(w @ self.poses[:, 0]), float(w @ self.poses[:, 1]), theta)
+        """The posterior mean pose (world frame), the angle averaged on the circle modulo the object's
+        rotational symmetry (an n-fold symmetric object's equivalent headings count as one)."""
+        w, theta = self.weights, self.poses[:, 2]
+        order = self._heading_order()
+        anchor = float(theta[int(np.argmax(w))])
+        mean = math.atan2(float(w @ np.sin(order * theta)), float(w @ np.cos(order * theta))) / order
+        heading = anchor + float(angle_difference(mean - anchor, order))
+        return Pose(float(w @ self.poses[:, 0]), float(w @ self.poses[:, 1]), float(wrap_angle(heading)))
 
     def pose_sd(self) -> np.ndarray:
-        """Posterior standard deviations (m, m, rad) of x, y and the angle about its circular mean."""
+        """Posterior standard deviations (m, m, rad) of x, y and the angle about its mean (modulo the
+        symmetry)."""
         w, mean = self.weights, self.mean_pose().as_array()
         d = self.poses - mean
-        d[:, 2] = wrap_angle(d[:, 2])
+        d[:, 2] = angle_difference(d[:, 2], self._heading_order())
         return np.sqrt(w @ (d * d))
 
     def probability_within(self, goal: Pose, tolerance: float) -> float:
@@ -243,6 +252,12 @@ class ParticleFilter:
                 "params_sd": {name: float(v) for name, v in zip(STATE_NAMES, sd, strict=True)}}
 
     # -- internals ------------------------------------------------------------------------------------
+    def _heading_order(self) -> int:
+        """The symmetry order headings are averaged with: the shape's, or 1 for a disc (whose heading is
+        not observed at all, so the plain circular mean of the particles' headings serves)."""
+        order = int(self.shape.symmetry_order)
+        return 1 if order >= DISC_ORDER else max(order, 1)
+
     def _require_particles(self) -> None:
         if len(self.weights) == 0:
             raise PushlabError("the particle filter has no particles: call initialize(first_scan) first")
