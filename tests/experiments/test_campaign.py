@@ -129,3 +129,11 @@ def test_a_turn_campaign_over_two_shapes(tmp_path):
     goals = {tuple(round(v, 6) for v in r["goal"]) for r in trials.values()}
     assert goals == {(0.1, 0.1, round(1.5707963267948966, 6))}
     assert sorted(r["symmetry_order"] for r in trials.values()) == [1, 2]
+    from pushlab.experiments.tables import effect_tables
+
+    store = ResultStore.open(out)
+    try:
+        by_shape = effect_tables(store.trials())["shape"]
+    finally:
+        store.close()
+    assert sorted(row[0] for row in by_shape["rows"]) == ["box:0.10x0.15", "polygon:-0.05,-0.05,0.07,-0.05,-0.05,0.07"]

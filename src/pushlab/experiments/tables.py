@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from pushlab.experiments import stats
 from pushlab.experiments import thesis_numbers as tn
+from pushlab.experiments.config import DEFAULT_SHAPE
 
 METHOD_ORDER = ("sampling", "mean")
 COST_ORDER = ("distance", "safety")
@@ -178,9 +179,10 @@ def _baseline_success(phys, base):
 
 
 def effect_tables(trials: list[dict]) -> dict[str, dict]:
-    """The effect of the centre-of-friction offset (5.2.1) and the push distances (5.2.2), when varied.
+    """The effect of the centre-of-friction offset (5.2.1), the push distances (5.2.2) and the shape, when varied.
 
-    Only present when the campaign had a non-zero offset or more than one push-distance set.
+    Only present when the campaign had a non-zero offset, more than one push-distance set, or a shape
+    other than the thesis's box.
     """
     out = {}
     phys = physics(trials)
@@ -194,6 +196,10 @@ def effect_tables(trials: list[dict]) -> dict[str, dict]:
         groups = [("+".join(f"{d:g}" for d in ds) + " m",
                    [t for t in phys if tuple(t["cell"]["push_distances"]) == ds]) for ds in dsets]
         out["push_distances"] = _effect("Effect of the push distances (5.2.2)", groups)
+    shapes = list(dict.fromkeys(t["cell"].get("shape", DEFAULT_SHAPE) for t in phys))
+    if len(shapes) > 1 or shapes not in ([], [DEFAULT_SHAPE]):
+        groups = [(name, [t for t in phys if t["cell"].get("shape", DEFAULT_SHAPE) == name]) for name in shapes]
+        out["shape"] = _effect("By shape (distances compare headings modulo each shape's symmetry)", groups)
     return out
 
 
