@@ -16,7 +16,7 @@ def add_arguments(p) -> None:
     p.add_argument("--data", required=True, help="the MIT push data folder (holding eval/ and shapes.json)")
     p.add_argument("--shape", required=True, help="the object's shape name in the data (e.g. rect1, butter)")
     p.add_argument("--model", default="limit-surface",
-                   help=f"one of {', '.join(MODEL_NAMES)}, limit-surface-outline (default limit-surface)")
+                   help=f"one of {', '.join(MODEL_NAMES)} (default limit-surface)")
     p.add_argument("--pushes", type=int, default=DEFAULT_TRAIN_PUSHES,
                    help=f"training pushes, a seeded choice of the group's (default {DEFAULT_TRAIN_PUSHES}); "
                         "the rest measure fit_error")
