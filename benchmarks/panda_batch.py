@@ -18,8 +18,8 @@ import numpy as np
 
 from pushlab.geometry import Pose
 from pushlab.push import Push
-from pushlab.world.arm_safety import ArmSafetyFilter
-from pushlab.world.panda import PandaPusher
+from pushlab.world.arm.panda import PandaPusher
+from pushlab.world.arm.safety import ArmSafetyFilter
 from pushlab.world.scene import SceneConfig, build_scene, compile_scene
 from pushlab.world.sim import Sim
 

@@ -6,7 +6,7 @@ import pytest
 
 from pushlab.geometry import Polygon, Pose, pose_distance
 from pushlab.push import Push
-from pushlab.world.panda import PandaPusher
+from pushlab.world.arm.panda import PandaPusher
 from pushlab.world.world import World
 
 pytestmark = pytest.mark.timeout(300)

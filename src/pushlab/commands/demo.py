@@ -31,7 +31,7 @@ from pushlab.planner import LOOKAHEADS, Planner, PlannerConfig
 from pushlab.planner import METHODS as PLANNER_METHODS
 from pushlab.plots import plot_demo
 from pushlab.push import check_calibration_offset
-from pushlab.world.arm_safety import ArmSafetyFilter
+from pushlab.world.arm.safety import ArmSafetyFilter
 from pushlab.world.materials import MATERIALS
 from pushlab.world.world import World, video_available
 

@@ -1,7 +1,7 @@
 """Pushers: what moves along a `Push` in the MuJoCo world.
 
 The interface (`Pusher`) every pusher implements -- the kinematic tip here, the
-Panda arm in `pushlab.world.panda*` -- so `World` can drive any of them:
+Panda arm in `pushlab.world.arm` -- so `World` can drive any of them:
 
 1. ``attach(spec, config)`` adds the pusher's bodies/geoms/actuators to the
    uncompiled `mujoco.MjSpec` from `scene.build_scene` (before compiling).

@@ -77,8 +77,8 @@ class World:
         self.calibration_offset = check_calibration_offset(calibration_offset)
         if pusher == "tip":
             pusher = TipPusher(tip_radius)
-        elif pusher == "panda":  # the Franka Panda arm (pushlab.world.panda)
-            from pushlab.world.panda import PandaPusher
+        elif pusher == "panda":  # the Franka Panda arm (pushlab.world.arm.panda)
+            from pushlab.world.arm.panda import PandaPusher
 
             pusher = PandaPusher(seed=seed, tip_radius=tip_radius)
         elif not isinstance(pusher, Pusher):

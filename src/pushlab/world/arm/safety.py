@@ -17,10 +17,10 @@ import numpy as np
 
 from pushlab.geometry import Pose
 from pushlab.push import Push
-from pushlab.world.arm_collision import ArmCollision
-from pushlab.world.arm_ik import PushPointIK
-from pushlab.world.arm_model import RETRACT_Q, PandaMount
-from pushlab.world.arm_push import StraightPushPlanner
+from pushlab.world.arm.collision import ArmCollision
+from pushlab.world.arm.ik import PushPointIK
+from pushlab.world.arm.model import RETRACT_Q, PandaMount
+from pushlab.world.arm.push import StraightPushPlanner
 from pushlab.world.scene import SceneConfig, build_scene, compile_scene
 from pushlab.world.sim import Sim
 
@@ -30,7 +30,7 @@ class ArmSafetyFilter:
 
     def __init__(self, config: SceneConfig | None = None, mount: PandaMount | None = None,
                  clearance: float = 0.005):
-        from pushlab.world.panda import PandaPusher, PandaSettings
+        from pushlab.world.arm.panda import PandaPusher, PandaSettings
 
         self.config = config or SceneConfig.make()
         spec = build_scene(self.config)

@@ -16,7 +16,7 @@ import mujoco
 import numpy as np
 
 from pushlab.errors import PushlabError
-from pushlab.world.arm_model import PREFIX, RETRACT_Q, ArmIndex
+from pushlab.world.arm.model import PREFIX, RETRACT_Q, ArmIndex
 
 
 class ArmCollision:

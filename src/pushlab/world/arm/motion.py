@@ -12,7 +12,7 @@ from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
-from pushlab.world.arm_collision import ArmCollision
+from pushlab.world.arm.collision import ArmCollision
 
 ou.setLogLevel(ou.LOG_WARN)
 # OMPL seeds every sampler from one process-wide generator that can be seeded only once,

@@ -1,6 +1,6 @@
 """Inverse kinematics of the push point with mink: a pose of the push-point frame to joint angles.
 
-Target: the push-point site (see arm_model) at a world position (m) with its frame at
+Target: the push-point site (see arm.model) at a world position (m) with its frame at
 Rz(yaw) (rad): x horizontal along the push, z up. Roll and pitch are held tightly,
 yaw only loosely (thesis Fig 3-8: the hand may turn about the vertical), so the
 solver trades a little yaw for reach.
@@ -14,7 +14,7 @@ import mink
 import mujoco
 import numpy as np
 
-from pushlab.world.arm_model import PUSH_SITE, ArmIndex
+from pushlab.world.arm.model import PUSH_SITE, ArmIndex
 
 
 def yaw_rotation(yaw: float) -> np.ndarray:

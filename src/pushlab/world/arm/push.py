@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pushlab.world.arm_collision import ArmCollision
-from pushlab.world.arm_ik import PushPointIK
+from pushlab.world.arm.collision import ArmCollision
+from pushlab.world.arm.ik import PushPointIK
 
 
 def point_line_distance(points, a, b) -> np.ndarray:

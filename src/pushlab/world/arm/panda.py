@@ -7,7 +7,7 @@ One push (`pushlab.push.Push`, world frame, m, rad) is carried out as the PR2 di
    OMPL's RRTConnect, collision-checked in MuJoCo against the table and the box. Where
    none is found, the start is backed off along the reverse push direction (moveAway,
    `backoff_step` per try) up to `max_tries`; as a last resort the approach is planned
-   with box collisions off. The straight stroke is planned by Alg 3.6 (arm_push). All of
+   with box collisions off. The straight stroke is planned by Alg 3.6 (arm.push). All of
    it within `time_limit` s, else the push is a planning failure.
 2. Execute the joint trajectory through the model's position actuators, watching every
    step for unwanted contacts (any arm geom but the stylus touching the box) and the
@@ -33,11 +33,11 @@ import numpy as np
 from pushlab.errors import PushlabError
 from pushlab.geometry import Pose
 from pushlab.push import Push
-from pushlab.world.arm_collision import ArmCollision
-from pushlab.world.arm_ik import PushPointIK
-from pushlab.world.arm_model import RETRACT_Q, ArmIndex, PandaMount, add_panda
-from pushlab.world.arm_motion import plan_joint_path
-from pushlab.world.arm_push import StraightPushPlanner, point_line_distance
+from pushlab.world.arm.collision import ArmCollision
+from pushlab.world.arm.ik import PushPointIK
+from pushlab.world.arm.model import RETRACT_Q, ArmIndex, PandaMount, add_panda
+from pushlab.world.arm.motion import plan_joint_path
+from pushlab.world.arm.push import StraightPushPlanner, point_line_distance
 from pushlab.world.pusher import DESCENT_BACK
 from pushlab.world.scene import SceneConfig
 from pushlab.world.sim import Sim
