@@ -147,6 +147,14 @@ def test_rollout_refuses_negative_tip_radius_wrong_params_and_outside_cof(model)
         model.rollout(BOX, poses, starts, dirs, dists, MEAN.with_values(cof_x=0.051))
 
 
+def test_a_centre_of_friction_in_a_concavity_is_allowed_outside_the_hull_refused():
+    # A U's support can put its centre of friction in the slot (the U's own centroid is near it), never
+    # outside its convex hull.
+    MEAN.with_values(cof_x=0.02, cof_y=0.0).check_cof_inside(U_SHAPE)
+    with pytest.raises(PushlabError, match="convex hull"):
+        MEAN.with_values(cof_x=0.051, cof_y=0.0).check_cof_inside(U_SHAPE)
+
+
 @pytest.mark.parametrize("step", [0.0, -0.001, math.nan, math.inf, 1e-300])
 def test_thesis_model_refuses_a_step_that_would_not_end(step):
     with pytest.raises(PushlabError, match="step must be in"):

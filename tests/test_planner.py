@@ -8,8 +8,8 @@ from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon, Pose
 from pushlab.loop import GOAL
 from pushlab.params import ParamPrior
-from pushlab.planner import BaselinePlanner, Planner, PlannerConfig, edge_pushes_to_world, far_edge
-from pushlab.push import DEFAULT_TIP_RADIUS
+from pushlab.planner import REACH_MARGIN, BaselinePlanner, Planner, PlannerConfig, edge_pushes_to_world, far_edge
+from pushlab.push import DEFAULT_TIP_RADIUS, DESCENT_BACK
 
 BOX = Polygon.box(0.10, 0.15)
 PRIOR = ParamPrior.table_4_2(0.10)
@@ -104,21 +104,30 @@ def test_auto_rules_keep_the_thesis_far_edge_without_a_turn_and_use_every_edge_f
     assert Planner(BOX, PRIOR).edge_rule(Pose(0, 0, 0), Pose(0.2, 0, math.pi)) == "far"
 
 
-def test_every_edge_candidate_starts_clear_and_first_touches_its_planned_contact():
-    planner = Planner(SLOT, ParamPrior.for_shape(SLOT), PlannerConfig(samples=5, edges="all"))
+WIDE_SLOT = Polygon([[-0.05, -0.05], [0.05, -0.05], [0.05, -0.02], [0, -0.02], [0, 0.02], [0.05, 0.02], [0.05, 0.05],
+                     [-0.05, 0.05]], name="wide slot")  # m, a U with a 4 cm slot
+
+
+def test_every_edge_candidate_runs_up_clear_and_first_touches_its_planned_contact():
+    planner = Planner(WIDE_SLOT, ParamPrior.for_shape(WIDE_SLOT), PlannerConfig(samples=5, edges="all"))
     cands = planner.candidates(Pose(0, 0, 0), TURN)
-    starts, dirs, _ = edge_pushes_to_world(SLOT, Pose(0, 0, 0), cands, DEFAULT_TIP_RADIUS)
-    assert np.all(SLOT.signed_distance(starts) >= DEFAULT_TIP_RADIUS)
-    # Each tip's path stays clear of the U until it is within 2 mm of travel of its planned touch.
+    starts, dirs, _ = edge_pushes_to_world(WIDE_SLOT, Pose(0, 0, 0), cands, DEFAULT_TIP_RADIUS)
+    # Each tip's run-up, from where the pushers descend to within 2 mm of travel of its planned touch, stays
+    # clear of the U by the tip radius and the margin.
     unit = np.stack([np.cos(dirs), np.sin(dirs)], axis=1)
-    planned = DEFAULT_TIP_RADIUS + 0.01 - DEFAULT_TIP_RADIUS / np.cos([c.angle for c in cands])
+    grown = DEFAULT_TIP_RADIUS + REACH_MARGIN
+    planned = DEFAULT_TIP_RADIUS + 0.01 - grown / np.cos([c.angle for c in cands])
     for frac in np.linspace(0.0, 1.0, 21):
-        path = starts + (frac * (planned - 0.002))[:, None] * unit
-        assert np.all(SLOT.signed_distance(path) >= DEFAULT_TIP_RADIUS - 1e-6)
-    # The slot's bottom (edge 4, 2 cm wide) is reached, but not in every direction: some slanted tips would
-    # start inside a side wall.
-    bottom = [c for c in cands if c.edge == 4]
+        path = starts + ((DESCENT_BACK + planned - 0.002) * frac - DESCENT_BACK)[:, None] * unit
+        assert np.all(WIDE_SLOT.signed_distance(path) >= grown - 1e-6)
+    # The slot's bottom (edge 3, 4 cm wide) is reached, but not in every direction: some slanted run-ups
+    # would meet a side wall.
+    bottom = [c for c in cands if c.edge == 3]
     assert 0 < len(bottom) < 10 * len({c.place for c in bottom})
+    # A 2 cm slot leaves the tip no room for the tracker's error: none of its inner edges is a candidate.
+    narrow = Planner(SLOT, ParamPrior.for_shape(SLOT), PlannerConfig(samples=5, edges="all")).candidates(
+        Pose(0, 0, 0), TURN)
+    assert {c.edge for c in narrow}.isdisjoint({2, 3, 4}) and len(narrow) > 200
 
 
 def test_two_push_look_ahead_never_does_worse_than_its_first_push_alone():

@@ -64,18 +64,19 @@ class PhysicalParams:
                 raise PushlabError(f"{name} must be a finite number of m, got {_shown(value, ~np.isfinite(value))}")
 
     def check_cof_inside(self, shape) -> None:
-        """Refuse a centre of friction outside `shape` (a Polygon, object frame): the support is the
-        object's bottom, so its centre of friction lies within the outline."""
+        """Refuse a centre of friction outside `shape`'s convex hull (a Polygon, object frame): the support is
+        the object's bottom, so its centre of friction, a weighted mean of support points, lies within the
+        hull of the outline (for a non-convex outline possibly in a concavity: a U's lies in its slot)."""
         cof = np.stack(np.broadcast_arrays(np.asarray(self.cof_x, float), np.asarray(self.cof_y, float)), axis=-1)
         # A planning batch repeats each sample for every candidate: check each distinct point once
         # (as complex numbers: a 1-D unique, several times faster than unique(axis=0)).
         keys = np.unique(cof[..., 0].reshape(-1) + 1j * cof[..., 1].reshape(-1))
         distinct = np.stack([keys.real, keys.imag], axis=1)
-        outside = np.asarray(shape.signed_distance(distinct)) > 0
+        outside = np.asarray(shape.hull.signed_distance(distinct)) > 0
         if np.any(outside):
             x, y = distinct[int(np.argmax(outside))]
             raise PushlabError(f"centre of friction cof_x={x:g}, cof_y={y:g} m lies outside the object "
-                               f"{shape.name}: it must be inside its outline (object frame)")
+                               f"{shape.name}: it must be inside the outline's convex hull (object frame)")
 
     def as_arrays(self, size: int) -> PhysicalParams:
         """The same parameters broadcast to arrays of shape (size,)."""

@@ -12,8 +12,10 @@ the one with the lowest expected cost wins.
 Beyond the thesis, for any outline and goals that turn the object:
 - edges "all": contact points spread evenly by arc length over the whole outline
   (4 x num_locations of them), each with the same directions; a candidate is kept
-  when its tip starts clear of the object and first touches it at the planned
-  contact (within 2 mm of travel), not on another part of a non-convex outline.
+  when its whole run-up, from where the pushers descend (DESCENT_BACK behind the
+  start), clears the object by REACH_MARGIN more than the tip radius (room for the
+  tracker's error) until it touches at the planned contact (within REACH_SLACK of
+  travel), not on another part of a non-convex outline.
 - look-ahead "two": the num_lookahead best first pushes are each followed by every
   candidate second push laid out on their mean predicted pose and simulated from each
   of the first lookahead_samples samples' own predicted pose with the same sample (one
@@ -53,7 +55,7 @@ from pushlab.geometry import Polygon, Pose, angle_difference, wrap_angle
 from pushlab.models import PushModel, get_model
 from pushlab.models.contact import first_contact_distance
 from pushlab.params import ParamPrior, PhysicalParams
-from pushlab.push import APPROACH_CLEARANCE, DEFAULT_TIP_RADIUS, Push
+from pushlab.push import APPROACH_CLEARANCE, DEFAULT_TIP_RADIUS, DESCENT_BACK, Push
 
 METHODS = ("sampling", "mean", "belief")
 EDGE_RULES = ("auto", "far", "all")
@@ -63,6 +65,7 @@ LOOKAHEAD_DONE = 0.03  # a first push expected to end this close (the loop's tol
 PLAN_MAX_VERTICES = 40
 PLAN_OUTLINE_TOLERANCE = 0.0005  # m
 REACH_SLACK = 0.002  # m: a candidate's tip may first touch this much before its planned contact
+REACH_MARGIN = 0.005  # m: the run-up clears the object by this much beyond the tip radius
 
 
 @dataclass(frozen=True)
@@ -223,8 +226,9 @@ class Planner:
     @cached_property
     def _all_edge_pushes(self) -> list[EdgePush]:
         """Candidates over the whole outline (object frame, so computed once): 4 x num_locations contact
-        points evenly by arc length, every direction and distance; kept when the tip starts clear and first
-        touches the object at the planned contact (within REACH_SLACK of travel)."""
+        points evenly by arc length, every direction and distance; kept when the run-up from DESCENT_BACK
+        behind the start, with the tip grown by REACH_MARGIN, first touches the object at the planned contact
+        (within REACH_SLACK of travel)."""
         cfg, shape, r = self.config, self.shape, self.config.tip_radius
         cum = np.concatenate([[0.0], np.cumsum(shape.edge_lengths)])
         k = 4 * cfg.num_locations
@@ -236,9 +240,12 @@ class Planner:
                for e, p in zip(edges, places, strict=True) for a in angles]
         starts, dirs, _ = edge_pushes_to_world(shape, Pose(0.0, 0.0, 0.0), out, r)
         unit = np.stack([np.cos(dirs), np.sin(dirs)], axis=1)
-        planned = r + APPROACH_CLEARANCE - r / np.cos([c.angle for c in out])  # travel to touch the edge's line
-        touch = first_contact_distance(shape.vertices, starts, unit, planned + 1.0, r)
-        clear = shape.signed_distance(starts) >= r + 1e-9
+        grown = r + REACH_MARGIN
+        # Travel from the descent point until the grown tip touches the contact edge's line.
+        planned = DESCENT_BACK + r + APPROACH_CLEARANCE - grown / np.cos([c.angle for c in out])
+        descent = starts - DESCENT_BACK * unit
+        touch = first_contact_distance(shape.vertices, descent, unit, planned + 1.0, grown)
+        clear = shape.signed_distance(descent) >= grown + 1e-9
         return [c for c, ok in zip(out, clear & (touch >= planned - REACH_SLACK), strict=True) if ok]
 
     def candidates(self, pose: Pose, goal: Pose) -> list[EdgePush]:

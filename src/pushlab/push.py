@@ -12,6 +12,9 @@ from pushlab.errors import PushlabError
 # The tip starts this far clear of the contact (m), as the thesis's planned push does.
 APPROACH_CLEARANCE = 0.01
 DEFAULT_TIP_RADIUS = 0.005
+# m: the pushers descend this far behind the push start, on the push line, so that a box perceived 1-2 cm
+# off its true place is not landed on; the extra stroke is free motion up to the planned start.
+DESCENT_BACK = 0.03
 # Actuation noise of a real pusher (the world's, and what the belief filter expects): standard deviation
 # of the push start per axis (m) and of its direction (rad), the order of a PR2 arm's repeatability.
 START_NOISE = 0.002

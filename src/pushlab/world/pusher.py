@@ -33,7 +33,7 @@ import numpy as np
 
 from pushlab.errors import PushlabError
 from pushlab.geometry import Pose
-from pushlab.push import DEFAULT_TIP_RADIUS, Push
+from pushlab.push import DEFAULT_TIP_RADIUS, DESCENT_BACK, Push
 from pushlab.world.scene import PUSH_BITS, SceneConfig
 from pushlab.world.sim import Sim
 
@@ -42,9 +42,6 @@ PUSH_HEIGHT = 0.02  # m, height of the tip's centre above the table: low, so the
 APPROACH_SPEED = 0.25  # m/s for the descent and the retraction
 HOVER = 0.05  # m above the box top for the approach
 BACK_OFF = 0.005  # m backed off along the push before lifting, so the lift does not drag the box
-# m: the tip descends this far behind the push start, on the push line, so that a box perceived 1-2 cm
-# off its true place is not landed on; the extra stroke is free motion up to the planned start.
-DESCENT_BACK = 0.03
 PARK = (-0.45, -0.45, 0.30)  # m, out of the scanner's view
 
 

@@ -32,13 +32,12 @@ import numpy as np
 
 from pushlab.errors import PushlabError
 from pushlab.geometry import Pose
-from pushlab.push import Push
+from pushlab.push import DESCENT_BACK, Push
 from pushlab.world.arm.collision import ArmCollision
 from pushlab.world.arm.ik import PushPointIK
 from pushlab.world.arm.model import RETRACT_Q, ArmIndex, PandaMount, add_panda
 from pushlab.world.arm.motion import plan_joint_path
 from pushlab.world.arm.push import StraightPushPlanner, point_line_distance
-from pushlab.world.pusher import DESCENT_BACK
 from pushlab.world.scene import SceneConfig
 from pushlab.world.sim import Sim
 
