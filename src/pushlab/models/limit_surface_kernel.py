@@ -15,7 +15,7 @@ rearranged for speed:
   the tip's motion leaves the motion cone, and a SLIDING one takes a midpoint-rule step of
   `slide_step` m (the twist of the half-way configuration, second order); the mode is
   re-decided after every segment or step. Against a 0.05 mm fixed-step integration of one
-  planning step's 10100 pushes: 0.004 mm / 0.002 deg mean, 0.014 mm / 0.015 deg max (0.5 mm
+  planning step's 10100 pushes: 0.005 mm / 0.002 deg mean, 0.014 mm / 0.015 deg max (0.5 mm
   fixed steps: 0.028 mm / 0.013 deg mean, 0.064 mm / 0.036 deg max).
 
 On one edge. The contact stays on the edge's line, so the object's twist per metre of tip
@@ -70,8 +70,8 @@ EDGE_MARGIN = 1e-9
 EVENT_UNDERSHOOT = 0.98  # a segment shortened to the end of its mode stops this fraction of the way there
 # A segment's error estimate (`edge_segment`) must stay within these: m along the edge and rad of turn; a
 # longer one is shortened (at most EDGE_ATTEMPTS tries, then the closed form or a midpoint step).
-EDGE_TOL = 1e-5
-EDGE_TOL_TURN = 1e-4
+EDGE_TOL = 3e-5
+EDGE_TOL_TURN = 3e-4
 EDGE_ATTEMPTS = 4
 
 
@@ -256,9 +256,11 @@ def _se2(vx, vy, w):
 
 @njit(cache=True, nogil=True)
 def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x, cof_y, r, step, slide_step, exact,
-                  contact_tol, slip_fraction, out_poses, out_slips, modes, n_modes, record):
-    """Push every object of the batch: fills out_poses (B, 3), out_slips (B,), n_modes (B,) and, if record,
-    modes (B, S) (pre-filled with -1; entries beyond S are counted in n_modes, not written).
+                  contact_tol, slip_fraction, inside_tol, out_poses, out_slips, out_inside, modes, n_modes, record):
+    """Push every object of the batch: fills out_poses (B, 3), out_slips (B,), n_modes (B,), out_inside (B,)
+    (the tip disc starts overlapping the object by more than inside_tol m: a convex polygon's signed
+    distance) and, if record, modes (B, S) (pre-filled with -1; entries beyond S are counted in n_modes,
+    not written).
     mu, ratio (c, m), cof_x, cof_y (object frame, m): (B,). Returns the number of pushes that did not finish
     within the iteration guard (0 normally)."""
     vx, vy, ex, ey, enx, eny, inv_ll = polygon_edges(verts)
@@ -267,7 +269,8 @@ def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x,
     for b in range(poses.shape[0]):
         x, y, th = poses[b, 0], poses[b, 1], poses[b, 2]
         sx, sy = starts[b, 0], starts[b, 1]
-        ux, uy = math.cos(directions[b]), math.sin(directions[b])
+        phi = directions[b]  # rad, world
+        ux, uy = math.cos(phi), math.sin(phi)
         dist = distances[b]
         cfx, cfy = cof_x[b], cof_y[b]
         c2 = ratio[b] * ratio[b]
@@ -281,6 +284,7 @@ def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x,
         wx, wy = sx - x, sy - y
         lx, ly = c * wx + s * wy, -s * wx + c * wy
         sd, _, _ = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, lx, ly)
+        out_inside[b] = sd < r - inside_tol
         if sd > r + 1e-12:
             hit = _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, lx, ly, c * ux + s * uy, -s * ux + c * uy, r)
             travelled = hit if hit <= dist else dist
@@ -336,7 +340,6 @@ def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x,
                     g0 = _edge_margin(vx[edge], vy[edge], ex[edge], ey[edge], -enx[edge], -eny[edge], te, th, ux,
                                       uy, side, m, c2, cfx, cfy)
                 if g0 > EDGE_MARGIN:
-                    phi = math.atan2(uy, ux)
                     elen = math.sqrt(ex[edge] * ex[edge] + ey[edge] * ey[edge])
                     g1 = 0.0
                     shortened = False
