@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import minimize
 
@@ -118,6 +118,7 @@ def test_closed_form_matches_complementarity_solution(angle, px, push, mu, c):
 @settings(max_examples=60, deadline=None)
 @given(angle=st.floats(-np.pi, np.pi), px=st.floats(-0.06, 0.06), push=st.floats(-1.5, 1.5),
        mu=st.floats(0.0, 1.0), c=st.floats(0.01, 0.06))
+@example(angle=0.0, px=-0.03125, push=-1.5, mu=1.0, c=0.015625)  # behind both motion-cone edges
 def test_twist_satisfies_limit_surface_identity(angle, px, push, mu, c):
     """The twist is normal to the ellipsoid at the contact wrench, the wrench is in the friction
     cone (on its edge when sliding), and the contact point keeps up with the pusher along the normal."""

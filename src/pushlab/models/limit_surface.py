@@ -134,6 +134,11 @@ def contact_twist(p, n_in, u, mu, c):
     un = np.sum(u * n_in, axis=-1)
     beyond_left = _cross(v_left, u) > 0.0
     beyond_right = _cross(u, v_right) > 0.0
+    # Behind both edges (a motion cone opening past a half-turn, near-tangential pushes far from the
+    # COF): the pusher slides along the object the way it moves, so that side's friction edge holds.
+    both = beyond_left & beyond_right
+    slides_left = np.sum(u * tang, axis=-1) > 0.0
+    beyond_left, beyond_right = np.where(both, slides_left, beyond_left), np.where(both, ~slides_left, beyond_right)
     # Sticking: the contact point moves with the pusher, f = M^-1 u with M = I + q q^T / c^2.
     f_stick = u - q * (np.sum(q * u, -1) / (c2 + np.sum(p * p, -1)))[:, None]
     # Sliding: the force on the cone edge, scaled so the normal velocities match.

@@ -102,6 +102,9 @@ def contact_twist_scalar(px, py, nx, ny, ux, uy, mu, c2):
         return 0.0, 0.0, 0.0, NO_CONTACT
     beyond_left = vlx * uy - vly * ux > 0.0
     beyond_right = ux * vry - uy * vrx > 0.0
+    if beyond_left and beyond_right:  # behind both edges (the cone opens past a half-turn): the slip decides
+        beyond_left = ux * -ny + uy * nx > 0.0
+        beyond_right = not beyond_left
     if beyond_left:
         vn = vlx * nx + vly * ny
         ex, ey = flx, fly
