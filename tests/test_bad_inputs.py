@@ -188,3 +188,17 @@ def test_starts_inside_agrees_with_the_exact_signed_distance(shape, tip_radius):
                 for p, s in zip(poses, starts, strict=True)]
     got = starts_inside(shape, poses, starts, tip_radius)
     assert got.tolist() == expected and 0 < got.sum() < n
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["demo", "--method", "belief"], "--method belief plans on the posterior: it needs --estimator filter"),
+    (["campaign", "--methods", "belief"], "method 'belief' plans on the posterior: it needs --estimator filter"),
+    (["demo", "--calibration-offset", "0.2,0"], "calibration offset [0.2, 0.0] m: allowed |dx|, |dy| <= 0.05 m"),
+    (["demo", "--calibration-offset", "abc"], "malformed --calibration-offset 'abc'"),
+    (["campaign", "--calibration-offset", "0,1"], "calibration offset [0.0, 1.0] m"),
+    (["demo", "--params", "missing.json"], "no such fitted-object file"),
+])
+def test_the_belief_options_refuse_bad_values_before_running(tmp_path, capsys, argv, needle):
+    out = ["--out", str(tmp_path / ("r.sqlite" if argv[0] == "campaign" else "demo"))]
+    _refused(capsys, argv + out, needle)
+    assert not any(tmp_path.iterdir())  # nothing written
