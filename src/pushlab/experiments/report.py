@@ -135,8 +135,10 @@ def overall_table(data: dict) -> dict:
     if bsucc is not None:
         rows.append([f"baseline ({len(base)} trials): success <= 0.03 / <= 0.05", rates(bsucc["perceived"]),
                      rates(bsucc["true"]), f"{t19[2]:.1f} % / {t19[4]:.1f} %"])
-    return {"title": "Overall", "columns": ["", "ours (perceived pose)", "ours (true pose)", "thesis"],
-            "rows": rows}
+    # With the belief filter the robot's final estimate is the posterior mean, not one scan.
+    seen = "ours (believed pose)" if any(t["record"].get("estimator") == "filter" for t in phys) else \
+        "ours (perceived pose)"
+    return {"title": "Overall", "columns": ["", seen, "ours (true pose)", "thesis"], "rows": rows}
 
 
 def summary_line(data: dict) -> str:
