@@ -159,14 +159,13 @@ def test_translation_and_rotation_follows_the_analytic_tractrix(travel):
 def test_translation_only_slips_along_the_edge_and_moves_the_box_along_cg(travel):
     # thesis (slip reading): a push along +x onto the -x face 1 cm off G, with all the torque the
     # contact can oppose (tau = 1), is TRANSLATION_ONLY with its force outside the cone, so the
-    # contact slips. Each 1 mm step moves the box along CG as far as keeps the tip on the face:
-    # dx = h, dy = -y_c h / (W / 2), y_c the contact's offset from G along the face, so
-    # y_c grows by the factor (1 + 2 h / W) per step while the tip's line stays at y = 0.01.
+    # contact slips: the box moves along CG as far as keeps the tip on the face, dx = ds,
+    # dy = -y_c ds / (W / 2), y_c the contact's offset from G along the face, so (the exact segment)
+    # y_c = 0.01 e^(2 s / W) while the tip's line stays at y = 0.01.
     params = PhysicalParams(0.4, 0.6, 1.0, 0.2, 0.0, 0.0)
     pose, modes = predict(MODEL, BOX, Pose(0, 0, 0), Push((-0.07, 0.01), 0.0, 0.015 + travel), params, R)
     assert modes == ["NO_CONTACT", "TRANSLATION_ONLY"]
-    steps = round(travel / 0.001)
-    y_c = 0.01 * (1.0 + 2.0 * 0.001 / 0.10) ** steps
+    y_c = 0.01 * math.exp(2.0 * travel / 0.10)
     assert pose.as_array() == pytest.approx([travel, 0.01 - y_c, 0.0], abs=1e-12)
     literal, literal_modes = predict(get_model("thesis-literal"), BOX, Pose(0, 0, 0),
                                      Push((-0.07, 0.01), 0.0, 0.015 + travel), params, R)

@@ -10,6 +10,9 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
+from pushlab.geometry import Polygon
 from pushlab.models.base import (
     NO_CONTACT,
     RESTING,
@@ -17,7 +20,7 @@ from pushlab.models.base import (
     TRANSLATION_AND_ROTATION,
     TRANSLATION_ONLY,
 )
-from pushlab.models.thesis import CONTACT_TOL, DEFAULT_STEP, MAX_TURN, PENETRATION_COUNT_TOL
+from pushlab.models.thesis import CONTACT_TOL, DEFAULT_STEP, MAX_TURN, PENETRATION_COUNT_TOL, SLIP_TOL
 from pushlab.models.thesis_kernel import count_steps  # bookkeeping only: how many 1 mm steps to record
 from pushlab.params import GRAVITY
 
@@ -70,8 +73,9 @@ def _wrap(a):
 
 
 def nearest_boundary(vertices, p):
-    """Closest boundary point, signed distance and outward normal of point p (object frame); any simple
-    counter-clockwise polygon (inside by the crossing number of a ray along +x)."""
+    """Closest boundary point, signed distance and outward normal of point p (object frame), and the index
+    of the edge whose own normal that is (None when it points from a vertex); any simple counter-clockwise
+    polygon (inside by the crossing number of a ray along +x)."""
     n_v = len(vertices)
     best = None
     inside = False
@@ -85,13 +89,13 @@ def nearest_boundary(vertices, p):
         q = _add(a, _scale(ab, t))
         d = _norm(_sub(p, q))
         if best is None or d < best[1]:
-            best = (q, d, edge_n, t)
-    q, d, edge_n, t = best
+            best = (q, d, edge_n, t, i)
+    q, d, edge_n, t, i = best
     if inside or 0.0 < t < 1.0 or d <= 1e-12:
-        normal = edge_n
+        normal, edge = edge_n, i
     else:
-        normal = _scale(_sub(p, q), 1.0 / d)
-    return q, (-d if inside else d), normal
+        normal, edge = _scale(_sub(p, q), 1.0 / d), None
+    return q, (-d if inside else d), normal, edge
 
 
 def first_contact_distance(vertices, s, d, max_dist, r):
@@ -158,11 +162,76 @@ def contact_force_state(f_sliding, f_rotating, cc, n_in, mu_p):
     return RESTING
 
 
+def slip_travel(dw, w0, a, b):
+    """Tip travel (m) for a slipping contact's offset along the edge to go from w0 to w0 + dw (m):
+    dw/ds = a + b w (a = u.t, b = u.n_in / d, d G's depth inside the edge's line) gives
+    w(s) = (w0 + a/b) e^(b s) - a/b, so s = log1p(b dw / (a + b w0)) / b; inf if never."""
+    rate = a + b * w0
+    q = b * dw / rate if rate != 0.0 else (0.0 if dw == 0.0 else -1.0)
+    return math.log1p(q) / b if q > -1.0 else math.inf
+
+
+def _slip_segment(ends, g, gc, n, u, remaining, weight, torque, mu_p):
+    """The exact slip segment of a TRANSLATION_ONLY contact on the edge with world end points `ends`, or
+    None when shorter than SLIP_TOL: (tip travel (m), the contact's move along the edge (m), unit tangent t).
+
+    The box translates along CG by as much as keeps the tip on the edge: with the contact at offset w along
+    t from G's foot on the edge's line and G at depth d, a tip step ds moves the box by -(gc / d)(u.n_in) ds,
+    so dw = (u.t + w u.n_in / d) ds and d stays. The segment runs to the edge's end, the push's end or the
+    first offset where Alg 2.1's state (`contact_state`, weight (N), torque (N m), mu_p) is no longer
+    TRANSLATION_ONLY, found by bisection to SLIP_TOL."""
+    t = (-n[1], n[0])
+    d = _dot(gc, n)
+    if d <= SLIP_TOL:
+        return None
+    w0 = _dot(gc, t)
+    a = _dot(u, t)
+    b = -_dot(u, n) / d
+
+    def state_at(w):
+        return contact_state(_add(_scale(t, w), _scale(n, d)), n, u, weight, torque, mu_p)
+
+    w_ends = [_dot(_sub(e, g), t) for e in ends]
+    w_end = max(w_ends) if a + b * w0 > 0.0 else min(w_ends)
+    travel = slip_travel(w_end - w0, w0, a, b)
+    if travel <= SLIP_TOL:
+        return None
+    if travel > remaining:
+        travel = remaining
+        w_end = w0 + (a + b * w0) * math.expm1(b * remaining) / b
+    if state_at(w_end) != TRANSLATION_ONLY:
+        lo = w0  # TRANSLATION_ONLY holds on one interval of w: the change is between lo and w_end
+        while abs(w_end - lo) > SLIP_TOL:
+            mid = 0.5 * (lo + w_end)
+            if state_at(mid) == TRANSLATION_ONLY:
+                lo = mid
+            else:
+                w_end = mid
+        travel = min(slip_travel(w_end - w0, w0, a, b), remaining)
+    return travel, w_end - w0, t
+
+
+def contact_state(gc, n, cc, weight, torque, mu_p):
+    """Alg 2.1's state with G to the contact point gc (m), outward normal n and step cc (m), world frame;
+    weight = mu_s m g (N), torque = tau mu_s m g R (N m)."""
+    l_gc = _norm(gc)
+    g_hat = _scale(gc, 1.0 / l_gc) if l_gc > 1e-12 else n
+    l_gc = max(l_gc, 1e-12)
+    f_sliding_p = _scale(g_hat, weight)
+    f_sliding = f_sliding_p if _dot(f_sliding_p, cc) <= 0.0 else _scale(f_sliding_p, -1.0)
+    f_rotating_p = _scale((g_hat[1], -g_hat[0]), torque / l_gc)
+    # The frictional torque opposes the turn the push drives (see thesis.py).
+    turn = _cross(gc, f_rotating_p) * _cross(gc, cc)
+    f_rotating = _scale(f_rotating_p, -_sign(turn))
+    return contact_force_state(f_sliding, f_rotating, cc, _scale(n, -1.0), mu_p)
+
+
 def rollout_one(vertices, pose, start, direction, distance, mu_s, mu_p, tau, mass, cof_x, cof_y,
                 tip_radius, step=DEFAULT_STEP, slip=True):
     """One push: returns (final pose (x, y, theta), mode codes per step, slip-rule steps).
 
     slip: TRANSLATION_ONLY slips along the edge (`thesis`) or sticks (`thesis-literal`)."""
+    convex = Polygon(np.asarray(vertices, float)).is_convex
     vertices = [tuple(map(float, v)) for v in vertices]
     x, y, th = (float(v) for v in pose)
     p = (float(start[0]), float(start[1]))
@@ -175,7 +244,7 @@ def rollout_one(vertices, pose, start, direction, distance, mu_s, mu_p, tau, mas
     modes, slips = [], 0
     while remaining > 1e-12:
         pl = _rot(_sub(p, (x, y)), -th)
-        _, sd, nl = nearest_boundary(vertices, pl)
+        _, sd, nl, edge = nearest_boundary(vertices, pl)
         if sd > r + CONTACT_TOL:  # free motion, to the exact moment of contact
             travel = min(first_contact_distance(vertices, pl, _rot(u, -th), remaining, r), remaining)
             p = _add(p, _scale(u, travel))
@@ -196,14 +265,8 @@ def rollout_one(vertices, pose, start, direction, distance, mu_s, mu_p, tau, mas
         gc = _sub(cs, g)
         l_gc = _norm(gc)
         g_hat = _scale(gc, 1.0 / l_gc) if l_gc > 1e-12 else n
-        l_gc = max(l_gc, 1e-12)
-        f_sliding_p = _scale(g_hat, weight)
-        f_sliding = f_sliding_p if _dot(f_sliding_p, cc) <= 0.0 else _scale(f_sliding_p, -1.0)
-        f_rotating_p = _scale((g_hat[1], -g_hat[0]), tau * weight * r_max / l_gc)
-        # The frictional torque opposes the turn the push drives (see thesis.py).
-        turn = _cross(gc, f_rotating_p) * _cross(gc, cc)
-        f_rotating = _scale(f_rotating_p, -_sign(turn))
-        state = contact_force_state(f_sliding, f_rotating, cc, n_in, mu_p)
+        torque = tau * weight * r_max
+        state = contact_state(gc, n, cc, weight, torque, mu_p)
         half = math.atan(mu_p)
         vote = _sign(_sign(_cross(gc, cc)) + _sign(_cross(gc, _rot(n_in, half)))
                      + _sign(_cross(gc, _rot(n_in, -half))))
@@ -232,8 +295,18 @@ def rollout_one(vertices, pose, start, direction, distance, mu_s, mu_p, tau, mas
             # translates along CG, as far as keeps the tip on the edge (its advance along n_in).
             cg_hat = _scale(g_hat, -1.0)
             along = _dot(cg_hat, n_in)
-            advance = _dot(cc, n_in)
-            move = _scale(cg_hat, advance / along) if along > 1e-9 else _scale(n_in, advance)
+            segment = None
+            if convex and along > 1e-9 and edge is not None:
+                ends = [_add((x, y), _rot(vertices[i % len(vertices)], th)) for i in (edge, edge + 1)]
+                segment = _slip_segment(ends, g, gc, n, u, remaining, weight, torque, mu_p)
+            if segment is not None:  # the exact segment, recorded as one TRANSLATION_ONLY per step
+                h, dw, t = segment
+                n_steps = count_steps(h, step)
+                cc = _scale(u, h)
+                move = _sub(cc, _scale(t, dw))
+            else:  # one step: off the edge's interior, at its end, or a non-convex outline
+                advance = _dot(cc, n_in)
+                move = _scale(cg_hat, advance / along) if along > 1e-9 else _scale(n_in, advance)
             g_new, ang = _add(g, move), 0.0
         elif state == TRANSLATION_ONLY:
             # The tip-box geometry stays as it is, so every later step would decide the same:
@@ -251,7 +324,7 @@ def rollout_one(vertices, pose, start, direction, distance, mu_s, mu_p, tau, mas
         modes.extend([state] * n_steps)
         # No-penetration rule: where the state would let the tip into the box, the box gives way
         # along the contact normal by the depth (the tip slips along the edge).
-        _, sd, nl = nearest_boundary(vertices, _rot(_sub(p, (x, y)), -th))
+        _, sd, nl, _ = nearest_boundary(vertices, _rot(_sub(p, (x, y)), -th))
         if sd < r:
             push_out = _rot(nl, th)
             x, y = x - (r - sd) * push_out[0], y - (r - sd) * push_out[1]

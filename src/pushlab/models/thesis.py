@@ -6,8 +6,17 @@ Readings of the thesis where it is loose (each tested in tests/models):
   cone, the contact slips along the box edge" (seed text line 190; also 194).
   `thesis` (slip=True, the default) follows that rule: the box translates along
   CG by as much as keeps the tip on the edge (its advance along the inward
-  normal), the tip sliding along the edge, and the state is re-decided every
-  step as the contact slides. Along CG because the model's own sliding friction
+  normal), the tip sliding along the edge. Taken to the limit of small steps, the
+  contact's offset w along the edge's tangent t from G's foot, G at depth d inside
+  the edge's line, obeys dw/ds = a + b w (a = u.t, b = u.n_in / d, s the tip's
+  travel), so w(s) = (w0 + a/b) e^(b s) - a/b and the box moves by u s - (w(s) - w0) t:
+  a slipping stretch is one exact segment to the first of the edge's end, the
+  push's end and the change of state (Alg 2.1 decided on w, found by bisection to
+  SLIP_TOL; TRANSLATION_ONLY holds on one interval of w, a test checks it on random
+  contacts), the state re-decided
+  after it. At an edge's end, off an edge's interior, and on a non-convex outline
+  (where another part of the box may meet the tip on the way) it slips one step at
+  a time instead, each step moving the box along CG. Along CG because the model's own sliding friction
   f_SLIDING lies along GC, and it opposes the translation (line 188: "When the
   box translates, the sliding friction opposes the motion"; line 192: the force
   component through the centre translates the box); Fig 2-9 translates along CG
@@ -74,6 +83,7 @@ DEFAULT_STEP = 0.001  # m of tip travel per integration step in contact
 CONTACT_TOL = 1e-9  # m: a tip centre this close to the offset boundary is in contact
 PENETRATION_COUNT_TOL = 1e-9  # m: smaller corrections are round-off, not counted
 MAX_TURN = math.radians(10.0)  # rad: a TRANSLATION_AND_ROTATION segment turns the box at most this much
+SLIP_TOL = 1e-10  # m: a slip segment's change of state is found to this offset along the edge
 STEP_RANGE = (1e-5, 0.01)  # m: allowed integration steps (the finest keeps a 1 m push at 10^5 steps)
 
 
@@ -118,7 +128,8 @@ class ThesisModel:
         def push(lo, hi):
             rollout_batch(verts, pose[lo:hi], tip[lo:hi], dirs[lo:hi], dists[lo:hi], *(col[lo:hi] for col in cols),
                           float(tip_radius), float(self.step), MAX_TURN, CONTACT_TOL, PENETRATION_COUNT_TOL, GRAVITY,
-                          self.slip, out[lo:hi], slips[lo:hi], modes[lo:hi], n_modes[lo:hi], record_modes)
+                          self.slip, shape.is_convex, SLIP_TOL, out[lo:hi], slips[lo:hi], modes[lo:hi],
+                          n_modes[lo:hi], record_modes)
 
         run_chunked(n, push)
         if record_modes:

@@ -13,7 +13,9 @@ rearranged for speed:
 - with slip=False (`thesis-literal`) a TRANSLATION_ONLY step leaves the tip-object
   geometry unchanged, so the state would be re-decided the same way at every later
   step: the rest of the push is one exact segment (the reference does the same,
-  recording one mode per step); with slip=True the contact slides, one step at a time;
+  recording one mode per step); with slip=True a slipping stretch on a convex outline is one
+  exact segment (w(s), see `pushlab.models.thesis`), ended at a change of state found by
+  bisection on w (`_slip_state`);
 - a TRANSLATION_AND_ROTATION segment follows the exact tractrix until the box has
   turned MAX_TURN (at least one step), and its rigid motion keeps the tip's place
   on the box, so the boundary query is carried over.
@@ -166,9 +168,79 @@ def _edge_force(fx, fy, e1x, e1y, e2x, e2y, ok1, ok2):
     return False, 0.0, 0.0
 
 
+@njit(cache=True)
+def _decide(ghx, ghy, l_gc, gcx, gcy, nx, ny, ccx, ccy, weight, torque, ch, sh):
+    """Algorithm 2.1's state for a contact step (ccx, ccy) (world, m; only its direction counts) with
+    outward normal (nx, ny), G to the contact point (gcx, gcy) (m), its unit vector and length l_gc (m);
+    weight = mu_s m g (N), torque = tau mu_s m g R (N m), ch/sh the cosine/sine of atan(mu_p)."""
+    fsx, fsy = ghx * weight, ghy * weight
+    if fsx * ccx + fsy * ccy > 0.0:
+        fsx, fsy = -fsx, -fsy
+    fm = torque / l_gc
+    frx, fry = ghy * fm, -ghx * fm
+    turn = (gcx * fry - gcy * frx) * (gcx * ccy - gcy * ccx)
+    sg = -_sign(turn)
+    frx, fry = frx * sg, fry * sg
+    nix, niy = -nx, -ny
+    f0x, f0y = -(fsx + frx), -(fsy + fry)
+    e1x, e1y = ch * nix - sh * niy, sh * nix + ch * niy
+    e2x, e2y = ch * nix + sh * niy, -sh * nix + ch * niy
+    ok1 = e1x * ccx + e1y * ccy > 0.0
+    ok2 = e2x * ccx + e2y * ccy > 0.0
+    if f0x * nix + f0y * niy >= _len(f0x, f0y) * ch:
+        return TRANSLATION_AND_ROTATION
+    fr_norm = _len(frx, fry)
+    fs_norm = _len(fsx, fsy)
+    if fr_norm == 0.0:
+        return ROTATION_ONLY
+    ok, fx, fy = _edge_force(frx, fry, e1x, e1y, e2x, e2y, ok1, ok2)
+    if ok and _len(fx + frx, fy + fry) < fs_norm:
+        return ROTATION_ONLY
+    ok, fx, fy = _edge_force(fsx, fsy, e1x, e1y, e2x, e2y, ok1, ok2)
+    if ok and _len(fx + fsx, fy + fsy) < fr_norm:
+        return TRANSLATION_ONLY
+    return RESTING
+
+
+@njit(cache=True)
+def _slip_state(w, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh):
+    """The state with the contact at offset w (m) along unit tangent (tx, ty) from the foot of G on the
+    contact edge's line, G at distance d (m) inside it (outward normal (nx, ny)), pushed along (ux, uy)."""
+    gcx, gcy = w * tx + d * nx, w * ty + d * ny
+    l_gc = _len(gcx, gcy)
+    return _decide(gcx / l_gc, gcy / l_gc, l_gc, gcx, gcy, nx, ny, ux, uy, weight, torque, ch, sh)
+
+
+@njit(cache=True)
+def _edge_with_normal(enx, eny, nlx, nly):
+    """The index of the edge whose outward unit normal is exactly (nlx, nly) (object frame), else -1: the
+    boundary query reports an edge's own normal when the nearest point lies on that edge."""
+    for i in range(enx.shape[0]):
+        if enx[i] == nlx and eny[i] == nly:
+            return i
+    return -1
+
+
+@njit(cache=True)
+def slip_travel(dw, w0, a, b):
+    """Tip travel (m) for a slipping contact's offset to go from w0 to w0 + dw (m) along
+    dw/ds = a + b w (a = u.t, b = u.n_in / d > 0): s = log1p(b dw / (a + b w0)) / b; inf if never."""
+    rate = a + b * w0
+    q = b * dw / rate if rate != 0.0 else (0.0 if dw == 0.0 else -1.0)
+    return math.log1p(q) / b if q > -1.0 else np.inf
+
+
+@njit(cache=True)
+def slip_offset(s, w0, a, b):
+    """The offset change (m) after tip travel s (m): w(s) - w0 = (a + b w0) expm1(b s) / b, the exact
+    solution of dw/ds = a + b w (see `slip_travel`)."""
+    return (a + b * w0) * math.expm1(b * s) / b
+
+
 @njit(cache=True, nogil=True)
 def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, mass, cof_x, cof_y, r, step,
-                  max_turn, contact_tol, count_tol, gravity, slip, out_poses, out_slips, modes, n_modes, record):
+                  max_turn, contact_tol, count_tol, gravity, slip, convex, slip_tol, out_poses, out_slips, modes,
+                  n_modes, record):
     """Push every object of the batch; fills out_poses (B, 3), out_slips (B,) and, if record, modes (B, S)
     and n_modes (B,) (modes pre-filled with -1; steps beyond its S are counted in n_modes, not written).
     slip: TRANSLATION_ONLY slips along the edge (the `thesis` reading) instead of sticking (`thesis-literal`)."""
@@ -230,50 +302,62 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                 ghx, ghy = gcx / l_gc, gcy / l_gc
             else:
                 ghx, ghy, l_gc = nx, ny, 1e-12
-            fsx, fsy = ghx * weight, ghy * weight
-            if fsx * ccx + fsy * ccy > 0.0:
-                fsx, fsy = -fsx, -fsy
-            fm = torque / l_gc
-            frx, fry = ghy * fm, -ghx * fm
-            turn = (gcx * fry - gcy * frx) * (gcx * ccy - gcy * ccx)
-            sg = -_sign(turn)
-            frx, fry = frx * sg, fry * sg
-            # Algorithm 2.1: the state.
+            state = _decide(ghx, ghy, l_gc, gcx, gcy, nx, ny, ccx, ccy, weight, torque, ch, sh)
             nix, niy = -nx, -ny
-            f0x, f0y = -(fsx + frx), -(fsy + fry)
             e1x, e1y = ch * nix - sh * niy, sh * nix + ch * niy
             e2x, e2y = ch * nix + sh * niy, -sh * nix + ch * niy
-            ok1 = e1x * ccx + e1y * ccy > 0.0
-            ok2 = e2x * ccx + e2y * ccy > 0.0
-            if f0x * nix + f0y * niy >= _len(f0x, f0y) * ch:
-                state = TRANSLATION_AND_ROTATION
-            else:
-                state = RESTING
-                fr_norm = _len(frx, fry)
-                fs_norm = _len(fsx, fsy)
-                if fr_norm == 0.0:
-                    state = ROTATION_ONLY
-                else:
-                    ok, fx, fy = _edge_force(frx, fry, e1x, e1y, e2x, e2y, ok1, ok2)
-                    if ok and _len(fx + frx, fy + fry) < fs_norm:
-                        state = ROTATION_ONLY
-                if state == RESTING:
-                    ok, fx, fy = _edge_force(fsx, fsy, e1x, e1y, e2x, e2y, ok1, ok2)
-                    if ok and _len(fx + fsx, fy + fsy) < fr_norm:
-                        state = TRANSLATION_ONLY
             n_rec = 1
             rigid = False
             if state == TRANSLATION_ONLY and slip:
                 # The contact slips (its force is outside the cone): the box translates along CG by
-                # as much as keeps the tip on the edge (see thesis.py); the state is re-decided next step.
+                # as much as keeps the tip on the edge (see thesis.py).
                 along = -(ghx * nix + ghy * niy)  # CG . n_in
-                hn = ccx * nix + ccy * niy  # the tip's advance into the box
-                if along > 1e-9:
-                    x -= ghx * (hn / along)
-                    y -= ghy * (hn / along)
-                else:  # G on the contact's tangent: along the normal
-                    x += nix * hn
-                    y += niy * hn
+                edge = _edge_with_normal(enx, eny, nlx, nly) if convex else -1
+                travel = tx = ty = dist_g = w0 = rate_a = rate_b = w_end = 0.0
+                if along > 1e-9 and edge >= 0:
+                    # In the limit of small steps the offset w of the contact along the edge from G's
+                    # foot obeys dw/ds = a + b w: one exact segment to the end of the edge, the end of
+                    # the push or the change of state, whichever comes first.
+                    tx, ty = -ny, nx
+                    dist_g = gcx * nx + gcy * ny  # G's depth inside the edge's line
+                    if dist_g > slip_tol:
+                        w0 = gcx * tx + gcy * ty
+                        rate_a = ux * tx + uy * ty
+                        rate_b = (ux * nix + uy * niy) / dist_g
+                        j = edge + 1 if edge + 1 < nv else 0
+                        w_i = (x + c * vx[edge] - s * vy[edge] - gx) * tx + (y + s * vx[edge] + c * vy[edge] - gy) * ty
+                        w_j = (x + c * vx[j] - s * vy[j] - gx) * tx + (y + s * vx[j] + c * vy[j] - gy) * ty
+                        w_end = max(w_i, w_j) if rate_a + rate_b * w0 > 0.0 else min(w_i, w_j)
+                        travel = slip_travel(w_end - w0, w0, rate_a, rate_b)
+                if travel > slip_tol:
+                    if travel > rem:
+                        travel = rem
+                        w_end = w0 + slip_offset(rem, w0, rate_a, rate_b)
+                    if _slip_state(w_end, dist_g, tx, ty, nx, ny, ux, uy, weight, torque, ch,
+                                   sh) != TRANSLATION_ONLY:
+                        # The state changes once on the way (TRANSLATION_ONLY holds on one interval
+                        # of w): bisect for it, ending just past it.
+                        lo = w0
+                        while abs(w_end - lo) > slip_tol:
+                            mid = 0.5 * (lo + w_end)
+                            if _slip_state(mid, dist_g, tx, ty, nx, ny, ux, uy, weight, torque, ch,
+                                           sh) == TRANSLATION_ONLY:
+                                lo = mid
+                            else:
+                                w_end = mid
+                        travel = min(slip_travel(w_end - w0, w0, rate_a, rate_b), rem)
+                    h = travel
+                    n_rec = count_steps(h, step)
+                    x += ux * h - (w_end - w0) * tx
+                    y += uy * h - (w_end - w0) * ty
+                else:  # one step: off the edge's interior, at its end, or a non-convex outline
+                    hn = ccx * nix + ccy * niy  # the tip's advance into the box
+                    if along > 1e-9:
+                        x -= ghx * (hn / along)
+                        y -= ghy * (hn / along)
+                    else:  # G on the contact's tangent: along the normal
+                        x += nix * hn
+                        y += niy * hn
             elif state == TRANSLATION_ONLY:  # geometry unchanged: the rest of the push in one segment
                 n_rec = count_steps(rem, step)
                 h = rem
