@@ -6,8 +6,11 @@ rearranged for speed:
 - all vectors are pairs of float locals (no arrays inside the loop);
 - the polygon's edge vectors, unit normals and 1/|edge|^2 are computed once;
 - per push, atan(mu_p), its cosine and sine, R and mu_s m g are computed once;
-- the object's cos/sin(theta) are carried and updated by the turn of each step
-  (cos and sin of the turn come from the step's own geometry, no trig call);
+- the object's cos/sin(theta) are carried and updated by the turn of each step, and the
+  final heading is the start's plus the turn they record (one atan2 a push);
+- a TRANSLATION_AND_ROTATION segment works from tan(psi/2), which the geometry gives
+  without a trig call: its travel is one log, its turn's cosine and sine rational in
+  the half-angle tangents;
 - the boundary query made after a step (no-penetration rule) is carried into
   the next step, where it is the same query of the same configuration;
 - with slip=False (`thesis-literal`) a TRANSLATION_ONLY step leaves the tip-object
@@ -107,14 +110,19 @@ def _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, sx, sy, dx, dy, r):
 
 
 @njit(cache=True)
-def _tractrix_travel(psi0, length, remaining, step, max_turn):
-    """Tip travel (m) until the tractrix turns max_turn from psi0 (rad), rod `length` (m); within
-    [min(step, remaining), remaining]. Same as `reference.tractrix_travel`."""
-    if psi0 + max_turn >= math.pi - 1e-9 or psi0 <= 0.0:
+def _tractrix_segment(tan0, length, remaining, step, tan_turn, tan_limit):
+    """Tip travel (m) until the tractrix turns max_turn from psi0, rod `length` (m), within
+    [min(step, remaining), remaining], and its growth factor e^(travel / length) of tan(psi / 2); psi0 is
+    given by tan0 = tan(psi0 / 2), max_turn by tan_turn = tan(max_turn / 2), and the whole push is one
+    segment when psi0 + max_turn >= pi - 1e-9 (tan0 >= tan_limit). Same as `reference.tractrix_travel`."""
+    if tan0 >= tan_limit or tan0 <= 0.0:
         travel = remaining
+        ratio = -1.0
     else:
-        travel = length * math.log(math.tan(0.5 * (psi0 + max_turn)) / math.tan(0.5 * psi0))
-    return min(max(travel, min(step, remaining)), remaining)
+        ratio = (tan0 + tan_turn) / ((1.0 - tan0 * tan_turn) * tan0)  # tan((psi0 + max_turn) / 2) / tan0
+        travel = length * math.log(ratio)
+    h = min(max(travel, min(step, remaining)), remaining)
+    return h, (ratio if ratio > 0.0 and h == travel else math.exp(h / length))
 
 
 @njit(cache=True)
@@ -247,11 +255,14 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
     nv = verts.shape[0]
     vx, vy, ex, ey, enx, eny, inv_ll = polygon_edges(verts)
     r_contact = r + contact_tol
+    tan_turn = math.tan(0.5 * max_turn)
+    tan_limit = math.tan(0.5 * (math.pi - 1e-9 - max_turn))
     cap = modes.shape[1]
 
     for b in range(poses.shape[0]):
         x, y, th = poses[b, 0], poses[b, 1], poses[b, 2]
         c, s = math.cos(th), math.sin(th)
+        c_start, s_start = c, s
         px, py = starts[b, 0], starts[b, 1]
         ux, uy = math.cos(directions[b]), math.sin(directions[b])
         rem = distances[b]
@@ -370,12 +381,17 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                     cgx, cgy = gx - px, gy - py
                     l_cg = _len(cgx, cgy)
                     crs = ux * cgy - uy * cgx
-                    psi0 = abs(math.atan2(crs, ux * cgx + uy * cgy))
+                    # psi0, the angle from the push to tip->G, by its half-angle tangent (no trig call)
+                    tan0 = abs(crs) / (l_cg + ux * cgx + uy * cgy) if crs != 0.0 else 0.0
+                    growth = math.exp(h / l_cg)
                     if vote != 0.0 and vote == _sign(crs):
-                        h = _tractrix_travel(psi0, l_cg, rem, step, max_turn)
+                        h, growth = _tractrix_segment(tan0, l_cg, rem, step, tan_turn, tan_limit)
                         ccx, ccy = ux * h, uy * h
-                    ang = vote * (2.0 * math.atan(math.tan(0.5 * psi0) * math.exp(h / l_cg)) - psi0)
-                    ca, sa = math.cos(ang), math.sin(ang)
+                    # The turn psi1 - psi0 = 2 (atan(tan1) - atan(tan0)), tan1 = tan0 e^(h / L), by the
+                    # tangent k of its half.
+                    tan1 = tan0 * growth
+                    kh = (tan1 - tan0) / (1.0 + tan1 * tan0)
+                    ca, sa = (1.0 - kh * kh) / (1.0 + kh * kh), vote * 2.0 * kh / (1.0 + kh * kh)
                     # The rigid motion that carries the tip's point of the box along with the tip.
                     gnx, gny = px + ccx + ca * cgx - sa * cgy, py + ccy + sa * cgx + ca * cgy
                     rigid = True
@@ -392,7 +408,6 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                     rigid = False
                 ox, oy = x - gx, y - gy
                 x, y = gnx + ca * ox - sa * oy, gny + sa * ox + ca * oy
-                th += ang
                 c, s = c * ca - s * sa, s * ca + c * sa
             px += ux * h
             py += uy * h
@@ -421,6 +436,8 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                     slips += 1
         out_poses[b, 0] = x
         out_poses[b, 1] = y
-        out_poses[b, 2] = (th + math.pi) % (2.0 * math.pi) - math.pi
+        # The turn from the start, from the carried cosine and sine (exactly 0 when the box did not turn).
+        turned = math.atan2(s * c_start - c * s_start, c * c_start + s * s_start)
+        out_poses[b, 2] = (th + turned + math.pi) % (2.0 * math.pi) - math.pi
         out_slips[b] = slips
         n_modes[b] = k
