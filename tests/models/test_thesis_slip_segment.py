@@ -16,7 +16,7 @@ import pytest
 
 from pushlab.geometry import Polygon, Pose
 from pushlab.models import get_model, predict
-from pushlab.models.base import TRANSLATION_ONLY
+from pushlab.models.base import TRANSLATION_ONLY, starts_inside
 from pushlab.models.reference import contact_state
 from pushlab.models.thesis import ThesisModel
 from pushlab.params import PhysicalParams
@@ -101,3 +101,18 @@ def test_translation_only_holds_on_one_interval_of_the_offset():
         assert np.sum(np.diff(inside.astype(int)) == 1) + inside[0] <= 1
         widths += inside.any()
     assert widths > 50  # most draws do slip somewhere
+
+
+@pytest.mark.parametrize("shape", [BOX, NOTCHED], ids=["box", "notched"])
+def test_kernel_reports_the_starts_inside_as_the_outline_does(shape):
+    """The kernel's own start query (it tells which tip discs start overlapping) agrees with
+    `starts_inside` (shapely's signed distance), near the outline and far from it."""
+    rng = np.random.default_rng(3)
+    n = 2000
+    poses = np.column_stack([rng.uniform(-0.05, 0.05, n), rng.uniform(-0.05, 0.05, n), rng.uniform(-3, 3, n)])
+    starts = poses[:, :2] + rng.uniform(-0.12, 0.12, (n, 2))
+    out = ThesisModel().rollout(shape, poses, starts, np.zeros(n), np.zeros(n),
+                                PhysicalParams(0.4, 0.5, 0.3, 0.2, 0.0, 0.0), R)
+    expected = starts_inside(shape, poses, starts, R)
+    assert 0.2 * n < expected.sum() < 0.8 * n
+    np.testing.assert_array_equal(out.starts_inside, expected)

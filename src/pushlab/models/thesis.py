@@ -75,7 +75,7 @@ import numpy as np
 
 from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon
-from pushlab.models.base import Rollout, check_batch, starts_inside
+from pushlab.models.base import START_INSIDE_TOL, Rollout, check_batch
 from pushlab.params import GRAVITY, PhysicalParams
 from pushlab.push import DEFAULT_TIP_RADIUS
 
@@ -112,11 +112,11 @@ class ThesisModel:
         pose, tip, dirs, dists = (np.ascontiguousarray(a) for a in check_batch(
             shape, poses, starts, directions, distances, params, tip_radius))
         n = len(pose)
-        prm = params.as_arrays(n)
-        cols = [np.ascontiguousarray(getattr(prm, f), dtype=float)
+        cols = [np.ascontiguousarray(np.broadcast_to(np.asarray(getattr(params, f), float), (n,)))
                 for f in ("mu_s", "mu_p", "tau", "mass", "cof_x", "cof_y")]
         out = np.empty((n, 3))
         slips = np.zeros(n, dtype=np.int64)
+        inside = np.zeros(n, dtype=np.bool_)
         n_modes = np.zeros(n, dtype=np.int64)
         if record_modes:
             cap = 2 * math.ceil(float(dists.max(initial=0.0)) / self.step) + 6
@@ -128,8 +128,8 @@ class ThesisModel:
         def push(lo, hi):
             rollout_batch(verts, pose[lo:hi], tip[lo:hi], dirs[lo:hi], dists[lo:hi], *(col[lo:hi] for col in cols),
                           float(tip_radius), float(self.step), MAX_TURN, CONTACT_TOL, PENETRATION_COUNT_TOL, GRAVITY,
-                          self.slip, shape.is_convex, SLIP_TOL, out[lo:hi], slips[lo:hi], modes[lo:hi],
-                          n_modes[lo:hi], record_modes)
+                          self.slip, shape.is_convex, SLIP_TOL, START_INSIDE_TOL, out[lo:hi], slips[lo:hi],
+                          inside[lo:hi], modes[lo:hi], n_modes[lo:hi], record_modes)
 
         run_chunked(n, push)
         if record_modes:
@@ -138,4 +138,4 @@ class ThesisModel:
                 raise RuntimeError(f"mode record overflow: {used} steps > {modes.shape[1]}")
             modes = modes[:, :used]
         return Rollout(poses=out, slip_rule_steps=slips, modes=modes if record_modes else None,
-                       starts_inside=starts_inside(shape, pose, tip, tip_radius))
+                       starts_inside=inside)

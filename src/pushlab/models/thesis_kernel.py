@@ -247,10 +247,11 @@ def slip_offset(s, w0, a, b):
 
 @njit(cache=True, nogil=True)
 def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, mass, cof_x, cof_y, r, step,
-                  max_turn, contact_tol, count_tol, gravity, slip, convex, slip_tol, out_poses, out_slips, modes,
-                  n_modes, record):
-    """Push every object of the batch; fills out_poses (B, 3), out_slips (B,) and, if record, modes (B, S)
-    and n_modes (B,) (modes pre-filled with -1; steps beyond its S are counted in n_modes, not written).
+                  max_turn, contact_tol, count_tol, gravity, slip, convex, slip_tol, inside_tol, out_poses, out_slips,
+                  out_inside, modes, n_modes, record):
+    """Push every object of the batch; fills out_poses (B, 3), out_slips (B,), out_inside (B,) (the tip disc
+    starts deeper in the object than inside_tol (m)) and, if record, modes (B, S) and n_modes (B,) (modes
+    pre-filled with -1; steps beyond its S are counted in n_modes, not written).
     slip: TRANSLATION_ONLY slips along the edge (the `thesis` reading) instead of sticking (`thesis-literal`)."""
     nv = verts.shape[0]
     vx, vy, ex, ey, enx, eny, inv_ll = polygon_edges(verts)
@@ -276,8 +277,13 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
         ch, sh = math.cos(half), math.sin(half)
         slips = 0
         k = 0
-        known = False  # the boundary query (sd, nl, pl) of the current configuration is at hand
-        sd = nlx = nly = plx = ply = 0.0
+        # The boundary query (sd, nl, pl) of the current configuration is at hand (`known`); the start's
+        # also tells whether the tip disc starts overlapping the object.
+        wx, wy = px - x, py - y
+        plx, ply = c * wx + s * wy, -s * wx + c * wy
+        sd, nlx, nly = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, plx, ply)
+        out_inside[b] = sd < r - inside_tol
+        known = True
         while rem > 1e-12:
             if not known:
                 wx, wy = px - x, py - y
