@@ -179,7 +179,7 @@ def _slip_segment(ends, g, gc, n, u, remaining, weight, torque, mu_p):
     t from G's foot on the edge's line and G at depth d, a tip step ds moves the box by -(gc / d)(u.n_in) ds,
     so dw = (u.t + w u.n_in / d) ds and d stays. The segment runs to the edge's end, the push's end or the
     first offset where Alg 2.1's state (`contact_state`, weight (N), torque (N m), mu_p) is no longer
-    TRANSLATION_ONLY, found by bisection to SLIP_TOL."""
+    TRANSLATION_ONLY, found by bisection to SLIP_TOL and taken SLIP_TOL beyond."""
     t = (-n[1], n[0])
     d = _dot(gc, n)
     if d <= SLIP_TOL:
@@ -207,6 +207,7 @@ def _slip_segment(ends, g, gc, n, u, remaining, weight, torque, mu_p):
                 lo = mid
             else:
                 w_end = mid
+        w_end += SLIP_TOL if w_end > lo else -SLIP_TOL  # past the change, whatever the next step's round-off
         travel = min(slip_travel(w_end - w0, w0, a, b), remaining)
     return travel, w_end - w0, t
 

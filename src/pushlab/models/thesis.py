@@ -11,9 +11,9 @@ Readings of the thesis where it is loose (each tested in tests/models):
   the edge's line, obeys dw/ds = a + b w (a = u.t, b = u.n_in / d, s the tip's
   travel), so w(s) = (w0 + a/b) e^(b s) - a/b and the box moves by u s - (w(s) - w0) t:
   a slipping stretch is one exact segment to the first of the edge's end, the
-  push's end and the change of state (Alg 2.1 decided on w, found by bisection to
-  SLIP_TOL; TRANSLATION_ONLY holds on one interval of w, a test checks it on random
-  contacts), the state re-decided
+  push's end and the change of state (Alg 2.1 decided on w, found to SLIP_TOL and
+  taken SLIP_TOL beyond; TRANSLATION_ONLY holds on one interval of w, a test checks
+  it on random contacts), the state re-decided
   after it. At an edge's end, off an edge's interior, and on a non-convex outline
   (where another part of the box may meet the tip on the way) it slips one step at
   a time instead, each step moving the box along CG. Along CG because the model's own sliding friction
@@ -83,7 +83,7 @@ DEFAULT_STEP = 0.001  # m of tip travel per integration step in contact
 CONTACT_TOL = 1e-9  # m: a tip centre this close to the offset boundary is in contact
 PENETRATION_COUNT_TOL = 1e-9  # m: smaller corrections are round-off, not counted
 MAX_TURN = math.radians(10.0)  # rad: a TRANSLATION_AND_ROTATION segment turns the box at most this much
-SLIP_TOL = 1e-10  # m: a slip segment's change of state is found to this offset along the edge
+SLIP_TOL = 1e-12  # m: a slip segment's change of state is found to this offset along the edge
 STEP_RANGE = (1e-5, 0.01)  # m: allowed integration steps (the finest keeps a 1 m push at 10^5 steps)
 
 

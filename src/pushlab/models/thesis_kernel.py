@@ -18,7 +18,7 @@ rearranged for speed:
   step: the rest of the push is one exact segment (the reference does the same,
   recording one mode per step); with slip=True a slipping stretch on a convex outline is one
   exact segment (w(s), see `pushlab.models.thesis`), ended at a change of state found by
-  bisection on w (`_slip_state`);
+  regula falsi on w (`_slip_change`; the reference bisects, both to SLIP_TOL);
 - a TRANSLATION_AND_ROTATION segment follows the exact tractrix until the box has
   turned MAX_TURN (at least one step), and its rigid motion keeps the tip's place
   on the box, so the boundary query is carried over.
@@ -180,7 +180,10 @@ def _edge_force(fx, fy, e1x, e1y, e2x, e2y, ok1, ok2):
 def _decide(ghx, ghy, l_gc, gcx, gcy, nx, ny, ccx, ccy, weight, torque, ch, sh):
     """Algorithm 2.1's state for a contact step (ccx, ccy) (world, m; only its direction counts) with
     outward normal (nx, ny), G to the contact point (gcx, gcy) (m), its unit vector and length l_gc (m);
-    weight = mu_s m g (N), torque = tau mu_s m g R (N m), ch/sh the cosine/sine of atan(mu_p)."""
+    weight = mu_s m g (N), torque = tau mu_s m g R (N m), ch/sh the cosine/sine of atan(mu_p).
+
+    Returns (state, margin): margin (N) is positive for TRANSLATION_ONLY and not for the others, and
+    continuous where the state's tests are (the smallest of their slacks), for root finding."""
     fsx, fsy = ghx * weight, ghy * weight
     if fsx * ccx + fsy * ccy > 0.0:
         fsx, fsy = -fsx, -fsy
@@ -195,28 +198,63 @@ def _decide(ghx, ghy, l_gc, gcx, gcy, nx, ny, ccx, ccy, weight, torque, ch, sh):
     e2x, e2y = ch * nix + sh * niy, -sh * nix + ch * niy
     ok1 = e1x * ccx + e1y * ccy > 0.0
     ok2 = e2x * ccx + e2y * ccy > 0.0
-    if f0x * nix + f0y * niy >= _len(f0x, f0y) * ch:
-        return TRANSLATION_AND_ROTATION
+    outside = _len(f0x, f0y) * ch - (f0x * nix + f0y * niy)  # > 0: f0 outside the cone
+    if outside <= 0.0:
+        return TRANSLATION_AND_ROTATION, outside
     fr_norm = _len(frx, fry)
     fs_norm = _len(fsx, fsy)
     if fr_norm == 0.0:
-        return ROTATION_ONLY
+        return ROTATION_ONLY, -weight
     ok, fx, fy = _edge_force(frx, fry, e1x, e1y, e2x, e2y, ok1, ok2)
-    if ok and _len(fx + frx, fy + fry) < fs_norm:
-        return ROTATION_ONLY
+    no_turn = _len(fx + frx, fy + fry) - fs_norm if ok else np.inf  # >= 0: not ROTATION_ONLY
+    if no_turn < 0.0:
+        return ROTATION_ONLY, no_turn
     ok, fx, fy = _edge_force(fsx, fsy, e1x, e1y, e2x, e2y, ok1, ok2)
-    if ok and _len(fx + fsx, fy + fsy) < fr_norm:
-        return TRANSLATION_ONLY
-    return RESTING
+    slide = fr_norm - _len(fx + fsx, fy + fsy) if ok else -np.inf  # > 0: TRANSLATION_ONLY
+    if slide > 0.0:
+        return TRANSLATION_ONLY, min(outside, no_turn, slide)
+    return RESTING, slide
 
 
 @njit(cache=True)
 def _slip_state(w, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh):
-    """The state with the contact at offset w (m) along unit tangent (tx, ty) from the foot of G on the
-    contact edge's line, G at distance d (m) inside it (outward normal (nx, ny)), pushed along (ux, uy)."""
+    """The state and margin (`_decide`) with the contact at offset w (m) along unit tangent (tx, ty) from
+    the foot of G on the contact edge's line, G at distance d (m) inside it (outward normal (nx, ny)),
+    pushed along (ux, uy)."""
     gcx, gcy = w * tx + d * nx, w * ty + d * ny
     l_gc = _len(gcx, gcy)
     return _decide(gcx / l_gc, gcy / l_gc, l_gc, gcx, gcy, nx, ny, ux, uy, weight, torque, ch, sh)
+
+
+@njit(cache=True)
+def _slip_change(lo, hi, m_hi, tol, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh):
+    """The offset (m) past the change of state between lo (TRANSLATION_ONLY) and hi (not;
+    margin m_hi) on a slipping contact (see `_slip_state` for the rest): the Illinois variant of regula
+    falsi on the margin, every third trial a bisection (the margin may jump where a test switches), to a
+    bracket of tol (m); the end goes tol beyond it, so that the next decision, made on the moved box, finds
+    the new state whatever its round-off."""
+    _, m_lo = _slip_state(lo, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh)
+    side = 0
+    it = 0
+    while abs(hi - lo) > tol:
+        mid = 0.5 * (lo + hi)
+        if it % 3 != 2 and m_lo > 0.0 and m_hi <= 0.0 and np.isfinite(m_lo) and np.isfinite(m_hi):
+            guess = hi - m_hi * (hi - lo) / (m_hi - m_lo)
+            if min(lo, hi) < guess < max(lo, hi):
+                mid = guess
+        it += 1
+        state, m = _slip_state(mid, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh)
+        if state == TRANSLATION_ONLY:
+            lo, m_lo = mid, m
+            if side == -1:
+                m_hi *= 0.5
+            side = -1
+        else:
+            hi, m_hi = mid, m
+            if side == 1:
+                m_lo *= 0.5
+            side = 1
+    return hi + tol if hi > lo else hi - tol
 
 
 @njit(cache=True)
@@ -319,7 +357,7 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                 ghx, ghy = gcx / l_gc, gcy / l_gc
             else:
                 ghx, ghy, l_gc = nx, ny, 1e-12
-            state = _decide(ghx, ghy, l_gc, gcx, gcy, nx, ny, ccx, ccy, weight, torque, ch, sh)
+            state, _ = _decide(ghx, ghy, l_gc, gcx, gcy, nx, ny, ccx, ccy, weight, torque, ch, sh)
             nix, niy = -nx, -ny
             e1x, e1y = ch * nix - sh * niy, sh * nix + ch * niy
             e2x, e2y = ch * nix + sh * niy, -sh * nix + ch * niy
@@ -350,18 +388,12 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                     if travel > rem:
                         travel = rem
                         w_end = w0 + slip_offset(rem, w0, rate_a, rate_b)
-                    if _slip_state(w_end, dist_g, tx, ty, nx, ny, ux, uy, weight, torque, ch,
-                                   sh) != TRANSLATION_ONLY:
+                    end_state, m_hi = _slip_state(w_end, dist_g, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh)
+                    if end_state != TRANSLATION_ONLY:
                         # The state changes once on the way (TRANSLATION_ONLY holds on one interval
-                        # of w): bisect for it, ending just past it.
-                        lo = w0
-                        while abs(w_end - lo) > slip_tol:
-                            mid = 0.5 * (lo + w_end)
-                            if _slip_state(mid, dist_g, tx, ty, nx, ny, ux, uy, weight, torque, ch,
-                                           sh) == TRANSLATION_ONLY:
-                                lo = mid
-                            else:
-                                w_end = mid
+                        # of w): find it to slip_tol, ending just past it.
+                        w_end = _slip_change(w0, w_end, m_hi, slip_tol, dist_g, tx, ty, nx, ny, ux, uy, weight,
+                                             torque, ch, sh)
                         travel = min(slip_travel(w_end - w0, w0, rate_a, rate_b), rem)
                     h = travel
                     n_rec = count_steps(h, step)
