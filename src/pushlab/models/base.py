@@ -114,6 +114,31 @@ def check_batch(shape: Polygon, poses, starts, directions, distances, params: Ph
     for label, arr, shp in (("poses", poses, (n, 3)), ("starts", starts, (n, 2))):
         if arr.shape != shp:
             raise PushlabError(f"{label} must have shape {shp}, got {arr.shape}")
+    if not _plainly_valid(poses, starts, directions, distances):
+        _refuse_values(poses, starts, directions, distances)
+    if not (np.isfinite(tip_radius) and tip_radius >= 0):
+        raise PushlabError(f"tip radius must be a finite number >= 0 m, got {tip_radius}")
+    if len(params) not in (1, n):
+        raise PushlabError(f"params must hold 1 or {n} parameter sets (one per pose), got {len(params)}")
+    params.check_cof_inside(shape)
+    return poses, starts, directions, distances
+
+
+def _within(arr: np.ndarray, low: float, high: float) -> bool:
+    """Every value of arr in [low, high], hence finite (a NaN fails both comparisons)."""
+    return arr.size == 0 or bool(arr.min() >= low and arr.max() <= high)
+
+
+def _plainly_valid(poses, starts, directions, distances) -> bool:
+    """The usual case, in a few whole-array reductions (no temporaries; a column's is several times slower):
+    every value finite and within its bounds, the poses' angles held to the positions' bound (smaller)."""
+    bound = min(MAX_COORDINATE, MAX_ANGLE)
+    return (_within(poses, -bound, bound) and _within(starts, -MAX_COORDINATE, MAX_COORDINATE)
+            and _within(directions, -MAX_ANGLE, MAX_ANGLE) and _within(distances, 0.0, MAX_PUSH_DISTANCE))
+
+
+def _refuse_values(poses, starts, directions, distances) -> None:
+    """Raise PushlabError naming the first value that is not finite or beyond its bounds."""
     for label, arr in (("poses", poses), ("starts", starts), ("directions", directions), ("distances", distances)):
         if not np.all(np.isfinite(arr)):
             raise PushlabError(f"{label} must be finite, got {arr[~np.isfinite(arr)].reshape(-1)[0]}")
@@ -126,12 +151,6 @@ def check_batch(shape: Polygon, poses, starts, directions, distances, params: Ph
     if np.any(distances < 0) or np.any(distances > MAX_PUSH_DISTANCE):
         bad = distances[(distances < 0) | (distances > MAX_PUSH_DISTANCE)][0]
         raise PushlabError(f"push distance {bad:g} m is outside the allowed [0, {MAX_PUSH_DISTANCE:g}] m")
-    if not (np.isfinite(tip_radius) and tip_radius >= 0):
-        raise PushlabError(f"tip radius must be a finite number >= 0 m, got {tip_radius}")
-    if len(params) not in (1, n):
-        raise PushlabError(f"params must hold 1 or {n} parameter sets (one per pose), got {len(params)}")
-    params.check_cof_inside(shape)
-    return poses, starts, directions, distances
 
 
 def starts_inside(shape: Polygon, poses: np.ndarray, starts: np.ndarray, tip_radius: float) -> np.ndarray:
