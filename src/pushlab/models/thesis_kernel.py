@@ -21,7 +21,9 @@ rearranged for speed:
   regula falsi on w (`_slip_change`; the reference bisects, both to SLIP_TOL);
 - a TRANSLATION_AND_ROTATION segment follows the exact tractrix until the box has
   turned MAX_TURN (at least one step), and its rigid motion keeps the tip's place
-  on the box, so the boundary query is carried over.
+  on the box, so the boundary query is carried over; so is it after a ROTATION_ONLY
+  turn that puts the tip on the contact edge's offset line within that edge, on a
+  convex outline (that edge is then the nearest part of it).
 
 Frames: the object's vertices are in the object frame (m); poses, tip positions
 and directions are in the world frame (m, rad). Single-threaded and
@@ -322,6 +324,7 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
         sd, nlx, nly = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, plx, ply)
         out_inside[b] = sd < r - inside_tol
         known = True
+        on_line = False
         while rem > 1e-12:
             if not known:
                 wx, wy = px - x, py - y
@@ -439,9 +442,13 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                     s0 = 1.0 if nx * (py - gy) - ny * (px - gx) >= 0.0 else -1.0
                     qx, qy = px + ccx - gx, py + ccy - gy
                     phi = math.atan2(nx * qy - ny * qx, nx * qx + ny * qy)
-                    a = phi - s0 * math.acos(min(h_line / _len(qx, qy), 1.0))
+                    reach = h_line / _len(qx, qy)
+                    a = phi - s0 * math.acos(min(reach, 1.0))
                     a = (a + math.pi) % (2.0 * math.pi) - math.pi
                     ang = vote * abs(a)
+                    # The tip ends on the line unless no turn reaches it or the vote turns the other way
+                    # (then the no-penetration rule acts).
+                    on_line = reach < 1.0 and ang == a
                     ca, sa = math.cos(ang), math.sin(ang)
                     rigid = False
                 ox, oy = x - gx, y - gy
@@ -459,9 +466,17 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                 # The step maps the tip's point of the box onto the tip's new place, so the boundary
                 # query is unchanged (the reference's re-query finds a round-off depth, ~1e-17 m).
                 continue
-            # No-penetration rule: the box gives way along the contact normal by the depth.
             wx, wy = px - x, py - y
             plx, ply = c * wx + s * wy, -s * wx + c * wy
+            if convex and state == ROTATION_ONLY and on_line:
+                # The turn put the tip on the contact edge's offset line: while it is still within the
+                # edge, that edge is the nearest part of a convex outline (the reference's re-query finds
+                # a round-off depth).
+                edge = _edge_with_normal(enx, eny, nlx, nly)
+                if edge >= 0 and 0.0 < ((plx - vx[edge]) * ex[edge] + (ply - vy[edge]) * ey[edge]) * inv_ll[edge] < 1.0:
+                    sd = r
+                    continue
+            # No-penetration rule: the box gives way along the contact normal by the depth.
             sd, nlx, nly = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, plx, ply)
             if sd < r:
                 depth = r - sd
