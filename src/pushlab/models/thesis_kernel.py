@@ -230,29 +230,49 @@ def _slip_state(w, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh):
 
 @njit(cache=True)
 def _slip_change(lo, hi, m_hi, tol, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh):
-    """The offset (m) past the change of state between lo (TRANSLATION_ONLY) and hi (not;
-    margin m_hi) on a slipping contact (see `_slip_state` for the rest): the Illinois variant of regula
-    falsi on the margin, every third trial a bisection (the margin may jump where a test switches), to a
-    bracket of tol (m); the end goes tol beyond it, so that the next decision, made on the moved box, finds
-    the new state whatever its round-off."""
+    """The offset (m) past the change of state between lo (TRANSLATION_ONLY) and hi (not; margin m_hi) on a
+    slipping contact (see `_slip_state` for the rest). The margin jumps where the friction forces flip, GC
+    along or across the push (gc.u = 0, gc x u = 0, gc = w t + d n): those offsets are tried first, tol
+    either side; then the Illinois variant of regula falsi on the margin, each trial at least tol inside
+    the bracket, a bisection when four trials did not halve it, to a bracket of tol (m). The end goes tol
+    beyond it, so that the next decision, made on the moved box, finds the new state whatever its
+    round-off."""
     _, m_lo = _slip_state(lo, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh)
+    along, across = tx * ux + ty * uy, tx * uy - ty * ux
+    flips = (-d * (nx * ux + ny * uy) / along if along != 0.0 else np.inf,
+             -d * (nx * uy - ny * ux) / across if across != 0.0 else np.inf)
+    ahead = 1.0 if hi > lo else -1.0
+    for w_f in (min(flips), max(flips)) if ahead > 0.0 else (max(flips), min(flips)):
+        for trial in (w_f - ahead * tol, w_f + ahead * tol):
+            if min(lo, hi) < trial < max(lo, hi):
+                state, m = _slip_state(trial, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh)
+                if state == TRANSLATION_ONLY:
+                    lo, m_lo = trial, m
+                else:
+                    hi, m_hi = trial, m
     side = 0
     it = 0
+    width = abs(hi - lo)
     while abs(hi - lo) > tol:
-        mid = 0.5 * (lo + hi)
-        if it % 3 != 2 and m_lo > 0.0 and m_hi <= 0.0 and np.isfinite(m_lo) and np.isfinite(m_hi):
-            guess = hi - m_hi * (hi - lo) / (m_hi - m_lo)
-            if min(lo, hi) < guess < max(lo, hi):
-                mid = guess
+        trial = 0.5 * (lo + hi)
+        if it % 4 == 3 and abs(hi - lo) > 0.5 * width:  # the bracket did not halve in four trials
+            width = abs(hi - lo)
+        elif m_lo > 0.0 and m_hi <= 0.0 and np.isfinite(m_lo) and np.isfinite(m_hi):
+            if it % 4 == 3:
+                width = abs(hi - lo)
+            trial = hi - m_hi * (hi - lo) / (m_hi - m_lo)
+            # At least tol inside either end: a change within tol of an end is then bracketed next.
+            low, high = min(lo, hi), max(lo, hi)
+            trial = min(max(trial, low + tol), high - tol) if high - low > 2.0 * tol else 0.5 * (lo + hi)
         it += 1
-        state, m = _slip_state(mid, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh)
+        state, m = _slip_state(trial, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh)
         if state == TRANSLATION_ONLY:
-            lo, m_lo = mid, m
+            lo, m_lo = trial, m
             if side == -1:
                 m_hi *= 0.5
             side = -1
         else:
-            hi, m_hi = mid, m
+            hi, m_hi = trial, m
             if side == 1:
                 m_lo *= 0.5
             side = 1
