@@ -328,13 +328,14 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
         ux, uy = math.cos(directions[b]), math.sin(directions[b])
         rem = distances[b]
         cfx, cfy = cof_x[b], cof_y[b]
-        r_max = 0.0
+        r2_max = 0.0  # one square root: sqrt is monotone and correctly rounded, so the same R
         for i in range(nv):
-            r_max = max(r_max, _len(vx[i] - cfx, vy[i] - cfy))
+            r2_max = max(r2_max, (vx[i] - cfx) * (vx[i] - cfx) + (vy[i] - cfy) * (vy[i] - cfy))
+        r_max = math.sqrt(r2_max)
         weight = mu_s[b] * mass[b] * gravity
         torque = tau[b] * weight * r_max
-        half = math.atan(mu_p[b])
-        ch, sh = math.cos(half), math.sin(half)
+        ch = 1.0 / math.sqrt(1.0 + mu_p[b] * mu_p[b])  # cos and sin of the cone's half-angle atan(mu_p)
+        sh = mu_p[b] * ch
         slips = 0
         k = 0
         # The boundary query (sd, nl, pl) of the current configuration is at hand (`known`); the start's
