@@ -37,7 +37,8 @@ Readings of the thesis where it is loose (each tested in tests/models):
   the other states), and 10 degrees plans 3x faster than 1; free motion is one exact
   jump to the moment of contact; a stuck TRANSLATION_ONLY step (`thesis-literal`) leaves the tip-box
   geometry unchanged (every later step would decide the same), so the rest of
-  the push is one exact segment, recorded as one TRANSLATION_ONLY per step; around a corner the contact follows the
+  the push is one exact segment, recorded as one TRANSLATION_ONLY per step (and so is a slip
+  segment of `thesis`, above, one per started step); around a corner the contact follows the
   boundary offset by the tip radius; contact ends when the tip separates or
   moves tangentially away (then the box stays).
 - G is the centre of friction (cof_x, cof_y in the object frame); forces act at
