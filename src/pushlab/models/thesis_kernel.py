@@ -6,17 +6,24 @@ rearranged for speed:
 - all vectors are pairs of float locals (no arrays inside the loop);
 - the polygon's edge vectors, unit normals and 1/|edge|^2 are computed once;
 - per push, atan(mu_p), its cosine and sine, R and mu_s m g are computed once;
-- the object's cos/sin(theta) are carried and updated by the turn of each step
-  (cos and sin of the turn come from the step's own geometry, no trig call);
+- the object's cos/sin(theta) are carried and updated by the turn of each step, and the
+  final heading is the start's plus the turn they record (one atan2 a push);
+- a TRANSLATION_AND_ROTATION segment works from tan(psi/2), which the geometry gives
+  without a trig call: its travel is one log, its turn's cosine and sine rational in
+  the half-angle tangents;
 - the boundary query made after a step (no-penetration rule) is carried into
   the next step, where it is the same query of the same configuration;
 - with slip=False (`thesis-literal`) a TRANSLATION_ONLY step leaves the tip-object
   geometry unchanged, so the state would be re-decided the same way at every later
   step: the rest of the push is one exact segment (the reference does the same,
-  recording one mode per step); with slip=True the contact slides, one step at a time;
+  recording one mode per step); with slip=True a slipping stretch on a convex outline is one
+  exact segment (w(s), see `pushlab.models.thesis`), ended at a change of state found by
+  regula falsi on w (`_slip_change`; the reference bisects, both to SLIP_TOL);
 - a TRANSLATION_AND_ROTATION segment follows the exact tractrix until the box has
   turned MAX_TURN (at least one step), and its rigid motion keeps the tip's place
-  on the box, so the boundary query is carried over.
+  on the box, so the boundary query is carried over; so is it after a ROTATION_ONLY
+  turn that puts the tip on the contact edge's offset line within that edge, on a
+  convex outline (that edge is then the nearest part of it).
 
 Frames: the object's vertices are in the object frame (m); poses, tip positions
 and directions are in the world frame (m, rad). Single-threaded and
@@ -105,14 +112,19 @@ def _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, sx, sy, dx, dy, r):
 
 
 @njit(cache=True)
-def _tractrix_travel(psi0, length, remaining, step, max_turn):
-    """Tip travel (m) until the tractrix turns max_turn from psi0 (rad), rod `length` (m); within
-    [min(step, remaining), remaining]. Same as `reference.tractrix_travel`."""
-    if psi0 + max_turn >= math.pi - 1e-9 or psi0 <= 0.0:
+def _tractrix_segment(tan0, length, remaining, step, tan_turn, tan_limit):
+    """Tip travel (m) until the tractrix turns max_turn from psi0, rod `length` (m), within
+    [min(step, remaining), remaining], and its growth factor e^(travel / length) of tan(psi / 2); psi0 is
+    given by tan0 = tan(psi0 / 2), max_turn by tan_turn = tan(max_turn / 2), and the whole push is one
+    segment when psi0 + max_turn >= pi - 1e-9 (tan0 >= tan_limit). Same as `reference.tractrix_travel`."""
+    if tan0 >= tan_limit or tan0 <= 0.0:
         travel = remaining
+        ratio = -1.0
     else:
-        travel = length * math.log(math.tan(0.5 * (psi0 + max_turn)) / math.tan(0.5 * psi0))
-    return min(max(travel, min(step, remaining)), remaining)
+        ratio = (tan0 + tan_turn) / ((1.0 - tan0 * tan_turn) * tan0)  # tan((psi0 + max_turn) / 2) / tan0
+        travel = length * math.log(ratio)
+    h = min(max(travel, min(step, remaining)), remaining)
+    return h, (ratio if ratio > 0.0 and h == travel else math.exp(h / length))
 
 
 @njit(cache=True)
@@ -166,35 +178,174 @@ def _edge_force(fx, fy, e1x, e1y, e2x, e2y, ok1, ok2):
     return False, 0.0, 0.0
 
 
+@njit(cache=True)
+def _decide(ghx, ghy, l_gc, gcx, gcy, nx, ny, ccx, ccy, weight, torque, ch, sh):
+    """Algorithm 2.1's state for a contact step (ccx, ccy) (world, m; only its direction counts) with
+    outward normal (nx, ny), G to the contact point (gcx, gcy) (m), its unit vector and length l_gc (m);
+    weight = mu_s m g (N), torque = tau mu_s m g R (N m), ch/sh the cosine/sine of atan(mu_p).
+
+    Returns (state, margin): margin (N) is positive for TRANSLATION_ONLY and not for the others, and
+    continuous where the state's tests are (the smallest of their slacks), for root finding."""
+    fsx, fsy = ghx * weight, ghy * weight
+    if fsx * ccx + fsy * ccy > 0.0:
+        fsx, fsy = -fsx, -fsy
+    fm = torque / l_gc
+    frx, fry = ghy * fm, -ghx * fm
+    turn = (gcx * fry - gcy * frx) * (gcx * ccy - gcy * ccx)
+    sg = -_sign(turn)
+    frx, fry = frx * sg, fry * sg
+    nix, niy = -nx, -ny
+    f0x, f0y = -(fsx + frx), -(fsy + fry)
+    e1x, e1y = ch * nix - sh * niy, sh * nix + ch * niy
+    e2x, e2y = ch * nix + sh * niy, -sh * nix + ch * niy
+    ok1 = e1x * ccx + e1y * ccy > 0.0
+    ok2 = e2x * ccx + e2y * ccy > 0.0
+    outside = _len(f0x, f0y) * ch - (f0x * nix + f0y * niy)  # > 0: f0 outside the cone
+    if outside <= 0.0:
+        return TRANSLATION_AND_ROTATION, outside
+    fr_norm = _len(frx, fry)
+    fs_norm = _len(fsx, fsy)
+    if fr_norm == 0.0:
+        return ROTATION_ONLY, -weight
+    ok, fx, fy = _edge_force(frx, fry, e1x, e1y, e2x, e2y, ok1, ok2)
+    no_turn = _len(fx + frx, fy + fry) - fs_norm if ok else np.inf  # >= 0: not ROTATION_ONLY
+    if no_turn < 0.0:
+        return ROTATION_ONLY, no_turn
+    ok, fx, fy = _edge_force(fsx, fsy, e1x, e1y, e2x, e2y, ok1, ok2)
+    slide = fr_norm - _len(fx + fsx, fy + fsy) if ok else -np.inf  # > 0: TRANSLATION_ONLY
+    if slide > 0.0:
+        return TRANSLATION_ONLY, min(outside, no_turn, slide)
+    return RESTING, slide
+
+
+@njit(cache=True)
+def _slip_state(w, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh):
+    """The state and margin (`_decide`) with the contact at offset w (m) along unit tangent (tx, ty) from
+    the foot of G on the contact edge's line, G at distance d (m) inside it (outward normal (nx, ny)),
+    pushed along (ux, uy)."""
+    gcx, gcy = w * tx + d * nx, w * ty + d * ny
+    l_gc = _len(gcx, gcy)
+    return _decide(gcx / l_gc, gcy / l_gc, l_gc, gcx, gcy, nx, ny, ux, uy, weight, torque, ch, sh)
+
+
+@njit(cache=True)
+def _slip_change(lo, hi, m_hi, tol, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh):
+    """The offset (m) past the change of state between lo (TRANSLATION_ONLY) and hi (not; margin m_hi) on a
+    slipping contact (see `_slip_state` for the rest). The margin jumps where the friction forces flip, GC
+    along or across the push (gc.u = 0, gc x u = 0, gc = w t + d n): those offsets are tried first, tol
+    either side; then the Illinois variant of regula falsi on the margin, each trial at least tol inside
+    the bracket, a bisection when four trials did not halve it, to a bracket of tol (m). The end goes tol
+    beyond it, so that the next decision, made on the moved box, finds the new state whatever its
+    round-off."""
+    _, m_lo = _slip_state(lo, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh)
+    along, across = tx * ux + ty * uy, tx * uy - ty * ux
+    flips = (-d * (nx * ux + ny * uy) / along if along != 0.0 else np.inf,
+             -d * (nx * uy - ny * ux) / across if across != 0.0 else np.inf)
+    ahead = 1.0 if hi > lo else -1.0
+    for w_f in (min(flips), max(flips)) if ahead > 0.0 else (max(flips), min(flips)):
+        for trial in (w_f - ahead * tol, w_f + ahead * tol):
+            if min(lo, hi) < trial < max(lo, hi):
+                state, m = _slip_state(trial, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh)
+                if state == TRANSLATION_ONLY:
+                    lo, m_lo = trial, m
+                else:
+                    hi, m_hi = trial, m
+    side = 0
+    it = 0
+    width = abs(hi - lo)
+    while abs(hi - lo) > tol:
+        trial = 0.5 * (lo + hi)
+        if it % 4 == 3 and abs(hi - lo) > 0.5 * width:  # the bracket did not halve in four trials
+            width = abs(hi - lo)
+        elif m_lo > 0.0 and m_hi <= 0.0 and np.isfinite(m_lo) and np.isfinite(m_hi):
+            if it % 4 == 3:
+                width = abs(hi - lo)
+            trial = hi - m_hi * (hi - lo) / (m_hi - m_lo)
+            # At least tol inside either end: a change within tol of an end is then bracketed next.
+            low, high = min(lo, hi), max(lo, hi)
+            trial = min(max(trial, low + tol), high - tol) if high - low > 2.0 * tol else 0.5 * (lo + hi)
+        it += 1
+        state, m = _slip_state(trial, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh)
+        if state == TRANSLATION_ONLY:
+            lo, m_lo = trial, m
+            if side == -1:
+                m_hi *= 0.5
+            side = -1
+        else:
+            hi, m_hi = trial, m
+            if side == 1:
+                m_lo *= 0.5
+            side = 1
+    return hi + tol if hi > lo else hi - tol
+
+
+@njit(cache=True)
+def _edge_with_normal(enx, eny, nlx, nly):
+    """The index of the edge whose outward unit normal is exactly (nlx, nly) (object frame), else -1: the
+    boundary query reports an edge's own normal when the nearest point lies on that edge."""
+    for i in range(enx.shape[0]):
+        if enx[i] == nlx and eny[i] == nly:
+            return i
+    return -1
+
+
+@njit(cache=True)
+def slip_travel(dw, w0, a, b):
+    """Tip travel (m) for a slipping contact's offset to go from w0 to w0 + dw (m) along
+    dw/ds = a + b w (a = u.t, b = u.n_in / d > 0): s = log1p(b dw / (a + b w0)) / b; inf if never."""
+    rate = a + b * w0
+    q = b * dw / rate if rate != 0.0 else (0.0 if dw == 0.0 else -1.0)
+    return math.log1p(q) / b if q > -1.0 else np.inf
+
+
+@njit(cache=True)
+def slip_offset(s, w0, a, b):
+    """The offset change (m) after tip travel s (m): w(s) - w0 = (a + b w0) expm1(b s) / b, the exact
+    solution of dw/ds = a + b w (see `slip_travel`)."""
+    return (a + b * w0) * math.expm1(b * s) / b
+
+
 @njit(cache=True, nogil=True)
 def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, mass, cof_x, cof_y, r, step,
-                  max_turn, contact_tol, count_tol, gravity, slip, out_poses, out_slips, modes, n_modes, record):
-    """Push every object of the batch; fills out_poses (B, 3), out_slips (B,) and, if record, modes (B, S)
-    and n_modes (B,) (modes pre-filled with -1; steps beyond its S are counted in n_modes, not written).
+                  max_turn, contact_tol, count_tol, gravity, slip, convex, slip_tol, inside_tol, out_poses, out_slips,
+                  out_inside, modes, n_modes, record):
+    """Push every object of the batch; fills out_poses (B, 3), out_slips (B,), out_inside (B,) (the tip disc
+    starts deeper in the object than inside_tol (m)) and, if record, modes (B, S) and n_modes (B,) (modes
+    pre-filled with -1; steps beyond its S are counted in n_modes, not written).
     slip: TRANSLATION_ONLY slips along the edge (the `thesis` reading) instead of sticking (`thesis-literal`)."""
     nv = verts.shape[0]
     vx, vy, ex, ey, enx, eny, inv_ll = polygon_edges(verts)
     r_contact = r + contact_tol
+    tan_turn = math.tan(0.5 * max_turn)
+    tan_limit = math.tan(0.5 * (math.pi - 1e-9 - max_turn))
     cap = modes.shape[1]
 
     for b in range(poses.shape[0]):
         x, y, th = poses[b, 0], poses[b, 1], poses[b, 2]
         c, s = math.cos(th), math.sin(th)
+        c_start, s_start = c, s
         px, py = starts[b, 0], starts[b, 1]
         ux, uy = math.cos(directions[b]), math.sin(directions[b])
         rem = distances[b]
         cfx, cfy = cof_x[b], cof_y[b]
-        r_max = 0.0
+        r2_max = 0.0  # one square root: sqrt is monotone and correctly rounded, so the same R
         for i in range(nv):
-            r_max = max(r_max, _len(vx[i] - cfx, vy[i] - cfy))
+            r2_max = max(r2_max, (vx[i] - cfx) * (vx[i] - cfx) + (vy[i] - cfy) * (vy[i] - cfy))
+        r_max = math.sqrt(r2_max)
         weight = mu_s[b] * mass[b] * gravity
         torque = tau[b] * weight * r_max
-        half = math.atan(mu_p[b])
-        ch, sh = math.cos(half), math.sin(half)
+        ch = 1.0 / math.sqrt(1.0 + mu_p[b] * mu_p[b])  # cos and sin of the cone's half-angle atan(mu_p)
+        sh = mu_p[b] * ch
         slips = 0
         k = 0
-        known = False  # the boundary query (sd, nl, pl) of the current configuration is at hand
-        sd = nlx = nly = plx = ply = 0.0
+        # The boundary query (sd, nl, pl) of the current configuration is at hand (`known`); the start's
+        # also tells whether the tip disc starts overlapping the object.
+        wx, wy = px - x, py - y
+        plx, ply = c * wx + s * wy, -s * wx + c * wy
+        sd, nlx, nly = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, plx, ply)
+        out_inside[b] = sd < r - inside_tol
+        known = True
+        on_line = False
         while rem > 1e-12:
             if not known:
                 wx, wy = px - x, py - y
@@ -230,50 +381,56 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                 ghx, ghy = gcx / l_gc, gcy / l_gc
             else:
                 ghx, ghy, l_gc = nx, ny, 1e-12
-            fsx, fsy = ghx * weight, ghy * weight
-            if fsx * ccx + fsy * ccy > 0.0:
-                fsx, fsy = -fsx, -fsy
-            fm = torque / l_gc
-            frx, fry = ghy * fm, -ghx * fm
-            turn = (gcx * fry - gcy * frx) * (gcx * ccy - gcy * ccx)
-            sg = -_sign(turn)
-            frx, fry = frx * sg, fry * sg
-            # Algorithm 2.1: the state.
+            state, _ = _decide(ghx, ghy, l_gc, gcx, gcy, nx, ny, ccx, ccy, weight, torque, ch, sh)
             nix, niy = -nx, -ny
-            f0x, f0y = -(fsx + frx), -(fsy + fry)
             e1x, e1y = ch * nix - sh * niy, sh * nix + ch * niy
             e2x, e2y = ch * nix + sh * niy, -sh * nix + ch * niy
-            ok1 = e1x * ccx + e1y * ccy > 0.0
-            ok2 = e2x * ccx + e2y * ccy > 0.0
-            if f0x * nix + f0y * niy >= _len(f0x, f0y) * ch:
-                state = TRANSLATION_AND_ROTATION
-            else:
-                state = RESTING
-                fr_norm = _len(frx, fry)
-                fs_norm = _len(fsx, fsy)
-                if fr_norm == 0.0:
-                    state = ROTATION_ONLY
-                else:
-                    ok, fx, fy = _edge_force(frx, fry, e1x, e1y, e2x, e2y, ok1, ok2)
-                    if ok and _len(fx + frx, fy + fry) < fs_norm:
-                        state = ROTATION_ONLY
-                if state == RESTING:
-                    ok, fx, fy = _edge_force(fsx, fsy, e1x, e1y, e2x, e2y, ok1, ok2)
-                    if ok and _len(fx + fsx, fy + fsy) < fr_norm:
-                        state = TRANSLATION_ONLY
             n_rec = 1
             rigid = False
             if state == TRANSLATION_ONLY and slip:
                 # The contact slips (its force is outside the cone): the box translates along CG by
-                # as much as keeps the tip on the edge (see thesis.py); the state is re-decided next step.
+                # as much as keeps the tip on the edge (see thesis.py).
                 along = -(ghx * nix + ghy * niy)  # CG . n_in
-                hn = ccx * nix + ccy * niy  # the tip's advance into the box
-                if along > 1e-9:
-                    x -= ghx * (hn / along)
-                    y -= ghy * (hn / along)
-                else:  # G on the contact's tangent: along the normal
-                    x += nix * hn
-                    y += niy * hn
+                edge = _edge_with_normal(enx, eny, nlx, nly) if convex else -1
+                travel = tx = ty = dist_g = w0 = rate_a = rate_b = w_end = 0.0
+                if along > 1e-9 and edge >= 0:
+                    # In the limit of small steps the offset w of the contact along the edge from G's
+                    # foot obeys dw/ds = a + b w: one exact segment to the end of the edge, the end of
+                    # the push or the change of state, whichever comes first.
+                    tx, ty = -ny, nx
+                    dist_g = gcx * nx + gcy * ny  # G's depth inside the edge's line
+                    if dist_g > slip_tol:
+                        w0 = gcx * tx + gcy * ty
+                        rate_a = ux * tx + uy * ty
+                        rate_b = (ux * nix + uy * niy) / dist_g
+                        j = edge + 1 if edge + 1 < nv else 0
+                        w_i = (x + c * vx[edge] - s * vy[edge] - gx) * tx + (y + s * vx[edge] + c * vy[edge] - gy) * ty
+                        w_j = (x + c * vx[j] - s * vy[j] - gx) * tx + (y + s * vx[j] + c * vy[j] - gy) * ty
+                        w_end = max(w_i, w_j) if rate_a + rate_b * w0 > 0.0 else min(w_i, w_j)
+                        travel = slip_travel(w_end - w0, w0, rate_a, rate_b)
+                if travel > slip_tol:
+                    if travel > rem:
+                        travel = rem
+                        w_end = w0 + slip_offset(rem, w0, rate_a, rate_b)
+                    end_state, m_hi = _slip_state(w_end, dist_g, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh)
+                    if end_state != TRANSLATION_ONLY:
+                        # The state changes once on the way (TRANSLATION_ONLY holds on one interval
+                        # of w): find it to slip_tol, ending just past it.
+                        w_end = _slip_change(w0, w_end, m_hi, slip_tol, dist_g, tx, ty, nx, ny, ux, uy, weight,
+                                             torque, ch, sh)
+                        travel = min(slip_travel(w_end - w0, w0, rate_a, rate_b), rem)
+                    h = travel
+                    n_rec = count_steps(h, step)
+                    x += ux * h - (w_end - w0) * tx
+                    y += uy * h - (w_end - w0) * ty
+                else:  # one step: off the edge's interior, at its end, or a non-convex outline
+                    hn = ccx * nix + ccy * niy  # the tip's advance into the box
+                    if along > 1e-9:
+                        x -= ghx * (hn / along)
+                        y -= ghy * (hn / along)
+                    else:  # G on the contact's tangent: along the normal
+                        x += nix * hn
+                        y += niy * hn
             elif state == TRANSLATION_ONLY:  # geometry unchanged: the rest of the push in one segment
                 n_rec = count_steps(rem, step)
                 h = rem
@@ -286,12 +443,17 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                     cgx, cgy = gx - px, gy - py
                     l_cg = _len(cgx, cgy)
                     crs = ux * cgy - uy * cgx
-                    psi0 = abs(math.atan2(crs, ux * cgx + uy * cgy))
+                    # psi0, the angle from the push to tip->G, by its half-angle tangent (no trig call)
+                    tan0 = abs(crs) / (l_cg + ux * cgx + uy * cgy) if crs != 0.0 else 0.0
+                    growth = math.exp(h / l_cg)
                     if vote != 0.0 and vote == _sign(crs):
-                        h = _tractrix_travel(psi0, l_cg, rem, step, max_turn)
+                        h, growth = _tractrix_segment(tan0, l_cg, rem, step, tan_turn, tan_limit)
                         ccx, ccy = ux * h, uy * h
-                    ang = vote * (2.0 * math.atan(math.tan(0.5 * psi0) * math.exp(h / l_cg)) - psi0)
-                    ca, sa = math.cos(ang), math.sin(ang)
+                    # The turn psi1 - psi0 = 2 (atan(tan1) - atan(tan0)), tan1 = tan0 e^(h / L), by the
+                    # tangent k of its half.
+                    tan1 = tan0 * growth
+                    kh = (tan1 - tan0) / (1.0 + tan1 * tan0)
+                    ca, sa = (1.0 - kh * kh) / (1.0 + kh * kh), vote * 2.0 * kh / (1.0 + kh * kh)
                     # The rigid motion that carries the tip's point of the box along with the tip.
                     gnx, gny = px + ccx + ca * cgx - sa * cgy, py + ccy + sa * cgx + ca * cgy
                     rigid = True
@@ -301,14 +463,17 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                     s0 = 1.0 if nx * (py - gy) - ny * (px - gx) >= 0.0 else -1.0
                     qx, qy = px + ccx - gx, py + ccy - gy
                     phi = math.atan2(nx * qy - ny * qx, nx * qx + ny * qy)
-                    a = phi - s0 * math.acos(min(h_line / _len(qx, qy), 1.0))
+                    reach = h_line / _len(qx, qy)
+                    a = phi - s0 * math.acos(min(reach, 1.0))
                     a = (a + math.pi) % (2.0 * math.pi) - math.pi
                     ang = vote * abs(a)
+                    # The tip ends on the line unless no turn reaches it or the vote turns the other way
+                    # (then the no-penetration rule acts).
+                    on_line = reach < 1.0 and ang == a
                     ca, sa = math.cos(ang), math.sin(ang)
                     rigid = False
                 ox, oy = x - gx, y - gy
                 x, y = gnx + ca * ox - sa * oy, gny + sa * ox + ca * oy
-                th += ang
                 c, s = c * ca - s * sa, s * ca + c * sa
             px += ux * h
             py += uy * h
@@ -322,9 +487,17 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                 # The step maps the tip's point of the box onto the tip's new place, so the boundary
                 # query is unchanged (the reference's re-query finds a round-off depth, ~1e-17 m).
                 continue
-            # No-penetration rule: the box gives way along the contact normal by the depth.
             wx, wy = px - x, py - y
             plx, ply = c * wx + s * wy, -s * wx + c * wy
+            if convex and state == ROTATION_ONLY and on_line:
+                # The turn put the tip on the contact edge's offset line: while it is still within the
+                # edge, that edge is the nearest part of a convex outline (the reference's re-query finds
+                # a round-off depth).
+                edge = _edge_with_normal(enx, eny, nlx, nly)
+                if edge >= 0 and 0.0 < ((plx - vx[edge]) * ex[edge] + (ply - vy[edge]) * ey[edge]) * inv_ll[edge] < 1.0:
+                    sd = r
+                    continue
+            # No-penetration rule: the box gives way along the contact normal by the depth.
             sd, nlx, nly = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, plx, ply)
             if sd < r:
                 depth = r - sd
@@ -337,6 +510,8 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                     slips += 1
         out_poses[b, 0] = x
         out_poses[b, 1] = y
-        out_poses[b, 2] = (th + math.pi) % (2.0 * math.pi) - math.pi
+        # The turn from the start, from the carried cosine and sine (exactly 0 when the box did not turn).
+        turned = math.atan2(s * c_start - c * s_start, c * c_start + s * s_start)
+        out_poses[b, 2] = (th + turned + math.pi) % (2.0 * math.pi) - math.pi
         out_slips[b] = slips
         n_modes[b] = k
