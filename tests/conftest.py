@@ -1,10 +1,21 @@
 """Test set-up: find the shared Panda model beside the checkout (as the Makefile does), and skip the
-arm's tests with the reason when it is not there."""
+arm's tests with the reason when it is not there; hypothesis's examples.
+
+Property tests draw the same examples on every run by default (profile "repeatable": derandomized,
+so a run is a pure function of the code, as the project's "same seed, same numbers" asks of itself);
+`HYPOTHESIS_PROFILE=explore` draws new examples each run to look for new failures, which then go
+in as `@example`s.
+"""
 
 import os
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
+
+settings.register_profile("repeatable", derandomize=True, print_blob=True)
+settings.register_profile("explore", derandomize=False, print_blob=True)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "repeatable"))
 
 SHARED = Path(__file__).resolve().parents[1].parent / "shared"
 
