@@ -30,7 +30,7 @@ import math
 from numba import njit
 
 from pushlab.models.base import NO_CONTACT, SLIDING_LEFT, SLIDING_RIGHT, STICKING
-from pushlab.models.limit_surface_kernel import _se2
+from pushlab.models.limit_surface_kernel import _se2, retouch
 from pushlab.models.thesis_kernel import _first_touch, _nearest, polygon_edges
 
 VEL_EPS = 1e-9  # m per m of tip travel: floor of a support point's speed
@@ -257,12 +257,7 @@ def rollout_batch(verts, sx, sy, sw, poses, starts, directions, distances, mu, r
             th += h * ow
             # Re-touch along the normal (removes the integration's second-order drift).
             c, s = math.cos(th), math.sin(th)
-            wx, wy = twx + h * ux - x, twy + h * uy - y
-            lx, ly = c * wx + s * wy, -s * wx + c * wy
-            sd2, n2x, n2y = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, lx, ly)
-            err = sd2 - r
-            x += err * (c * n2x - s * n2y)
-            y += err * (s * n2x + c * n2y)
+            x, y, err = retouch(x, y, c, s, twx + h * ux, twy + h * uy, vx, vy, ex, ey, enx, eny, inv_ll, r)
             if abs(err) > slip_fraction * h:
                 slips += 1
             travelled += h

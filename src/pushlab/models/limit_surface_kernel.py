@@ -91,6 +91,18 @@ def _motion_cone(px, py, nx, ny, mu, c2):
 
 
 @njit(cache=True)
+def retouch(x, y, c, s, tx, ty, vx, vy, ex, ey, enx, eny, inv_ll, r):
+    """The object at (x, y) (world, m; heading cosine c, sine s) moved along the contact normal until the
+    tip centre (tx, ty) is r (m) from its outline again (edges as `thesis_kernel.polygon_edges` gives
+    them): removes an integration step's drift. Returns the new x, y and the correction (m)."""
+    wx, wy = tx - x, ty - y
+    lx, ly = c * wx + s * wy, -s * wx + c * wy
+    sd2, n2x, n2y = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, lx, ly)
+    err = sd2 - r
+    return x + err * (c * n2x - s * n2y), y + err * (s * n2x + c * n2y), err
+
+
+@njit(cache=True)
 def contact_twist_scalar(px, py, nx, ny, ux, uy, mu, c2):
     """Scalar `limit_surface.contact_twist`: contact point (px, py) from the COF, unit inward normal
     (nx, ny), pusher displacement (ux, uy), all object frame (m); pusher friction mu; c2 = c^2 (m^2).
@@ -427,13 +439,7 @@ def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x,
             th += dth
             c, s = math.cos(th), math.sin(th)
             x, y = gx - (c * cfx - s * cfy), gy - (s * cfx + c * cfy)
-            tex, tey = twx + h * ux, twy + h * uy
-            wx, wy = tex - x, tey - y
-            lx, ly = c * wx + s * wy, -s * wx + c * wy
-            sd2, n2x, n2y = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, lx, ly)
-            err = sd2 - r
-            x += err * (c * n2x - s * n2y)
-            y += err * (s * n2x + c * n2y)
+            x, y, err = retouch(x, y, c, s, twx + h * ux, twy + h * uy, vx, vy, ex, ey, enx, eny, inv_ll, r)
             if abs(err) > slip_fraction * h:
                 slips += 1
             travelled += h
