@@ -197,6 +197,7 @@ def test_starts_inside_agrees_with_the_exact_signed_distance(shape, tip_radius):
     (["demo", "--calibration-offset", "abc"], "malformed --calibration-offset 'abc'"),
     (["campaign", "--calibration-offset", "0,1"], "calibration offset [0.0, 1.0] m"),
     (["demo", "--params", "missing.json"], "no such fitted-object file"),
+    (["campaign", "--cof-offset", "0.04,0"], "cof_offset must be within a quarter of the box sides, got (0.04, 0.0)"),
 ])
 def test_the_belief_options_refuse_bad_values_before_running(tmp_path, capsys, argv, needle):
     out = ["--out", str(tmp_path / ("r.sqlite" if argv[0] == "campaign" else "demo"))]

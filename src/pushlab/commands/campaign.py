@@ -32,6 +32,7 @@ from pushlab.experiments.config import (
 )
 from pushlab.experiments.runner import run_campaign
 from pushlab.experiments.store import ResultStore
+from pushlab.experiments.worlds import check_cells_buildable
 from pushlab.fitted import read_fitted_for
 from pushlab.models.threads import parse_threads
 from pushlab.planner import LOOKAHEADS
@@ -134,6 +135,7 @@ def run(args) -> int:
     workers = _int(args.workers, "--workers", 1, MAX_WORKERS) if args.workers is not None else (os.cpu_count() or 1)
     threads = parse_threads(args.threads)
     argv = getattr(args, "argv", sys.argv[1:])
+    check_cells_buildable(config.cells())  # a world that cannot be built is refused before the store
     out = Path(args.out)
     fresh = not out.exists()
     store = ResultStore.create(out, resume=args.resume)

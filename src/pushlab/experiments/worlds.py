@@ -38,6 +38,21 @@ def world_truth(cell: Cell) -> dict:
             "offset_x": cell.calibration_offset[0], "offset_y": cell.calibration_offset[1]}
 
 
+def check_cells_buildable(cells) -> None:
+    """Refuse (PushlabError, naming the value) a MuJoCo cell whose world cannot be built, before any trial
+    runs: a centre-of-friction offset beyond a quarter of the object's sides or one that no support
+    friction can place (`pushlab.world.scene.SceneConfig`). ModelWorld cells need no check."""
+    seen = set()
+    for cell in cells:
+        key = (cell.material, cell.shape, tuple(cell.outline), tuple(cell.cof_offset))
+        if cell.world != "mujoco" or key in seen:
+            continue
+        seen.add(key)
+        from pushlab.world.scene import SceneConfig  # imported late: MuJoCo is only needed here
+
+        SceneConfig.make(cell.material, cof_offset=tuple(cell.cof_offset), shape=cell.polygon()).support_friction()
+
+
 def make_world(cell: Cell, start: Pose, seed: int):
     """The world of `cell` with the box at `start` (world frame); `seed` an int for its randomness."""
     if cell.world == "model":
