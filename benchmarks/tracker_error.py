@@ -16,7 +16,7 @@ import math
 import numpy as np
 from scipy import stats
 
-from pushlab.geometry import Pose, wrap_angle
+from pushlab.geometry import Pose
 from pushlab.world import World
 
 
@@ -27,11 +27,9 @@ def measure(n: int, seed: int, material: str = "paper") -> tuple[np.ndarray, np.
     errors, truths = [], []
     for _ in range(n):
         pose = Pose(rng.uniform(-0.01, 0.22), rng.uniform(-0.03, 0.03), rng.uniform(-1, 1) * math.radians(20))
-        world.reset(pose)
-        world._estimate = Pose(pose.x - 0.04, pose.y, pose.theta + rng.choice([-1, 1]) * math.radians(3))
-        seen, true = world.observe(), world.true_pose()
-        errors.append([seen.x - true.x, seen.y - true.y, float(wrap_angle(seen.theta - true.theta))])
-        truths.append(true.as_array())
+        start = Pose(pose.x - 0.04, pose.y, pose.theta + rng.choice([-1, 1]) * math.radians(3))
+        errors.append(world.perception_error(pose, start, settle=True))
+        truths.append(world.true_pose().as_array())
     return np.array(errors), np.array(truths)
 
 

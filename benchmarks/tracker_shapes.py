@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from pushlab.geometry import DISC_ORDER, Pose, angle_difference, parse_shape
+from pushlab.geometry import DISC_ORDER, Pose, parse_shape
 from pushlab.world import World
 
 SHAPES = ("box:0.10x0.15", "rect1", "rect2", "rect3", "tri1", "tri2", "tri3", "ellip1", "ellip2", "ellip3", "hex",
@@ -29,12 +29,8 @@ def measure(shape_text: str, n: int, seed: int) -> tuple[np.ndarray, int]:
     errors = []
     for _ in range(n):
         true = Pose(rng.uniform(-0.05, 0.3), rng.uniform(-0.1, 0.1), rng.uniform(-math.pi, math.pi))
-        world.sim.set_box_pose(true)
-        world._estimate = Pose(true.x + rng.normal(0, 0.01), true.y + rng.normal(0, 0.01),
-                               true.theta + rng.normal(0, 0.05))
-        est = world.observe()
-        errors.append((est.x - true.x, est.y - true.y,
-                       float(angle_difference(est.theta - true.theta, shape.symmetry_order))))
+        start = Pose(true.x + rng.normal(0, 0.01), true.y + rng.normal(0, 0.01), true.theta + rng.normal(0, 0.05))
+        errors.append(world.perception_error(true, start))
     return np.array(errors), shape.symmetry_order
 
 

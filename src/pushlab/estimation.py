@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from pushlab.errors import PushlabError
-from pushlab.geometry import DISC_ORDER, Polygon, Pose, angle_difference, pose_distance, wrap_angle
+from pushlab.geometry import DISC_ORDER, Polygon, Pose, angle_difference, pose_distance, to_object_frames, wrap_angle
 from pushlab.models import PushModel
 from pushlab.params import PARAM_NAMES, ParamPrior, PhysicalParams
 from pushlab.push import DEFAULT_TIP_RADIUS, DIRECTION_NOISE, START_NOISE, Push
@@ -120,7 +120,7 @@ def run_up_starts(shape: Polygon, poses: np.ndarray, starts: np.ndarray, directi
     starts, distances = starts.copy(), distances.copy()
     idx = np.arange(len(starts))
     for _ in range(8):  # each pass backs the still-overlapping tips off by their depth and 2 mm
-        gap = _gaps(shape, poses[idx], starts[idx]) - tip_radius
+        gap = shape.signed_distance(to_object_frames(poses[idx], starts[idx])) - tip_radius
         short = gap < 1e-6
         if not np.any(short):
             break
@@ -128,14 +128,6 @@ def run_up_starts(shape: Polygon, poses: np.ndarray, starts: np.ndarray, directi
         starts[idx] -= back[:, None] * np.stack([np.cos(directions[idx]), np.sin(directions[idx])], axis=1)
         distances[idx] += back
     return starts, distances
-
-
-def _gaps(shape: Polygon, poses: np.ndarray, points: np.ndarray) -> np.ndarray:
-    """Signed distance (m) of world points (B, 2) to the outline of the object at each pose (B, 3)."""
-    c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
-    d = points - poses[:, :2]
-    local = np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], axis=1)
-    return shape.signed_distance(local)
 
 
 class ParticleFilter:

@@ -40,7 +40,7 @@ from pushlab.data import PushGroup, load_eval_dir, read_shapes
 from pushlab.data.shapes import shape_polygon
 from pushlab.errors import PushlabError
 from pushlab.fitted import FIT_NAMES, model_reading_tau
-from pushlab.geometry import Polygon, wrap_angle
+from pushlab.geometry import Polygon, to_object_frames, to_world_frames, wrap_angle
 from pushlab.models import MODEL_NAMES
 from pushlab.models.contact import nearest_boundary
 from pushlab.models.limit_surface import torque_ratio
@@ -98,9 +98,7 @@ def _move_tips_out(shape: Polygon, poses, tips, radius: float):
     the boundary normal (`moved`). A disc in a concavity of a non-convex outline stays where it
     is: both models find contact on the true outline.
     """
-    c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
-    rel = tips - poses[:, :2]
-    local = np.stack([c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]], axis=1)
+    local = to_object_frames(poses, tips)
     moved = shape.signed_distance(local) < radius - 1e-9
     for _ in range(3):  # near a corner one move can bring the disc close to the next edge
         closest, sdist, normal, _ = nearest_boundary(shape.vertices, local)
@@ -108,8 +106,7 @@ def _move_tips_out(shape: Polygon, poses, tips, radius: float):
         if not np.any(step_out):
             break
         local = np.where(step_out[:, None], closest + (radius + 1e-7) * normal, local)
-    world = poses[:, :2] + np.stack([c * local[:, 0] - s * local[:, 1], s * local[:, 0] + c * local[:, 1]], 1)
-    return world, moved
+    return to_world_frames(poses, local), moved
 
 
 def errors(pred: np.ndarray, truth: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

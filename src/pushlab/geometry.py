@@ -76,6 +76,23 @@ class Pose:
         return (np.asarray(points_world, float) - [self.x, self.y]) @ self.rotation()
 
 
+def to_object_frames(poses, points) -> np.ndarray:
+    """World points (B, 2) each mapped into the object frame of its own pose (B, 3): m, the batched
+    form of `Pose.to_object`."""
+    poses, points = np.asarray(poses, float), np.asarray(points, float)
+    c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+    d = points - poses[:, :2]
+    return np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], axis=1)
+
+
+def to_world_frames(poses, points) -> np.ndarray:
+    """Object-frame points (B, 2), each in the frame of its own pose (B, 3), mapped to the world (m): the
+    batched form of `Pose.to_world`, the inverse of `to_object_frames`."""
+    poses, points = np.asarray(poses, float), np.asarray(points, float)
+    c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+    return poses[:, :2] + np.stack([c * points[:, 0] - s * points[:, 1], s * points[:, 0] + c * points[:, 1]], 1)
+
+
 def pose_distance(a, b, order: int = 1):
     """Distance of 4.3.2 between poses (x, y, theta) given as arrays (..., 3) or Poses.
 

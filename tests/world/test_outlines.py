@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from pushlab.geometry import DISC_ORDER, Polygon, Pose, angle_difference
+from pushlab.geometry import DISC_ORDER, Polygon, Pose
 from pushlab.push import Push
 from pushlab.world import World
 from pushlab.world.scene import DEFAULT_BOX_SIZE, SceneConfig, areal_density, build_scene, compile_scene
@@ -54,12 +54,8 @@ def test_tracker_fits_any_outline_within_the_thesis_error(shape):
     errors = []
     for _ in range(15):
         true = Pose(rng.uniform(-0.05, 0.3), rng.uniform(-0.1, 0.1), rng.uniform(-math.pi, math.pi))
-        world.sim.set_box_pose(true)
-        world._estimate = Pose(true.x + rng.normal(0, 0.01), true.y + rng.normal(0, 0.01),
-                               true.theta + rng.normal(0, 0.05))
-        est = world.observe()
-        errors.append((est.x - true.x, est.y - true.y,
-                       float(angle_difference(est.theta - true.theta, shape.symmetry_order))))
+        start = Pose(true.x + rng.normal(0, 0.01), true.y + rng.normal(0, 0.01), true.theta + rng.normal(0, 0.05))
+        errors.append(world.perception_error(true, start))
     e = np.array(errors)
     assert np.mean(np.hypot(e[:, 0], e[:, 1])) < 0.02
     if shape.symmetry_order >= DISC_ORDER:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from pushlab.errors import PushlabError
-from pushlab.geometry import Pose, wrap_angle
+from pushlab.geometry import Pose
 from pushlab.push import Push
 from pushlab.world import World, get_material
 from pushlab.world.materials import MATERIALS
@@ -59,11 +59,8 @@ def tracker_errors():
     errors = []
     for _ in range(100):
         true = Pose(rng.uniform(-0.05, 0.3), rng.uniform(-0.1, 0.1), rng.uniform(-math.pi, math.pi))
-        world.sim.set_box_pose(true)
-        world._estimate = Pose(true.x + rng.normal(0, 0.01), true.y + rng.normal(0, 0.01),
-                               true.theta + rng.normal(0, 0.05))
-        est = world.observe()
-        errors.append((est.x - true.x, est.y - true.y, float(wrap_angle(est.theta - true.theta))))
+        start = Pose(true.x + rng.normal(0, 0.01), true.y + rng.normal(0, 0.01), true.theta + rng.normal(0, 0.05))
+        errors.append(world.perception_error(true, start))
     return np.array(errors)
 
 

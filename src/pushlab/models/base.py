@@ -13,7 +13,7 @@ from typing import Protocol
 import numpy as np
 
 from pushlab.errors import PushlabError
-from pushlab.geometry import Polygon, Pose
+from pushlab.geometry import Polygon, Pose, to_object_frames
 from pushlab.params import PhysicalParams
 from pushlab.push import DEFAULT_TIP_RADIUS, Push
 
@@ -155,9 +155,7 @@ def _refuse_values(poses, starts, directions, distances) -> None:
 
 def starts_inside(shape: Polygon, poses: np.ndarray, starts: np.ndarray, tip_radius: float) -> np.ndarray:
     """(B,) bool: which tip discs (centres `starts`, world m) start overlapping the object at `poses` (B, 3)."""
-    c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
-    d = starts - poses[:, :2]
-    local = np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], axis=1)
+    local = to_object_frames(poses, starts)
     # The largest distance beyond an edge's line is the signed distance inside the convex outline and a
     # lower bound outside it: only the few starts within a tip radius of the outline need the exact one.
     # (Inside a non-convex outline a point can lie far beyond a concave edge's line: there every start

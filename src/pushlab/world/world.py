@@ -16,7 +16,7 @@ import os
 import numpy as np
 
 from pushlab.errors import PushlabError
-from pushlab.geometry import Polygon, Pose
+from pushlab.geometry import Polygon, Pose, angle_difference
 from pushlab.push import DEFAULT_TIP_RADIUS, DIRECTION_NOISE, START_NOISE, Push, check_calibration_offset
 from pushlab.world.pusher import Pusher, TipPusher
 from pushlab.world.scanner import DEFAULT_RANGE_NOISE, LaserScanner
@@ -134,6 +134,19 @@ class World:
         self._lost = not found  # no scan saw enough of the top face: out of view, not a pose to fit
         self._estimate = self.tracker.average(found, self._estimate)
         return self._estimate
+
+    def perception_error(self, true_pose: Pose, tracker_start: Pose, settle: bool = False) -> np.ndarray:
+        """For measuring the tracker: one `observe()` of the box placed at `true_pose` (at rest there first
+        when `settle`), the tracker starting from `tracker_start` (both world frame); returns perceived
+        minus true (m, m, rad, the heading modulo the object's symmetry)."""
+        if settle:
+            self.reset(true_pose)
+        else:
+            self.sim.set_box_pose(true_pose)
+        self._estimate = tracker_start
+        seen, true = self.observe(), self.true_pose()
+        return np.array([seen.x - true.x, seen.y - true.y,
+                         float(angle_difference(seen.theta - true.theta, self.shape.symmetry_order))])
 
     def object_lost(self) -> bool:
         """Whether the last observation lost the box (no scan saw its top face); the loop then stops."""
