@@ -10,3 +10,14 @@ FAST = ["--world", "model", "--samples", "5", "--max-pushes", "8", "--no-progres
 
 def run_cli(*argv: str) -> int:
     return main(list(argv))
+
+
+def stored_records(path) -> dict:
+    """Every stored trial's record, by (cell hash, trial index)."""
+    from pushlab.experiments.store import ResultStore
+
+    store = ResultStore.open(path)
+    try:
+        return {(t["cell_hash"], t["trial_index"]): t["record"] for t in store.trials()}
+    finally:
+        store.close()

@@ -7,7 +7,7 @@ import sys
 import time
 
 import pytest
-from helpers import FAST, run_cli
+from helpers import FAST, run_cli, stored_records
 
 from pushlab.experiments import runner
 from pushlab.experiments.config import CampaignConfig
@@ -85,15 +85,7 @@ def test_bad_input_exits_2_naming_it(tmp_path, capsys, argv, word):
     assert not out.exists()
 
 
-def _results(path):
-    store = ResultStore.open(path)
-    try:
-        return {(t["cell_hash"], t["trial_index"]): t["record"] for t in store.trials()}
-    finally:
-        store.close()
-
-
-def test_dask_local_cluster_gives_the_pool_results(tmp_path):
+def test_dask_local_cluster_gives_the_poolstored_records(tmp_path):
     from distributed import LocalCluster
 
     cfg = CampaignConfig(materials=("rubber",), methods=("sampling", "baseline"), costs=("safety",), trials=2,
@@ -106,7 +98,7 @@ def test_dask_local_cluster_gives_the_pool_results(tmp_path):
         counts = run_campaign(cfg, dask_store, dask_address=cluster.scheduler_address, progress=False)
         dask_store.close()
     assert counts["ran"] == 4
-    a, b = _results(tmp_path / "pool.sqlite"), _results(tmp_path / "dask.sqlite")
+    a, b = stored_records(tmp_path / "pool.sqlite"), stored_records(tmp_path / "dask.sqlite")
     assert a.keys() == b.keys() and len(a) == 4
     assert a == b
 
@@ -124,7 +116,7 @@ def test_a_turn_campaign_over_two_shapes(tmp_path):
     assert run_cli("campaign", "--out", str(out), "--trials", "1", "--materials", "paper", "--methods", "sampling",
                    "--costs", "distance", "--workers", "1", "--task", "turn", "--shape", "box:0.10x0.15",
                    "--shape", "polygon:-0.05,-0.05,0.07,-0.05,-0.05,0.07", *FAST) == 0
-    trials = _results(out)
+    trials = stored_records(out)
     assert len(trials) == 2
     goals = {tuple(round(v, 6) for v in r["goal"]) for r in trials.values()}
     assert goals == {(0.1, 0.1, round(1.5707963267948966, 6))}

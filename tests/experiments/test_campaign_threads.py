@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from helpers import FAST, run_cli
+from helpers import FAST, run_cli, stored_records
 
 from pushlab.experiments.config import CampaignConfig
 from pushlab.experiments.runner import run_campaign
@@ -17,14 +17,6 @@ def _one_thread_after():
     set_threads(1)
 
 
-def _records(path):
-    store = ResultStore.open(path)
-    try:
-        return {(t["cell_hash"], t["trial_index"]): t["record"] for t in store.trials()}
-    finally:
-        store.close()
-
-
 def test_worker_threads_give_the_same_trials(tmp_path):
     # 101 candidates x 20 samples: batches of several chunks, so two threads really split them.
     cfg = CampaignConfig(materials=("paper",), methods=("sampling",), costs=("distance",), trials=2, seed=4,
@@ -35,7 +27,7 @@ def test_worker_threads_give_the_same_trials(tmp_path):
         store = ResultStore.create(tmp_path / f"{label}.sqlite", resume=False)
         run_campaign(cfg, store, workers=workers, progress=False, threads=threads)
         store.close()
-        runs[label] = _records(tmp_path / f"{label}.sqlite")
+        runs[label] = stored_records(tmp_path / f"{label}.sqlite")
     assert len(runs["one"]) == 2
     assert runs["pool"] == runs["one"] and runs["inproc"] == runs["one"]
     assert get_threads() == 3  # the in-process run used its threads
