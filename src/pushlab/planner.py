@@ -269,6 +269,8 @@ class Planner:
         poses = np.tile(samples.poses, (n_c, 1))
         starts = np.repeat(starts, n_s, axis=0) + np.tile(samples.offsets, (n_c, 1))
         dirs, dists = np.repeat(dirs, n_s), np.repeat(dists, n_s)
+        # Samples at the candidates' own pose with no offset start clear by construction: the run-up check
+        # (a signed distance per push) is needed only for posterior draws.
         if np.any(samples.offsets) or np.ptp(samples.poses, axis=0).any():
             starts, dists = run_up_starts(self.shape, poses, starts, dirs, dists, self.config.tip_radius)
         return (self.shape, poses, starts, dirs, dists, PhysicalParams.tile(samples.params, n_c),
