@@ -20,7 +20,7 @@ from pushlab.models.base import (
     TRANSLATION_AND_ROTATION,
     TRANSLATION_ONLY,
 )
-from pushlab.models.thesis import CONTACT_TOL, DEFAULT_STEP, MAX_TURN, PENETRATION_COUNT_TOL, SLIP_TOL
+from pushlab.models.thesis import CONTACT_TOL, DEFAULT_STEP, PENETRATION_COUNT_TOL, SLIP_TOL, TURN_TOL
 from pushlab.models.thesis_kernel import count_steps  # bookkeeping only: how many 1 mm steps to record
 from pushlab.params import GRAVITY
 
@@ -58,14 +58,21 @@ def _sign(x):
     return 1.0 if x > 0 else (-1.0 if x < 0 else 0.0)
 
 
-def tractrix_travel(psi0, length, remaining, step):
-    """Tip travel (m) of one TRANSLATION_AND_ROTATION segment: until the tractrix has turned MAX_TURN
-    (rad) from psi0 (rad) at rod length `length` (m), but at least one step and at most what is left."""
-    if psi0 + MAX_TURN >= math.pi - 1e-9 or psi0 <= 0.0:
-        travel = remaining
-    else:
-        travel = length * math.log(math.tan(0.5 * (psi0 + MAX_TURN)) / math.tan(0.5 * psi0))
-    return min(max(travel, min(step, remaining)), remaining)
+def tractrix_travel(psi0, length, remaining, turn):
+    """Tip travel (m) of one TRANSLATION_AND_ROTATION segment: until the tractrix at rod length `length` (m)
+    has turned `turn` (rad) from psi0 (rad), at most what is left; all of it when psi0 + turn reaches pi."""
+    if psi0 + turn >= math.pi:
+        return remaining
+    return min(length * math.log(math.tan(0.5 * (psi0 + turn)) / math.tan(0.5 * psi0)), remaining)
+
+
+def turn_to_line(v, d, sense):
+    """The turn (rad, in [0, pi]) in `sense` (+1 counter-clockwise, -1 clockwise) that brings unit vector v
+    onto the line along unit vector d; 0 when v lies on it to round-off (its sign may flip at once)."""
+    if abs(_cross(v, d)) <= 1e-12:
+        return 0.0
+    beta = math.atan2(sense * _cross(v, d), _dot(v, d))
+    return beta if beta > 0.0 else beta + math.pi
 
 
 def _wrap(a):
@@ -280,7 +287,12 @@ def rollout_one(vertices, pose, start, direction, distance, mu_s, mu_p, tau, mas
             l_cg = _norm(cg)
             psi0 = abs(math.atan2(_cross(u, cg), _dot(u, cg)))
             if vote != 0.0 and vote == _sign(_cross(u, cg)):
-                h = tractrix_travel(psi0, l_cg, remaining, step)
+                # In the box's frame only the push turns: the state holds until the push meets a line
+                # where one of Alg 2.1's signs flips (GC along or across it, the normal across it).
+                across = (-u[1], u[0])
+                turn = min(turn_to_line(g_hat, u, vote), turn_to_line(g_hat, across, vote),
+                           turn_to_line(n, across, vote))
+                h = tractrix_travel(psi0, l_cg, remaining, turn + TURN_TOL)
                 cc = _scale(u, h)
             ang = vote * (2.0 * math.atan(math.tan(0.5 * psi0) * math.exp(h / l_cg)) - psi0)
             g_new = _add(_add(p, cc), _rot(cg, ang))

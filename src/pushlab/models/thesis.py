@@ -30,11 +30,15 @@ Readings of the thesis where it is loose (each tested in tests/models):
   contact, re-deciding the state (Alg 2.1) at each. TRANSLATION_AND_ROTATION is
   integrated exactly: in the limit of small steps Fig 2-9's motion (G dragged
   along CG at constant distance from the tip) is a tractrix,
-  tan(psi/2) = tan(psi0/2) exp(s/L), so a segment runs until the box has turned
-  MAX_TURN (10 degrees) or at least one step, the state re-decided after it. Against a 0.1 mm,
-  0.01 degree integration of the 10100 pushes of one planning step, 1, 5 and 10 degrees all give
-  0.03-0.04 mm and 0.04-0.06 degrees mean error (p99 0.67 mm, 1.0 degree, set by the 1 mm steps of
-  the other states), and 10 degrees plans 3x faster than 1; free motion is one exact
+  tan(psi/2) = tan(psi0/2) exp(s/L), and the contact sticks, so in the box's frame only
+  the push direction turns. Alg 2.1 sees it only through the signs of u.GC, u x GC and
+  u.n (the vote through u x GC), so the state holds until the turning box brings GC
+  along or across the push or its normal across it: a segment runs to the first of
+  those turns (TURN_TOL past it, so that the next decision sees the new sign) or the
+  push's end, the state re-decided after it. Against a 0.1 mm step, 0.01 degree
+  integration of the 10100 pushes of one planning step this gives 0.024 mm and 0.036 degrees
+  mean error (p99 0.65 mm, 0.96 degree, set by the 1 mm steps of the other states), where
+  segments of at most 10 degrees gave 0.038 mm and 0.051 degrees; free motion is one exact
   jump to the moment of contact; a stuck TRANSLATION_ONLY step (`thesis-literal`) leaves the tip-box
   geometry unchanged (every later step would decide the same), so the rest of
   the push is one exact segment, recorded as one TRANSLATION_ONLY per step (and so is a slip
@@ -83,7 +87,7 @@ from pushlab.push import DEFAULT_TIP_RADIUS
 DEFAULT_STEP = 0.001  # m of tip travel per integration step in contact
 CONTACT_TOL = 1e-9  # m: a tip centre this close to the offset boundary is in contact
 PENETRATION_COUNT_TOL = 1e-9  # m: smaller corrections are round-off, not counted
-MAX_TURN = math.radians(10.0)  # rad: a TRANSLATION_AND_ROTATION segment turns the box at most this much
+TURN_TOL = 1e-10  # rad: a TRANSLATION_AND_ROTATION segment ends this far past the turn that changes a sign of Alg 2.1
 SLIP_TOL = 1e-12  # m: a slip segment's change of state is found to this offset along the edge
 STEP_RANGE = (1e-5, 0.01)  # m: allowed integration steps (the finest keeps a 1 m push at 10^5 steps)
 
@@ -128,7 +132,7 @@ class ThesisModel:
 
         def push(lo, hi):
             rollout_batch(verts, pose[lo:hi], tip[lo:hi], dirs[lo:hi], dists[lo:hi], *(col[lo:hi] for col in cols),
-                          float(tip_radius), float(self.step), MAX_TURN, CONTACT_TOL, PENETRATION_COUNT_TOL, GRAVITY,
+                          float(tip_radius), float(self.step), TURN_TOL, CONTACT_TOL, PENETRATION_COUNT_TOL, GRAVITY,
                           self.slip, shape.is_convex, SLIP_TOL, START_INSIDE_TOL, out[lo:hi], slips[lo:hi],
                           inside[lo:hi], modes[lo:hi], n_modes[lo:hi], record_modes)
 

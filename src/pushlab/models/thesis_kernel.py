@@ -7,7 +7,12 @@ rearranged for speed:
 - the polygon's edge vectors, unit normals and 1/|edge|^2 are computed once;
 - per push, atan(mu_p), its cosine and sine, R and mu_s m g are computed once;
 - the object's cos/sin(theta) are carried and updated by the turn of each step, and the
-  final heading is the start's plus the turn they record (one atan2 a push);
+  final heading is the start's plus the turn they record (one atan2 a push); the cosines and
+  sines of a pose's heading and of a push's direction are reused while the batch repeats them;
+- a ROTATION_ONLY turn is found as the turned normal itself (one square root, no trig call),
+  its cosine and sine taken over |n|^2 so that the round-off in the norm of (cos, sin) does not
+  grow from step to step;
+- numpy's error model: no zero-division checks (the divisions are guarded where it matters);
 - a TRANSLATION_AND_ROTATION segment works from tan(psi/2), which the geometry gives
   without a trig call: its travel is one log, its turn's cosine and sine rational in
   the half-angle tangents;
@@ -19,9 +24,9 @@ rearranged for speed:
   recording one mode per step); with slip=True a slipping stretch on a convex outline is one
   exact segment (w(s), see `pushlab.models.thesis`), ended at a change of state found by
   regula falsi on w (`_slip_change`; the reference bisects, both to SLIP_TOL);
-- a TRANSLATION_AND_ROTATION segment follows the exact tractrix until the box has
-  turned MAX_TURN (at least one step), and its rigid motion keeps the tip's place
-  on the box, so the boundary query is carried over; so is it after a ROTATION_ONLY
+- a TRANSLATION_AND_ROTATION segment follows the exact tractrix to the first turn that flips
+  a sign of the decision (`turn_to_line`, by half-angle tangents), and its rigid motion keeps
+  the tip's place on the box, so the boundary query is carried over; so is it after a ROTATION_ONLY
   turn that puts the tip on the contact edge's offset line within that edge, on a
   convex outline (that edge is then the nearest part of it).
 
@@ -46,7 +51,7 @@ from pushlab.models.base import (
 )
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def count_steps(remaining, step):
     """The number of steps of at most `step` (m) the push loop makes over `remaining` (m)."""
     k = 0
@@ -56,7 +61,7 @@ def count_steps(remaining, step):
     return k
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _nearest(vx, vy, ex, ey, enx, eny, inv_ll, px, py):
     """Signed distance (m, negative inside) and outward unit normal of object-frame point (px, py); any simple
     polygon, convex or not (inside by the crossing number of a ray along +x)."""
@@ -86,7 +91,7 @@ def _nearest(vx, vy, ex, ey, enx, eny, inv_ll, px, py):
     return (-d if inside else d), nx, ny
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, sx, sy, dx, dy, r):
     """Travel (m) of the tip centre from (sx, sy) along unit (dx, dy), object frame, until the disc of
     radius r touches the polygon (an offset edge or a vertex arc); inf if never. The start is clear."""
@@ -111,29 +116,43 @@ def _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, sx, sy, dx, dy, r):
     return best
 
 
-@njit(cache=True)
-def _tractrix_segment(tan0, length, remaining, step, tan_turn, tan_limit):
-    """Tip travel (m) until the tractrix turns max_turn from psi0, rod `length` (m), within
-    [min(step, remaining), remaining], and its growth factor e^(travel / length) of tan(psi / 2); psi0 is
-    given by tan0 = tan(psi0 / 2), max_turn by tan_turn = tan(max_turn / 2), and the whole push is one
-    segment when psi0 + max_turn >= pi - 1e-9 (tan0 >= tan_limit). Same as `reference.tractrix_travel`."""
-    if tan0 >= tan_limit or tan0 <= 0.0:
-        travel = remaining
-        ratio = -1.0
-    else:
-        ratio = (tan0 + tan_turn) / ((1.0 - tan0 * tan_turn) * tan0)  # tan((psi0 + max_turn) / 2) / tan0
-        travel = length * math.log(ratio)
-    h = min(max(travel, min(step, remaining)), remaining)
-    return h, (ratio if ratio > 0.0 and h == travel else math.exp(h / length))
+@njit(cache=True, error_model="numpy")
+def _tractrix_segment(tan0, length, remaining, tan_turn):
+    """Tip travel (m) until the tractrix of rod `length` (m) has turned by the angle whose half-angle
+    tangent is tan_turn from psi0 (tan0 = tan(psi0 / 2) > 0), at most `remaining` (m); the whole rest
+    when psi0 plus that turn reaches pi (the tractrix's asymptote). Also returns the growth factor
+    e^(travel / length) of tan(psi / 2). Same as `reference.tractrix_travel`."""
+    denominator = 1.0 - tan0 * tan_turn
+    if denominator <= 0.0:
+        return remaining, math.exp(remaining / length)
+    ratio = (tan0 + tan_turn) / (denominator * tan0)  # tan((psi0 + turn) / 2) / tan0
+    travel = length * math.log(ratio)
+    if travel >= remaining:
+        return remaining, math.exp(remaining / length)
+    return travel, ratio
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
+def turn_to_line(vx, vy, dx, dy, sense):
+    """tan(delta / 2) of the turn delta in [0, pi] (rad) in `sense` (+1 counter-clockwise, -1 clockwise)
+    that brings unit vector (vx, vy) onto the line along unit (dx, dy); 0 when v lies on it to round-off
+    (its sign may flip at once). Same as `reference.turn_to_line`."""
+    cr = sense * (vx * dy - vy * dx)  # sine and cosine of the turn from v to d
+    dt = vx * dx + vy * dy
+    if abs(cr) <= 1e-12:
+        return 0.0
+    if cr < 0.0:  # to -d instead, half a turn on
+        cr, dt = -cr, -dt
+    return cr / (1.0 + dt) if dt >= 0.0 else (1.0 - dt) / cr
+
+
+@njit(cache=True, error_model="numpy")
 def _len(a, b):
     """|(a, b)|: sqrt(a^2 + b^2) (libm's hypot guards against overflow, at several times the cost)."""
     return math.sqrt(a * a + b * b)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def polygon_edges(verts):
     """A counter-clockwise polygon (V, 2), object frame (m), as the kernels use it: vertex x and y, edge
     vectors, outward unit normals and 1 / |edge|^2, each (V,)."""
@@ -156,12 +175,12 @@ def polygon_edges(verts):
     return vx, vy, ex, ey, enx, eny, inv_ll
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _sign(v):
     return 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _edge_force(fx, fy, e1x, e1y, e2x, e2y, ok1, ok2):
     """Alg 2.1's cone-edge force opposing (fx, fy): the smaller of the two admissible edge forces
     (e1 on a tie). ok1/ok2: the edge points within 90 deg of the tip's motion. Returns (exists, gx, gy)."""
@@ -178,7 +197,7 @@ def _edge_force(fx, fy, e1x, e1y, e2x, e2y, ok1, ok2):
     return False, 0.0, 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _decide(ghx, ghy, l_gc, gcx, gcy, nx, ny, ccx, ccy, weight, torque, ch, sh):
     """Algorithm 2.1's state for a contact step (ccx, ccy) (world, m; only its direction counts) with
     outward normal (nx, ny), G to the contact point (gcx, gcy) (m), its unit vector and length l_gc (m);
@@ -218,7 +237,7 @@ def _decide(ghx, ghy, l_gc, gcx, gcy, nx, ny, ccx, ccy, weight, torque, ch, sh):
     return RESTING, slide
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _slip_state(w, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh):
     """The state and margin (`_decide`) with the contact at offset w (m) along unit tangent (tx, ty) from
     the foot of G on the contact edge's line, G at distance d (m) inside it (outward normal (nx, ny)),
@@ -228,7 +247,7 @@ def _slip_state(w, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh):
     return _decide(gcx / l_gc, gcy / l_gc, l_gc, gcx, gcy, nx, ny, ux, uy, weight, torque, ch, sh)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _slip_change(lo, hi, m_hi, tol, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh):
     """The offset (m) past the change of state between lo (TRANSLATION_ONLY) and hi (not; margin m_hi) on a
     slipping contact (see `_slip_state` for the rest). The margin jumps where the friction forces flip, GC
@@ -279,7 +298,7 @@ def _slip_change(lo, hi, m_hi, tol, d, tx, ty, nx, ny, ux, uy, weight, torque, c
     return hi + tol if hi > lo else hi - tol
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _edge_with_normal(enx, eny, nlx, nly):
     """The index of the edge whose outward unit normal is exactly (nlx, nly) (object frame), else -1: the
     boundary query reports an edge's own normal when the nearest point lies on that edge."""
@@ -289,7 +308,7 @@ def _edge_with_normal(enx, eny, nlx, nly):
     return -1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def slip_travel(dw, w0, a, b):
     """Tip travel (m) for a slipping contact's offset to go from w0 to w0 + dw (m) along
     dw/ds = a + b w (a = u.t, b = u.n_in / d > 0): s = log1p(b dw / (a + b w0)) / b; inf if never."""
@@ -298,16 +317,16 @@ def slip_travel(dw, w0, a, b):
     return math.log1p(q) / b if q > -1.0 else np.inf
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def slip_offset(s, w0, a, b):
     """The offset change (m) after tip travel s (m): w(s) - w0 = (a + b w0) expm1(b s) / b, the exact
     solution of dw/ds = a + b w (see `slip_travel`)."""
     return (a + b * w0) * math.expm1(b * s) / b
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, mass, cof_x, cof_y, r, step,
-                  max_turn, contact_tol, count_tol, gravity, slip, convex, slip_tol, inside_tol, out_poses, out_slips,
+                  turn_tol, contact_tol, count_tol, gravity, slip, convex, slip_tol, inside_tol, out_poses, out_slips,
                   out_inside, modes, n_modes, record):
     """Push every object of the batch; fills out_poses (B, 3), out_slips (B,), out_inside (B,) (the tip disc
     starts deeper in the object than inside_tol (m)) and, if record, modes (B, S) and n_modes (B,) (modes
@@ -316,16 +335,22 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
     nv = verts.shape[0]
     vx, vy, ex, ey, enx, eny, inv_ll = polygon_edges(verts)
     r_contact = r + contact_tol
-    tan_turn = math.tan(0.5 * max_turn)
-    tan_limit = math.tan(0.5 * (math.pi - 1e-9 - max_turn))
     cap = modes.shape[1]
+    # A planning batch repeats poses and directions (every candidate from one pose, every sample of a
+    # candidate along one direction): their cosines and sines are reused while they repeat.
+    th_prev = dir_prev = np.nan
+    c_start = s_start = ux = uy = 0.0
 
     for b in range(poses.shape[0]):
         x, y, th = poses[b, 0], poses[b, 1], poses[b, 2]
-        c, s = math.cos(th), math.sin(th)
-        c_start, s_start = c, s
+        if th != th_prev:
+            th_prev = th
+            c_start, s_start = math.cos(th), math.sin(th)
+        c, s = c_start, s_start
         px, py = starts[b, 0], starts[b, 1]
-        ux, uy = math.cos(directions[b]), math.sin(directions[b])
+        if directions[b] != dir_prev:
+            dir_prev = directions[b]
+            ux, uy = math.cos(dir_prev), math.sin(dir_prev)
         rem = distances[b]
         cfx, cfy = cof_x[b], cof_y[b]
         r2_max = 0.0  # one square root: sqrt is monotone and correctly rounded, so the same R
@@ -445,10 +470,17 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                     crs = ux * cgy - uy * cgx
                     # psi0, the angle from the push to tip->G, by its half-angle tangent (no trig call)
                     tan0 = abs(crs) / (l_cg + ux * cgx + uy * cgy) if crs != 0.0 else 0.0
-                    growth = math.exp(h / l_cg)
                     if vote != 0.0 and vote == _sign(crs):
-                        h, growth = _tractrix_segment(tan0, l_cg, rem, step, tan_turn, tan_limit)
+                        # In the box's frame only the push turns, so the state holds until the push meets
+                        # a line where one of the decision's signs flips: GC along or across it, or the
+                        # normal across it. One exact segment to the first of them, turn_tol past it.
+                        tan_turn = min(turn_to_line(ghx, ghy, ux, uy, vote), turn_to_line(ghx, ghy, -uy, ux, vote),
+                                       turn_to_line(nx, ny, -uy, ux, vote))
+                        tan_turn += 0.5 * turn_tol * (1.0 + tan_turn * tan_turn)
+                        h, growth = _tractrix_segment(tan0, l_cg, rem, tan_turn)
                         ccx, ccy = ux * h, uy * h
+                    else:
+                        growth = math.exp(h / l_cg)
                     # The turn psi1 - psi0 = 2 (atan(tan1) - atan(tan0)), tan1 = tan0 e^(h / L), by the
                     # tangent k of its half.
                     tan1 = tan0 * growth
@@ -462,15 +494,27 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                     h_line = (px - gx) * nx + (py - gy) * ny
                     s0 = 1.0 if nx * (py - gy) - ny * (px - gx) >= 0.0 else -1.0
                     qx, qy = px + ccx - gx, py + ccy - gy
-                    phi = math.atan2(nx * qy - ny * qx, nx * qx + ny * qy)
-                    reach = h_line / _len(qx, qy)
-                    a = phi - s0 * math.acos(min(reach, 1.0))
-                    a = (a + math.pi) % (2.0 * math.pi) - math.pi
-                    ang = vote * abs(a)
-                    # The tip ends on the line unless no turn reaches it or the vote turns the other way
-                    # (then the no-penetration rule acts).
-                    on_line = reach < 1.0 and ang == a
-                    ca, sa = math.cos(ang), math.sin(ang)
+                    # The turned normal n' makes angle s0 acos(h / |q|) with q (the reference's atan2 and
+                    # acos): n' = (h q + s0 sqrt(|q|^2 - h^2) (qy, -qx)) / |q|^2, the turn's cosine n.n'
+                    # and sine n x n'.
+                    q2 = qx * qx + qy * qy
+                    reach = h_line / math.sqrt(q2)
+                    side = s0 * math.sqrt(q2 - h_line * h_line) if reach < 1.0 else 0.0
+                    if reach >= 1.0:
+                        h_line = math.sqrt(q2)  # no turn reaches the line: n' along q
+                    n2x, n2y = (h_line * qx + side * qy) / q2, (h_line * qy - side * qx) / q2
+                    # Over |n|^2: n carries the round-off in the norm of the box's (c, s), which would
+                    # otherwise double with every turn.
+                    nn = nx * nx + ny * ny
+                    ca, sa = (nx * n2x + ny * n2y) / nn, (nx * n2y - ny * n2x) / nn
+                    # The vote sets the sense: the turn keeps its size; the tip ends on the line unless
+                    # no turn reaches it or the vote turns the other way (then the no-penetration rule acts).
+                    same = vote == _sign(sa) or (sa == 0.0 and ca > 0.0)
+                    on_line = reach < 1.0 and same
+                    if vote == 0.0:
+                        ca, sa = 1.0, 0.0
+                    elif not same:
+                        sa = -sa
                     rigid = False
                 ox, oy = x - gx, y - gy
                 x, y = gnx + ca * ox - sa * oy, gny + sa * ox + ca * oy
