@@ -28,9 +28,16 @@ SYMMETRY_TOLERANCE = 1e-3  # symmetric difference under this fraction of the are
 MIN_AREA = 1e-6  # m^2 (1 cm^2): smaller outlines are degenerate
 
 
+def _wrap(angle, period):
+    """angle (rad, scalar or array) less the whole periods that bring it into [-period/2, period/2) (to
+    round-off); by floor, several times faster than numpy's float modulo."""
+    angle = np.asarray(angle, float)
+    return angle - period * np.floor(angle / period + 0.5)
+
+
 def wrap_angle(angle):
     """Wrap an angle (rad, scalar or array) to [-pi, pi)."""
-    return (np.asarray(angle) + np.pi) % (2.0 * np.pi) - np.pi
+    return _wrap(angle, 2.0 * np.pi)
 
 
 def angle_difference(dtheta, order: int = 1):
@@ -39,8 +46,7 @@ def angle_difference(dtheta, order: int = 1):
     order = int(order)
     if order >= DISC_ORDER:
         return np.zeros_like(np.asarray(dtheta, float))
-    period = 2.0 * np.pi / max(order, 1)
-    return (np.asarray(dtheta, float) + period / 2.0) % period - period / 2.0
+    return _wrap(dtheta, 2.0 * np.pi / max(order, 1))
 
 
 @dataclass(frozen=True)

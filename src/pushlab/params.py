@@ -41,15 +41,15 @@ def distinct_points(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     As complex numbers: a 1-D unique, several times faster than unique(axis=0), same groups. A batch
     that is one block repeated (a planning step: the parameter samples once per candidate) is found
     first, in O(B), so only the block is sorted."""
-    key = points[:, 0] + 1j * points[:, 1]
-    n = len(key)
+    points = np.asarray(points, float)
+    n = len(points)
     period = n
-    recur = np.flatnonzero(key[1:] == key[0])[:3] + 1 if n else []  # a few candidate periods: where key[0] recurs
+    recur = np.flatnonzero(points[1:, 0] == points[0, 0])[:3] + 1 if n else []  # where the first x recurs
     for p in recur:
-        if n % p == 0 and np.array_equal(key[p:], key[:-p]):
+        if n % p == 0 and np.array_equal(points[p:], points[:-p]):
             period = int(p)
             break
-    keys, inverse = np.unique(key[:period], return_inverse=True)
+    keys, inverse = np.unique(points[:period, 0] + 1j * points[:period, 1], return_inverse=True)
     return np.stack([keys.real, keys.imag], axis=1), np.tile(inverse.reshape(-1), n // max(period, 1))
 
 
@@ -86,9 +86,12 @@ class PhysicalParams:
         the object's bottom, so its centre of friction, a weighted mean of support points, lies within the
         hull of the outline (for a non-convex outline possibly in a concavity: a U's lies in its slot)."""
         cof = np.stack(np.broadcast_arrays(np.asarray(self.cof_x, float), np.asarray(self.cof_y, float)), axis=-1)
-        # A planning batch repeats each sample for every candidate: check each distinct point once.
+        # A planning batch repeats each sample for every candidate: check each distinct point once, against
+        # the hull's edges (outside a convex polygon is outside the line of one of its edges).
         distinct = distinct_points(cof.reshape(-1, 2))[0]
-        outside = np.asarray(shape.hull.signed_distance(distinct)) > 0
+        hull = shape.hull
+        beyond = distinct @ hull.normals.T - np.sum(hull.normals * hull.edge_starts, axis=1)
+        outside = np.max(beyond, axis=1, initial=-np.inf) > 0
         if np.any(outside):
             x, y = distinct[int(np.argmax(outside))]
             raise PushlabError(f"centre of friction cof_x={x:g}, cof_y={y:g} m lies outside the object "
@@ -116,9 +119,12 @@ class PhysicalParams:
 
     @staticmethod
     def tile(params: PhysicalParams, repeats: int) -> PhysicalParams:
-        """Tile a batch of N parameter sets `repeats` times: shape (repeats * N,)."""
-        return PhysicalParams(**{f.name: np.tile(np.atleast_1d(getattr(params, f.name)), repeats)
-                                 for f in fields(params)})
+        """Tile a batch of N parameter sets `repeats` times: shape (repeats * N,). The values were checked
+        when `params` was made, so they are not checked again (a planning step tiles 100 samples 101 times)."""
+        tiled = object.__new__(PhysicalParams)
+        for f in fields(params):
+            object.__setattr__(tiled, f.name, np.tile(np.atleast_1d(getattr(params, f.name)), repeats))
+        return tiled
 
 
 @dataclass(frozen=True)

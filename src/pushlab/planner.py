@@ -176,6 +176,7 @@ class Planner:
         self.candidate_filter = candidate_filter
         self.last_best: EdgePush | None = None
         self.turning: bool | None = None  # the "auto" edge rule's decision for this experiment
+        self._edge_pushes: dict[int, list[EdgePush]] = {}  # each edge's far-edge candidates, made once
 
     def parameter_samples(self) -> PhysicalParams:
         """The prior's samples ("sampling") or its mean ("mean")."""
@@ -217,11 +218,16 @@ class Planner:
         return np.linspace(-limit, limit, cfg.num_angles) if cfg.num_angles > 1 else np.array([0.0])
 
     def _far_edge_pushes(self, pose: Pose, goal: Pose) -> list[EdgePush]:
+        """The thesis's candidates (4.1.3) on the edge far from the goal: num_locations places x num_angles
+        angles x the push distances (object frame, so made once per edge)."""
         cfg = self.config
         edge = far_edge(self.shape, pose, goal)
-        places = np.linspace(0.1, 0.9, cfg.num_locations) if cfg.num_locations > 1 else np.array([0.5])
-        return [EdgePush(edge, float(p), float(a), float(d)) for d in cfg.push_distances for p in places
-                for a in self._angles()]
+        if edge not in self._edge_pushes:
+            places = np.linspace(0.1, 0.9, cfg.num_locations) if cfg.num_locations > 1 else np.array([0.5])
+            angles = self._angles()
+            self._edge_pushes[edge] = [EdgePush(edge, float(p), float(a), float(d)) for d in cfg.push_distances
+                                       for p in places for a in angles]
+        return list(self._edge_pushes[edge])
 
     @cached_property
     def _all_edge_pushes(self) -> list[EdgePush]:

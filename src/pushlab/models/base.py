@@ -102,8 +102,8 @@ def check_batch(shape: Polygon, poses, starts, directions, distances, params: Ph
     MAX_COORDINATE and MAX_ANGLE, negative distances or tip radius, pushes longer than
     MAX_PUSH_DISTANCE, and a centre of friction outside the shape.
     """
-    poses = np.array(poses, float, ndmin=2)
-    starts = np.array(starts, float, ndmin=2)
+    poses = np.atleast_2d(np.asarray(poses, float))  # no copy of a float batch: the models only read it
+    starts = np.atleast_2d(np.asarray(starts, float))
     n = len(poses)
     directions, distances = np.asarray(directions, float), np.asarray(distances, float)
     for label, arr in (("directions", directions), ("distances", distances)):

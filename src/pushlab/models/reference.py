@@ -20,7 +20,15 @@ from pushlab.models.base import (
     TRANSLATION_AND_ROTATION,
     TRANSLATION_ONLY,
 )
-from pushlab.models.thesis import CONTACT_TOL, DEFAULT_STEP, PENETRATION_COUNT_TOL, SLIP_TOL, TURN_TOL
+from pushlab.models.thesis import (
+    CONTACT_TOL,
+    DEFAULT_STEP,
+    EDGE_MARGIN,
+    PENETRATION_COUNT_TOL,
+    ROTATION_TOL,
+    SLIP_TOL,
+    TURN_TOL,
+)
 from pushlab.models.thesis_kernel import count_steps  # bookkeeping only: how many 1 mm steps to record
 from pushlab.params import GRAVITY
 
@@ -219,6 +227,95 @@ def _slip_segment(ends, g, gc, n, u, remaining, weight, torque, mu_p):
     return travel, w_end - w0, t
 
 
+def _first_root(b, c):
+    """The smallest positive root of s^2 + 2 b s + c = 0, inf if none."""
+    if b * b - c < 0.0:
+        return math.inf
+    roots = [s for s in (-b - math.sqrt(b * b - c), -b + math.sqrt(b * b - c)) if s > 0.0]
+    return min(roots) if roots else math.inf
+
+
+def _push_signs(g_hat, u, e1, e2):
+    """u.g, g x u, u.e1, u.e2, g x e1, g x e2: the signs through which Alg 2.1 and the vote see the push."""
+    return (_dot(u, g_hat), _cross(g_hat, u), _dot(u, e1), _dot(u, e2), _cross(g_hat, e1), _cross(g_hat, e2))
+
+
+def _cone_edges(n, mu_p):
+    """The friction cone's edges about the inward normal -n: turned by +atan(mu_p) and -atan(mu_p)."""
+    half = math.atan(mu_p)
+    n_in = _scale(n, -1.0)
+    return _rot(n_in, half), _rot(n_in, -half)
+
+
+def rotation_frame(s, q0, u, t, n, h, side, r):
+    """A ROTATION_ONLY turn about G after tip travel s (m), the tip kept on its line: G to the contact point
+    and the push direction in the box's frame at the start (tip at q0 from G, push u, the line's tangent t
+    and outward normal n, h (m) from G, the tip on the `side` of G's foot, tip radius r (m)), and the turn."""
+    q = _add(q0, _scale(u, s))
+    w = side * math.sqrt(max(_dot(q, q) - h * h, 0.0))
+    v = _add(_scale(t, w), _scale(n, h))
+    turn = math.atan2(_cross(v, q), _dot(v, q))
+    return _add(_scale(t, w), _scale(n, h - r)), _rot(u, -turn), turn
+
+
+def rotation_holds(s, signs, path, weight, torque, mu_p):
+    """Whether a ROTATION_ONLY segment still holds after tip travel s (m) along `path` (`rotation_frame`'s
+    arguments): the state, the tip pushing in, and the push's signs as at the start (`signs`)."""
+    n = path[3]
+    gc, ub, _ = rotation_frame(s, *path)
+    now = _push_signs(_scale(gc, 1.0 / _norm(gc)), ub, *_cone_edges(n, mu_p))
+    if any(a * b <= 0.0 for a, b in zip(now, signs, strict=True)) or _dot(ub, n) >= 0.0:
+        return False
+    return contact_state(gc, n, ub, weight, torque, mu_p) == ROTATION_ONLY
+
+
+def rotation_segment(p, g, n, u, ends, remaining, r, weight, torque, mu_p):
+    """The exact ROTATION_ONLY segment of a tip at p on the offset line of the edge with world end points
+    `ends` (outward normal n) turning the box about G (g), pushed along u, or None where the step rule acts:
+    (tip travel (m), the box's turn (rad)).
+
+    With the tip's offset w along t = (-n_y, n_x) from G's foot and h its distance from G along n,
+    w(s)^2 = |p + u s - G|^2 - h^2 while the box turns about G to keep the tip on its line, so the turn for
+    any travel is the angle from (w t + h n) to p + u s - G. The segment runs to the first of the push's end,
+    the tip at an end of the edge or at G's foot, its closest approach to G (|w| turns back), and the first
+    travel where Alg 2.1's state (`contact_state`, weight (N), torque (N m), mu_p) is no longer
+    ROTATION_ONLY, the vote no longer turns the box the tip's way, the tip no longer pushes in or one of the
+    push's signs (`_push_signs`) changes: found by bisection to ROTATION_TOL, the segment ending on the far
+    side. None when the tip starts within EDGE_MARGIN of an edge end or of the foot, or the change is within
+    2 ROTATION_TOL."""
+    t = (-n[1], n[0])
+    q0 = _sub(p, g)
+    h = _dot(q0, n)
+    w0 = _dot(q0, t)
+    side = 1.0 if w0 >= 0.0 else -1.0
+    w_ends = sorted(_dot(_sub(e, g), t) for e in ends)
+    if abs(w0) <= EDGE_MARGIN or not (w_ends[0] + EDGE_MARGIN < w0 < w_ends[1] - EDGE_MARGIN):
+        return None
+    d0, b = _dot(q0, q0), _dot(u, q0)
+    travel = min([remaining, _first_root(b, d0 - h * h)]
+                 + [_first_root(b, d0 - h * h - w_e * w_e) for w_e in w_ends if w_e * side > 0.0])
+    if EDGE_MARGIN < -b < travel:
+        travel = -b
+    path = (q0, u, t, n, h, side, r)
+    gc0, u0, _ = rotation_frame(0.0, *path)
+    signs = _push_signs(_scale(gc0, 1.0 / _norm(gc0)), u0, *_cone_edges(n, mu_p))
+
+    def holds(s):
+        return rotation_holds(s, signs, path, weight, torque, mu_p)
+
+    if not holds(travel):
+        lo = 0.0  # ROTATION_ONLY holds on one interval for one pattern of the signs (tests)
+        while travel - lo > ROTATION_TOL:
+            mid = 0.5 * (lo + travel)
+            if holds(mid):
+                lo = mid
+            else:
+                travel = mid
+        if travel <= 2.0 * ROTATION_TOL:
+            return None
+    return travel, rotation_frame(travel, *path)[2]
+
+
 def contact_state(gc, n, cc, weight, torque, mu_p):
     """Alg 2.1's state with G to the contact point gc (m), outward normal n and step cc (m), world frame;
     weight = mu_s m g (N), torque = tau mu_s m g R (N m)."""
@@ -300,9 +397,19 @@ def rollout_one(vertices, pose, start, direction, distance, mu_s, mu_p, tau, mas
             g_new = g
             h_line = _dot(_sub(p, g), n)
             s0 = 1.0 if _cross(n, _sub(p, g)) >= 0.0 else -1.0
-            q = _sub(_add(p, cc), g)
-            phi = math.atan2(_cross(n, q), _dot(n, q))
-            ang = vote * abs(_wrap(phi - s0 * math.acos(min(h_line / _norm(q), 1.0))))
+            segment = None
+            if convex and edge is not None and vote == s0:
+                # The turn that keeps the tip on its line is exact for any travel: one segment (see thesis.py).
+                ends = [_add((x, y), _rot(vertices[i % len(vertices)], th)) for i in (edge, edge + 1)]
+                segment = rotation_segment(p, g, n, u, ends, remaining, r, weight, torque, mu_p)
+            if segment is not None:  # recorded as one ROTATION_ONLY per step
+                h, ang = segment
+                n_steps = count_steps(h, step)
+                cc = _scale(u, h)
+            else:  # one step: Fig 2-6's turn about G that puts the tip back on the line
+                q = _sub(_add(p, cc), g)
+                phi = math.atan2(_cross(n, q), _dot(n, q))
+                ang = vote * abs(_wrap(phi - s0 * math.acos(min(h_line / _norm(q), 1.0))))
         elif state == TRANSLATION_ONLY and slip:
             # The force is outside the cone, so the contact slips along the edge (line 190): the box
             # translates along CG, as far as keeps the tip on the edge (its advance along n_in).

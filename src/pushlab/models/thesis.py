@@ -27,18 +27,26 @@ Readings of the thesis where it is loose (each tested in tests/models):
   the same velocity as the contact", line 264; "No slipping on the box edge",
   line 268).
 - A push is integrated in steps of DEFAULT_STEP (1 mm) of tip travel while in
-  contact, re-deciding the state (Alg 2.1) at each. TRANSLATION_AND_ROTATION is
-  integrated exactly: in the limit of small steps Fig 2-9's motion (G dragged
+  contact, re-deciding the state (Alg 2.1) at each, but where the state's motion has a
+  closed form: then a stretch of it is one exact segment to the change of state.
+  TRANSLATION_AND_ROTATION: in the limit of small steps Fig 2-9's motion (G dragged
   along CG at constant distance from the tip) is a tractrix,
   tan(psi/2) = tan(psi0/2) exp(s/L), and the contact sticks, so in the box's frame only
   the push direction turns. Alg 2.1 sees it only through the signs of u.GC, u x GC and
   u.n (the vote through u x GC), so the state holds until the turning box brings GC
   along or across the push or its normal across it: a segment runs to the first of
   those turns (TURN_TOL past it, so that the next decision sees the new sign) or the
-  push's end, the state re-decided after it. Against a 0.1 mm step, 0.01 degree
-  integration of the 10100 pushes of one planning step this gives 0.024 mm and 0.036 degrees
-  mean error (p99 0.65 mm, 0.96 degree, set by the 1 mm steps of the other states), where
-  segments of at most 10 degrees gave 0.038 mm and 0.051 degrees; free motion is one exact
+  push's end. ROTATION_ONLY (Fig 2-6, on a convex outline): the turn about G that keeps the
+  tip on its line is known for any travel (the tip's offset w along the edge from G's foot
+  has w^2 = |p - G|^2 - h^2), so a segment runs to the first of the push's end, the edge's
+  end, G's foot, the tip's closest approach to G and the change of state, of the vote or
+  of one of the six signs through which Alg 2.1 sees the push (within one pattern of
+  them ROTATION_ONLY holds on one interval, a test checks it on random contacts), found by
+  bisection to ROTATION_TOL and taken past it; near an edge's end, and on a non-convex outline,
+  it turns one step at a time. Against a 0.1 mm step, 0.01 degree integration of the 10100
+  pushes of one planning step this gives 0.004 mm and 0.007 degrees mean error (p99 0.08 mm,
+  0.11 degree), where segments of at most 10 degrees and 1 mm steps of ROTATION_ONLY gave
+  0.038 mm and 0.051 degrees (p99 0.65 mm, 0.98 degree); free motion is one exact
   jump to the moment of contact; a stuck TRANSLATION_ONLY step (`thesis-literal`) leaves the tip-box
   geometry unchanged (every later step would decide the same), so the rest of
   the push is one exact segment, recorded as one TRANSLATION_ONLY per step (and so is a slip
@@ -88,6 +96,8 @@ DEFAULT_STEP = 0.001  # m of tip travel per integration step in contact
 CONTACT_TOL = 1e-9  # m: a tip centre this close to the offset boundary is in contact
 PENETRATION_COUNT_TOL = 1e-9  # m: smaller corrections are round-off, not counted
 TURN_TOL = 1e-10  # rad: a TRANSLATION_AND_ROTATION segment ends this far past the turn that changes a sign of Alg 2.1
+ROTATION_TOL = 1e-5  # m of tip travel: a ROTATION_ONLY segment's change of state is found to this
+EDGE_MARGIN = 1e-9  # m: a tip this close to an edge's end (or G's foot) takes a ROTATION_ONLY step, not a segment
 SLIP_TOL = 1e-12  # m: a slip segment's change of state is found to this offset along the edge
 STEP_RANGE = (1e-5, 0.01)  # m: allowed integration steps (the finest keeps a 1 m push at 10^5 steps)
 
@@ -132,7 +142,8 @@ class ThesisModel:
 
         def push(lo, hi):
             rollout_batch(verts, pose[lo:hi], tip[lo:hi], dirs[lo:hi], dists[lo:hi], *(col[lo:hi] for col in cols),
-                          float(tip_radius), float(self.step), TURN_TOL, CONTACT_TOL, PENETRATION_COUNT_TOL, GRAVITY,
+                          float(tip_radius), float(self.step), TURN_TOL, ROTATION_TOL, EDGE_MARGIN, CONTACT_TOL,
+                          PENETRATION_COUNT_TOL, GRAVITY,
                           self.slip, shape.is_convex, SLIP_TOL, START_INSIDE_TOL, out[lo:hi], slips[lo:hi],
                           inside[lo:hi], modes[lo:hi], n_modes[lo:hi], record_modes)
 

@@ -9,10 +9,16 @@ rearranged for speed:
 - the object's cos/sin(theta) are carried and updated by the turn of each step, and the
   final heading is the start's plus the turn they record (one atan2 a push); the cosines and
   sines of a pose's heading and of a push's direction are reused while the batch repeats them;
-- a ROTATION_ONLY turn is found as the turned normal itself (one square root, no trig call),
-  its cosine and sine taken over |n|^2 so that the round-off in the norm of (cos, sin) does not
-  grow from step to step;
+- a ROTATION_ONLY step's turn is found as the turned normal itself (one square root, no trig
+  call), its cosine and sine taken over |n|^2 so that the round-off in the norm of (cos, sin)
+  does not grow from step to step; a ROTATION_ONLY segment (`rotation_segment`) works in the
+  box's frame at its start, the turn's cosine and sine rational in the tip's place, and bisects
+  as the reference does;
 - numpy's error model: no zero-division checks (the divisions are guarded where it matters);
+  the helpers are inlined into the loop;
+- free motion ends touching the edge or vertex it met, which is then the boundary query; a start
+  outside the outline's bounding circle by more than the tip needs no query;
+- the steps a segment stands for are counted only when modes are recorded;
 - a TRANSLATION_AND_ROTATION segment works from tan(psi/2), which the geometry gives
   without a trig call: its travel is one log, its turn's cosine and sine rational in
   the half-angle tangents;
@@ -27,7 +33,7 @@ rearranged for speed:
 - a TRANSLATION_AND_ROTATION segment follows the exact tractrix to the first turn that flips
   a sign of the decision (`turn_to_line`, by half-angle tangents), and its rigid motion keeps
   the tip's place on the box, so the boundary query is carried over; so is it after a ROTATION_ONLY
-  turn that puts the tip on the contact edge's offset line within that edge, on a
+  segment or step that leaves the tip on the contact edge's offset line within that edge, on a
   convex outline (that edge is then the nearest part of it).
 
 Frames: the object's vertices are in the object frame (m); poses, tip positions
@@ -51,7 +57,7 @@ from pushlab.models.base import (
 )
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def count_steps(remaining, step):
     """The number of steps of at most `step` (m) the push loop makes over `remaining` (m)."""
     k = 0
@@ -61,7 +67,7 @@ def count_steps(remaining, step):
     return k
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _nearest(vx, vy, ex, ey, enx, eny, inv_ll, px, py):
     """Signed distance (m, negative inside) and outward unit normal of object-frame point (px, py); any simple
     polygon, convex or not (inside by the crossing number of a ray along +x)."""
@@ -91,11 +97,13 @@ def _nearest(vx, vy, ex, ey, enx, eny, inv_ll, px, py):
     return (-d if inside else d), nx, ny
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, sx, sy, dx, dy, r):
     """Travel (m) of the tip centre from (sx, sy) along unit (dx, dy), object frame, until the disc of
-    radius r touches the polygon (an offset edge or a vertex arc); inf if never. The start is clear."""
+    radius r touches the polygon (an offset edge or a vertex arc); inf if never. The start is clear. Also
+    returns what it touches: edge i as i, vertex i as -1 - i."""
     best = np.inf
+    feature = 0
     for i in range(vx.shape[0]):
         dn = dx * enx[i] + dy * eny[i]
         if dn < -1e-15:
@@ -104,7 +112,7 @@ def _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, sx, sy, dx, dy, r):
             t = ((ax - sx) * enx[i] + (ay - sy) * eny[i]) / dn
             u = ((sx + dx * t - ax) * ex[i] + (sy + dy * t - ay) * ey[i]) * inv_ll[i]
             if t >= 0.0 and 0.0 <= u <= 1.0 and t < best:
-                best = t
+                best, feature = t, i
         rx = sx - vx[i]
         ry = sy - vy[i]
         b = rx * dx + ry * dy
@@ -112,11 +120,11 @@ def _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, sx, sy, dx, dy, r):
         if disc >= 0.0:
             root = -b - math.sqrt(disc)
             if 0.0 <= root < best:
-                best = root
-    return best
+                best, feature = root, -1 - i
+    return best, feature
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _tractrix_segment(tan0, length, remaining, tan_turn):
     """Tip travel (m) until the tractrix of rod `length` (m) has turned by the angle whose half-angle
     tangent is tan_turn from psi0 (tan0 = tan(psi0 / 2) > 0), at most `remaining` (m); the whole rest
@@ -132,7 +140,7 @@ def _tractrix_segment(tan0, length, remaining, tan_turn):
     return travel, ratio
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def turn_to_line(vx, vy, dx, dy, sense):
     """tan(delta / 2) of the turn delta in [0, pi] (rad) in `sense` (+1 counter-clockwise, -1 clockwise)
     that brings unit vector (vx, vy) onto the line along unit (dx, dy); 0 when v lies on it to round-off
@@ -146,7 +154,7 @@ def turn_to_line(vx, vy, dx, dy, sense):
     return cr / (1.0 + dt) if dt >= 0.0 else (1.0 - dt) / cr
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _len(a, b):
     """|(a, b)|: sqrt(a^2 + b^2) (libm's hypot guards against overflow, at several times the cost)."""
     return math.sqrt(a * a + b * b)
@@ -175,12 +183,12 @@ def polygon_edges(verts):
     return vx, vy, ex, ey, enx, eny, inv_ll
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _sign(v):
     return 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _edge_force(fx, fy, e1x, e1y, e2x, e2y, ok1, ok2):
     """Alg 2.1's cone-edge force opposing (fx, fy): the smaller of the two admissible edge forces
     (e1 on a tie). ok1/ok2: the edge points within 90 deg of the tip's motion. Returns (exists, gx, gy)."""
@@ -197,7 +205,7 @@ def _edge_force(fx, fy, e1x, e1y, e2x, e2y, ok1, ok2):
     return False, 0.0, 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _decide(ghx, ghy, l_gc, gcx, gcy, nx, ny, ccx, ccy, weight, torque, ch, sh):
     """Algorithm 2.1's state for a contact step (ccx, ccy) (world, m; only its direction counts) with
     outward normal (nx, ny), G to the contact point (gcx, gcy) (m), its unit vector and length l_gc (m);
@@ -237,7 +245,7 @@ def _decide(ghx, ghy, l_gc, gcx, gcy, nx, ny, ccx, ccy, weight, torque, ch, sh):
     return RESTING, slide
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _slip_state(w, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh):
     """The state and margin (`_decide`) with the contact at offset w (m) along unit tangent (tx, ty) from
     the foot of G on the contact edge's line, G at distance d (m) inside it (outward normal (nx, ny)),
@@ -245,6 +253,37 @@ def _slip_state(w, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh):
     gcx, gcy = w * tx + d * nx, w * ty + d * ny
     l_gc = _len(gcx, gcy)
     return _decide(gcx / l_gc, gcy / l_gc, l_gc, gcx, gcy, nx, ny, ux, uy, weight, torque, ch, sh)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _illinois_trial(lo, hi, m_lo, m_hi, it, width, tol):
+    """The next trial of a bracketed change between lo (holds, margin m_lo > 0) and hi (not, m_hi <= 0), the
+    it-th: the Illinois variant of regula falsi, at least tol inside the bracket, a bisection when four trials
+    did not halve the bracket (width: its size four trials ago). Returns (trial, width)."""
+    trial = 0.5 * (lo + hi)
+    if it % 4 == 3 and abs(hi - lo) > 0.5 * width:
+        return trial, abs(hi - lo)
+    if m_lo > 0.0 and m_hi <= 0.0 and np.isfinite(m_lo) and np.isfinite(m_hi):
+        if it % 4 == 3:
+            width = abs(hi - lo)
+        trial = hi - m_hi * (hi - lo) / (m_hi - m_lo)
+        # At least tol inside either end: a change within tol of an end is then bracketed next.
+        low, high = min(lo, hi), max(lo, hi)
+        trial = min(max(trial, low + tol), high - tol) if high - low > 2.0 * tol else 0.5 * (lo + hi)
+    return trial, width
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _illinois_update(trial, m, holds, lo, hi, m_lo, m_hi, side):
+    """The bracket (lo, hi, m_lo, m_hi, side) after a trial with margin m (holds: on lo's side); the end kept
+    twice running has its margin halved (Illinois)."""
+    if holds:
+        if side == -1:
+            m_hi *= 0.5
+        return trial, hi, m, m_hi, -1
+    if side == 1:
+        m_lo *= 0.5
+    return lo, trial, m_lo, m, 1
 
 
 @njit(cache=True, error_model="numpy")
@@ -273,32 +312,144 @@ def _slip_change(lo, hi, m_hi, tol, d, tx, ty, nx, ny, ux, uy, weight, torque, c
     it = 0
     width = abs(hi - lo)
     while abs(hi - lo) > tol:
-        trial = 0.5 * (lo + hi)
-        if it % 4 == 3 and abs(hi - lo) > 0.5 * width:  # the bracket did not halve in four trials
-            width = abs(hi - lo)
-        elif m_lo > 0.0 and m_hi <= 0.0 and np.isfinite(m_lo) and np.isfinite(m_hi):
-            if it % 4 == 3:
-                width = abs(hi - lo)
-            trial = hi - m_hi * (hi - lo) / (m_hi - m_lo)
-            # At least tol inside either end: a change within tol of an end is then bracketed next.
-            low, high = min(lo, hi), max(lo, hi)
-            trial = min(max(trial, low + tol), high - tol) if high - low > 2.0 * tol else 0.5 * (lo + hi)
+        trial, width = _illinois_trial(lo, hi, m_lo, m_hi, it, width, tol)
         it += 1
         state, m = _slip_state(trial, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh)
-        if state == TRANSLATION_ONLY:
-            lo, m_lo = trial, m
-            if side == -1:
-                m_hi *= 0.5
-            side = -1
-        else:
-            hi, m_hi = trial, m
-            if side == 1:
-                m_lo *= 0.5
-            side = 1
+        lo, hi, m_lo, m_hi, side = _illinois_update(trial, m, state == TRANSLATION_ONLY, lo, hi, m_lo, m_hi, side)
     return hi + tol if hi > lo else hi - tol
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
+def _first_root(b, c):
+    """The smallest positive root (m) of s^2 + 2 b s + c = 0, inf if none."""
+    disc = b * b - c
+    if disc < 0.0:
+        return np.inf
+    sq = math.sqrt(disc)
+    if -b - sq > 0.0:
+        return -b - sq
+    return -b + sq if -b + sq > 0.0 else np.inf
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _rotation_frame(s, q0x, q0y, ux, uy, tx, ty, nx, ny, h_line, side, r):
+    """The box turned about G to keep the tip on its line after tip travel s (m), in the box's frame at the
+    segment's start (see `rotation_segment`): G to the contact point (m) and the push's unit direction."""
+    qx, qy = q0x + ux * s, q0y + uy * s
+    d2 = qx * qx + qy * qy
+    w = side * math.sqrt(max(d2 - h_line * h_line, 0.0))
+    vx, vy = w * tx + h_line * nx, w * ty + h_line * ny  # the tip, |v| = |q|
+    ct, st = (vx * qx + vy * qy) / d2, (vx * qy - vy * qx) / d2  # the turn since the start
+    return w * tx + (h_line - r) * nx, w * ty + (h_line - r) * ny, ct * ux + st * uy, -st * ux + ct * uy
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _push_signs(gx, gy, ux, uy, e1x, e1y, e2x, e2y):
+    """The six signs through which Alg 2.1 and the vote see the push (ux, uy) with unit G-to-contact (gx, gy)
+    and cone edges e1, e2: u.g, g x u, u.e1, u.e2, g x e1, g x e2 (in that order, as values)."""
+    return (ux * gx + uy * gy, gx * uy - gy * ux, ux * e1x + uy * e1y, ux * e2x + uy * e2y, gx * e1y - gy * e1x,
+            gx * e2y - gy * e2x)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _rotation_holds(s, signs, q0x, q0y, ux, uy, tx, ty, nx, ny, h_line, side, r, weight, torque, ch, sh, e1x, e1y,
+                    e2x, e2y):
+    """Whether ROTATION_ONLY holds at tip travel s (m) with the push's six signs as at the start (`signs`;
+    the vote, made of three of them, then stays) and the tip pushing in (see `rotation_segment`)."""
+    gcx, gcy, ubx, uby = _rotation_frame(s, q0x, q0y, ux, uy, tx, ty, nx, ny, h_line, side, r)
+    l_gc = _len(gcx, gcy)
+    now = _push_signs(gcx / l_gc, gcy / l_gc, ubx, uby, e1x, e1y, e2x, e2y)
+    for i in range(6):
+        if now[i] * signs[i] <= 0.0:
+            return False
+    if ubx * nx + uby * ny >= 0.0:
+        return False
+    state, _ = _decide(gcx / l_gc, gcy / l_gc, l_gc, gcx, gcy, nx, ny, ubx, uby, weight, torque, ch, sh)
+    return state == ROTATION_ONLY
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def rotation_segment(px, py, gx, gy, nx, ny, ux, uy, w_a, w_b, rem, r, weight, torque, ch, sh, e1x, e1y, e2x, e2y,
+                     margin, tol):
+    """One exact ROTATION_ONLY segment: the box turns about G (gx, gy) keeping the tip (px, py) on its line
+    (outward normal (nx, ny)) while the tip moves along (ux, uy), all world (m). The tip's offset w along
+    t = (-ny, nx) from G's foot obeys w^2 = |p(s) - G|^2 - h^2; the segment runs to the first of the push's
+    end (rem), the tip reaching an end of the edge (offsets w_a, w_b) or G's foot, its closest approach to G
+    (where |w| turns back), and the change of state or of one of the push's signs (`_rotation_holds`, found
+    by bisection to tol (m), ending past it). Returns (travel (m), cosine, sine of the box's turn); travel
+    -1.0 when the tip starts within margin (m) of an edge end or of the foot, or the change is at hand,
+    where the step-by-step rule acts. Same as `reference.rotation_segment`."""
+    tx, ty = -ny, nx
+    q0x, q0y = px - gx, py - gy
+    h_line = q0x * nx + q0y * ny
+    w0 = q0x * tx + q0y * ty
+    side = 1.0 if w0 >= 0.0 else -1.0
+    lo_end, hi_end = min(w_a, w_b), max(w_a, w_b)
+    if abs(w0) <= margin or not (lo_end + margin < w0 < hi_end - margin):
+        return -1.0, 1.0, 0.0
+    d0 = q0x * q0x + q0y * q0y
+    b = ux * q0x + uy * q0y
+    travel = min(rem, _first_root(b, d0 - h_line * h_line))  # |p - G| = h: the tip at G's foot
+    for w_e in (w_a, w_b):
+        if w_e * side > 0.0:
+            travel = min(travel, _first_root(b, d0 - h_line * h_line - w_e * w_e))
+    if margin < -b < travel:  # |w| turns back at the tip's closest approach to G: one monotone stretch of w
+        travel = -b
+    gcx, gcy, ubx, uby = _rotation_frame(0.0, q0x, q0y, ux, uy, tx, ty, nx, ny, h_line, side, r)
+    l_gc = _len(gcx, gcy)
+    signs = _push_signs(gcx / l_gc, gcy / l_gc, ubx, uby, e1x, e1y, e2x, e2y)
+    if not _rotation_holds(travel, signs, q0x, q0y, ux, uy, tx, ty, nx, ny, h_line, side, r,
+                           weight, torque, ch, sh, e1x, e1y, e2x, e2y):
+        # ROTATION_ONLY holds on one interval for one pattern of the signs (tests): bisection, the same as
+        # the reference's, to the first travel where it fails.
+        lo = 0.0
+        while travel - lo > tol:
+            mid = 0.5 * (lo + travel)
+            if _rotation_holds(mid, signs, q0x, q0y, ux, uy, tx, ty, nx, ny, h_line, side, r,
+                               weight, torque, ch, sh, e1x, e1y, e2x, e2y):
+                lo = mid
+            else:
+                travel = mid
+        if travel <= 2.0 * tol:  # the change is at hand (or round-off disagrees with the decision): a step
+            return -1.0, 1.0, 0.0
+    qx, qy = q0x + ux * travel, q0y + uy * travel
+    w = side * math.sqrt(max(qx * qx + qy * qy - h_line * h_line, 0.0))
+    vx, vy = w * tx + h_line * nx, w * ty + h_line * ny
+    ct, st = vx * qx + vy * qy, vx * qy - vy * qx
+    norm = _len(ct, st)
+    return travel, ct / norm, st / norm
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _rotation_step(px, py, gx, gy, nx, ny, ccx, ccy, h_line, s0, vote):
+    """One ROTATION_ONLY step (Fig 2-6): the cosine and sine of the turn about G (gx, gy) that puts the tip,
+    moved from (px, py) by (ccx, ccy), back on its line (outward normal (nx, ny), h_line (m) from G, on
+    side s0 of G's foot), in the vote's sense; and whether the tip ends on the line. World frame (m)."""
+    qx, qy = px + ccx - gx, py + ccy - gy
+    # The turned normal n' makes angle s0 acos(h / |q|) with q (the reference's atan2 and acos):
+    # n' = (h q + s0 sqrt(|q|^2 - h^2) (qy, -qx)) / |q|^2, the turn's cosine n.n' and sine n x n'.
+    q2 = qx * qx + qy * qy
+    reach = h_line / math.sqrt(q2)
+    side = s0 * math.sqrt(q2 - h_line * h_line) if reach < 1.0 else 0.0
+    if reach >= 1.0:
+        h_line = math.sqrt(q2)  # no turn reaches the line: n' along q
+    n2x, n2y = (h_line * qx + side * qy) / q2, (h_line * qy - side * qx) / q2
+    # Over |n|^2: n carries the round-off in the norm of the box's (c, s), which would otherwise double
+    # with every turn.
+    nn = nx * nx + ny * ny
+    ca, sa = (nx * n2x + ny * n2y) / nn, (nx * n2y - ny * n2x) / nn
+    # The vote sets the sense: the turn keeps its size; the tip ends on the line unless no turn reaches it
+    # or the vote turns the other way (then the no-penetration rule acts).
+    same = vote == _sign(sa) or (sa == 0.0 and ca > 0.0)
+    on_line = reach < 1.0 and same
+    if vote == 0.0:
+        ca, sa = 1.0, 0.0
+    elif not same:
+        sa = -sa
+    return ca, sa, on_line
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def _edge_with_normal(enx, eny, nlx, nly):
     """The index of the edge whose outward unit normal is exactly (nlx, nly) (object frame), else -1: the
     boundary query reports an edge's own normal when the nearest point lies on that edge."""
@@ -308,7 +459,7 @@ def _edge_with_normal(enx, eny, nlx, nly):
     return -1
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def slip_travel(dw, w0, a, b):
     """Tip travel (m) for a slipping contact's offset to go from w0 to w0 + dw (m) along
     dw/ds = a + b w (a = u.t, b = u.n_in / d > 0): s = log1p(b dw / (a + b w0)) / b; inf if never."""
@@ -317,7 +468,7 @@ def slip_travel(dw, w0, a, b):
     return math.log1p(q) / b if q > -1.0 else np.inf
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def slip_offset(s, w0, a, b):
     """The offset change (m) after tip travel s (m): w(s) - w0 = (a + b w0) expm1(b s) / b, the exact
     solution of dw/ds = a + b w (see `slip_travel`)."""
@@ -326,11 +477,12 @@ def slip_offset(s, w0, a, b):
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, mass, cof_x, cof_y, r, step,
-                  turn_tol, contact_tol, count_tol, gravity, slip, convex, slip_tol, inside_tol, out_poses, out_slips,
-                  out_inside, modes, n_modes, record):
+                  turn_tol, rot_tol, edge_margin, contact_tol, count_tol, gravity, slip, convex, slip_tol, inside_tol,
+                  out_poses, out_slips, out_inside, modes, n_modes, record):
     """Push every object of the batch; fills out_poses (B, 3), out_slips (B,), out_inside (B,) (the tip disc
     starts deeper in the object than inside_tol (m)) and, if record, modes (B, S) and n_modes (B,) (modes
-    pre-filled with -1; steps beyond its S are counted in n_modes, not written).
+    pre-filled with -1; steps beyond its S are counted in n_modes, not written; without record n_modes is
+    not the step count: a segment's steps are counted only for the record).
     slip: TRANSLATION_ONLY slips along the edge (the `thesis` reading) instead of sticking (`thesis-literal`)."""
     nv = verts.shape[0]
     vx, vy, ex, ey, enx, eny, inv_ll = polygon_edges(verts)
@@ -339,6 +491,10 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
     # A planning batch repeats poses and directions (every candidate from one pose, every sample of a
     # candidate along one direction): their cosines and sines are reused while they repeat.
     th_prev = dir_prev = np.nan
+    reach = 0.0  # the outline's bounding circle about the object frame's origin (m)
+    for i in range(nv):
+        reach = max(reach, _len(vx[i], vy[i]))
+    clear2 = (reach + r_contact) * (reach + r_contact)
     c_start = s_start = ux = uy = 0.0
 
     for b in range(poses.shape[0]):
@@ -367,7 +523,10 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
         # also tells whether the tip disc starts overlapping the object.
         wx, wy = px - x, py - y
         plx, ply = c * wx + s * wy, -s * wx + c * wy
-        sd, nlx, nly = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, plx, ply)
+        if plx * plx + ply * ply > clear2:  # beyond the outline's bounding circle by more than the tip
+            sd, nlx, nly = np.inf, 1.0, 0.0
+        else:
+            sd, nlx, nly = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, plx, ply)
         out_inside[b] = sd < r - inside_tol
         known = True
         on_line = False
@@ -378,8 +537,8 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                 sd, nlx, nly = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, plx, ply)
             known = False
             if sd > r_contact:  # free motion, to the exact moment of contact
-                travel = _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, plx, ply, c * ux + s * uy,
-                                      -s * ux + c * uy, r)
+                dlx, dly = c * ux + s * uy, -s * ux + c * uy
+                travel, feature = _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, plx, ply, dlx, dly, r)
                 travel = min(travel, rem)
                 px += ux * travel
                 py += uy * travel
@@ -387,6 +546,15 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                 if record and k < cap:
                     modes[b, k] = NO_CONTACT
                 k += 1
+                # The tip now touches what it met, the nearest part of the outline (the rest is no nearer
+                # than the radius, or the disc would have met it first): the boundary query is at hand.
+                plx, ply = plx + dlx * travel, ply + dly * travel
+                if feature >= 0:
+                    nlx, nly = enx[feature], eny[feature]
+                else:
+                    nlx, nly = (plx - vx[-1 - feature]) / r, (ply - vy[-1 - feature]) / r
+                sd = r
+                known = True
                 continue
             h = min(step, rem)
             nx, ny = c * nlx - s * nly, s * nlx + c * nly  # outward normal, world
@@ -445,7 +613,7 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                                              torque, ch, sh)
                         travel = min(slip_travel(w_end - w0, w0, rate_a, rate_b), rem)
                     h = travel
-                    n_rec = count_steps(h, step)
+                    n_rec = count_steps(h, step) if record else 1
                     x += ux * h - (w_end - w0) * tx
                     y += uy * h - (w_end - w0) * ty
                 else:  # one step: off the edge's interior, at its end, or a non-convex outline
@@ -457,7 +625,7 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                         x += nix * hn
                         y += niy * hn
             elif state == TRANSLATION_ONLY:  # geometry unchanged: the rest of the push in one segment
-                n_rec = count_steps(rem, step)
+                n_rec = count_steps(rem, step) if record else 1
                 h = rem
                 x += ux * h
                 y += uy * h
@@ -493,29 +661,26 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                     gnx, gny = gx, gy
                     h_line = (px - gx) * nx + (py - gy) * ny
                     s0 = 1.0 if nx * (py - gy) - ny * (px - gx) >= 0.0 else -1.0
-                    qx, qy = px + ccx - gx, py + ccy - gy
-                    # The turned normal n' makes angle s0 acos(h / |q|) with q (the reference's atan2 and
-                    # acos): n' = (h q + s0 sqrt(|q|^2 - h^2) (qy, -qx)) / |q|^2, the turn's cosine n.n'
-                    # and sine n x n'.
-                    q2 = qx * qx + qy * qy
-                    reach = h_line / math.sqrt(q2)
-                    side = s0 * math.sqrt(q2 - h_line * h_line) if reach < 1.0 else 0.0
-                    if reach >= 1.0:
-                        h_line = math.sqrt(q2)  # no turn reaches the line: n' along q
-                    n2x, n2y = (h_line * qx + side * qy) / q2, (h_line * qy - side * qx) / q2
-                    # Over |n|^2: n carries the round-off in the norm of the box's (c, s), which would
-                    # otherwise double with every turn.
-                    nn = nx * nx + ny * ny
-                    ca, sa = (nx * n2x + ny * n2y) / nn, (nx * n2y - ny * n2x) / nn
-                    # The vote sets the sense: the turn keeps its size; the tip ends on the line unless
-                    # no turn reaches it or the vote turns the other way (then the no-penetration rule acts).
-                    same = vote == _sign(sa) or (sa == 0.0 and ca > 0.0)
-                    on_line = reach < 1.0 and same
-                    if vote == 0.0:
-                        ca, sa = 1.0, 0.0
-                    elif not same:
-                        sa = -sa
-                    rigid = False
+                    travel = -1.0
+                    edge = _edge_with_normal(enx, eny, nlx, nly) if convex and vote == s0 else -1
+                    if edge >= 0:
+                        # The turn that keeps the tip on its line is exact for any travel: one segment
+                        # to the change of state or the edge's end (see thesis.py).
+                        j = edge + 1 if edge + 1 < nv else 0
+                        tx, ty = -ny, nx
+                        w_i = (x + c * vx[edge] - s * vy[edge] - gx) * tx + (y + s * vx[edge] + c * vy[edge] - gy) * ty
+                        w_j = (x + c * vx[j] - s * vy[j] - gx) * tx + (y + s * vx[j] + c * vy[j] - gy) * ty
+                        travel, ca, sa = rotation_segment(px, py, gx, gy, nx, ny, ux, uy, w_i, w_j, rem, r,
+                                                          weight, torque, ch, sh, e1x, e1y, e2x, e2y, edge_margin,
+                                                          rot_tol)
+                    if travel > 0.0:
+                        h = travel
+                        ccx, ccy = ux * h, uy * h
+                        n_rec = count_steps(h, step) if record else 1
+                        rigid = True  # the tip stays on its line within the edge: the same boundary query
+                    else:
+                        ca, sa, on_line = _rotation_step(px, py, gx, gy, nx, ny, ccx, ccy, h_line, s0, vote)
+                        rigid = False
                 ox, oy = x - gx, y - gy
                 x, y = gnx + ca * ox - sa * oy, gny + sa * ox + ca * oy
                 c, s = c * ca - s * sa, s * ca + c * sa
