@@ -17,8 +17,11 @@ COST_NAMES = ("distance", "safety")
 
 def _squared_distance(poses, goal, order: int = 1):
     poses, goal = np.asarray(poses, float), np.asarray(goal, float)
-    d = poses - goal
-    return d[..., 0] ** 2 + d[..., 1] ** 2 + (angle_difference(d[..., 2], order) * ANGLE_WEIGHT_M_PER_RAD) ** 2
+    # Column by column: a planning step scores 10^4 poses, and whole-array temporaries cost more than the sums.
+    dx = poses[..., 0] - goal[..., 0]
+    dy = poses[..., 1] - goal[..., 1]
+    da = angle_difference(poses[..., 2] - goal[..., 2], order) * ANGLE_WEIGHT_M_PER_RAD
+    return dx * dx + dy * dy + da * da
 
 
 def distance_cost(poses, goal, order: int = 1):

@@ -182,12 +182,11 @@ class ParamPrior:
 
     def sample(self, rng: np.random.Generator, n: int, fixed: tuple[str, ...] = ()) -> PhysicalParams:
         """Draw n parameter sets (arrays of shape (n,)); names in `fixed` stay at the mean."""
-        mean = self.mean()
         out = {}
         for name in PARAM_NAMES:
             lo, hi = float(getattr(self.low, name)), float(getattr(self.high, name))
             if name in fixed or hi == lo:
-                out[name] = np.full(n, float(getattr(mean, name)))
+                out[name] = np.full(n, float(getattr(self.mean(), name)))
             elif self.kind == "uniform":
                 out[name] = rng.uniform(lo, hi, n)
             else:

@@ -496,14 +496,23 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
         reach = max(reach, _len(vx[i], vy[i]))
     clear2 = (reach + r_contact) * (reach + r_contact)
     c_start = s_start = ux = uy = 0.0
+    # The start's boundary query and the free motion to the first touch depend on the pose, the start and
+    # the direction only: a planning batch's samples of one candidate share them.
+    x_prev = y_prev = px_prev = py_prev = np.nan
+    sd0 = nl0x = nl0y = touch0 = 0.0
+    feature0 = 0
+    touch_known = False
 
     for b in range(poses.shape[0]):
         x, y, th = poses[b, 0], poses[b, 1], poses[b, 2]
+        px, py = starts[b, 0], starts[b, 1]
+        same_start = (x == x_prev and y == y_prev and th == th_prev and px == px_prev and py == py_prev
+                      and directions[b] == dir_prev)
+        x_prev, y_prev, px_prev, py_prev = x, y, px, py
         if th != th_prev:
             th_prev = th
             c_start, s_start = math.cos(th), math.sin(th)
         c, s = c_start, s_start
-        px, py = starts[b, 0], starts[b, 1]
         if directions[b] != dir_prev:
             dir_prev = directions[b]
             ux, uy = math.cos(dir_prev), math.sin(dir_prev)
@@ -523,10 +532,13 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
         # also tells whether the tip disc starts overlapping the object.
         wx, wy = px - x, py - y
         plx, ply = c * wx + s * wy, -s * wx + c * wy
-        if plx * plx + ply * ply > clear2:  # beyond the outline's bounding circle by more than the tip
-            sd, nlx, nly = np.inf, 1.0, 0.0
-        else:
-            sd, nlx, nly = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, plx, ply)
+        if not same_start:
+            touch_known = False
+            if plx * plx + ply * ply > clear2:  # beyond the outline's bounding circle by more than the tip
+                sd0, nl0x, nl0y = np.inf, 1.0, 0.0
+            else:
+                sd0, nl0x, nl0y = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, plx, ply)
+        sd, nlx, nly = sd0, nl0x, nl0y
         out_inside[b] = sd < r - inside_tol
         known = True
         on_line = False
@@ -538,7 +550,12 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
             known = False
             if sd > r_contact:  # free motion, to the exact moment of contact
                 dlx, dly = c * ux + s * uy, -s * ux + c * uy
-                travel, feature = _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, plx, ply, dlx, dly, r)
+                if k == 0 and touch_known:
+                    travel, feature = touch0, feature0
+                else:
+                    travel, feature = _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, plx, ply, dlx, dly, r)
+                    if k == 0:
+                        touch0, feature0, touch_known = travel, feature, True
                 travel = min(travel, rem)
                 px += ux * travel
                 py += uy * travel
