@@ -226,7 +226,7 @@ def rollout_batch(verts, sx, sy, sw, poses, starts, directions, distances, mu, r
             if not pushing:  # free: to the end of the push or the next contact, whichever is first
                 adv = dist - travelled
                 if sd > r + 1e-12:
-                    adv = min(adv, _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, lx, ly, dlx, dly, r))
+                    adv = min(adv, _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, lx, ly, dlx, dly, r)[0])
                 else:  # touching but leaving: leave for one step
                     adv = min(step, adv)
                 travelled += adv

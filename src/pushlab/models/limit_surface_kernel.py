@@ -76,7 +76,7 @@ EDGE_ATTEMPTS = 4
 
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _motion_cone(px, py, nx, ny, mu, c2):
     """Edges of the motion cone at contact (px, py) from the COF with unit inward normal (nx, ny), object
     frame (m), pusher friction mu, c2 = c^2 (m^2): the contact point's velocities (left, then right) under
@@ -90,7 +90,7 @@ def _motion_cone(px, py, nx, ny, mu, c2):
     return flx, fly, frx, fry, flx + wl * qx, fly + wl * qy, frx + wr * qx, fry + wr * qy
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def retouch(x, y, c, s, tx, ty, vx, vy, ex, ey, enx, eny, inv_ll, r):
     """The object at (x, y) (world, m; heading cosine c, sine s) moved along the contact normal until the
     tip centre (tx, ty) is r (m) from its outline again (edges as `thesis_kernel.polygon_edges` gives
@@ -102,7 +102,7 @@ def retouch(x, y, c, s, tx, ty, vx, vy, ex, ey, enx, eny, inv_ll, r):
     return x + err * (c * n2x - s * n2y), y + err * (s * n2x + c * n2y), err
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def contact_twist_scalar(px, py, nx, ny, ux, uy, mu, c2):
     """Scalar `limit_surface.contact_twist`: contact point (px, py) from the COF, unit inward normal
     (nx, ny), pusher displacement (ux, uy), all object frame (m); pusher friction mu; c2 = c^2 (m^2).
@@ -134,14 +134,14 @@ def contact_twist_scalar(px, py, nx, ny, ux, uy, mu, c2):
     return fx, fy, (px * fy - py * fx) / c2, mode
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _tan_half_plus(sin_psi, cos_psi):
     """tan(pi/4 + psi/2) = exp(gd^-1(psi)) from sin and cos of psi, |psi| < pi/2 (the form without
     cancellation on each side)."""
     return (1.0 + sin_psi) / cos_psi if sin_psi >= 0.0 else cos_psi / (1.0 - sin_psi)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def sticking_segment(px, py, nx, ny, ulx, uly, mu, c2, rem, max_turn):
     """Closed-form sticking (module docstring) from the current contact, for at most rem m of tip travel.
 
@@ -194,7 +194,7 @@ def sticking_segment(px, py, nx, ny, ulx, uly, mu, c2, rem, max_turn):
     return travel, 2.0 * math.atan(e0 * grow_m1 / (1.0 + (1.0 + grow_m1) * e0 * e0))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _edge_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t, th, phi, side, mu, c2, cfx, cfy, r):
     """Rates per metre of tip travel (dt, dtheta) of a contact on one edge, sticking or sliding.
 
@@ -221,7 +221,7 @@ def _edge_rates(vxi, vyi, exi, eyi, nix, niy, inv_lli, t, th, phi, side, mu, c2,
     return (rel_x * exi + rel_y * eyi) * inv_lli, w
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _edge_margin(vxi, vyi, exi, eyi, nix, niy, t, th, ux, uy, side, mu, c2, cfx, cfy):
     """How far (> 0) a contact on one edge (as in `_edge_rates`; (ux, uy) the tip's unit direction, world)
     is from leaving its mode: the least of its place from either end of the edge (0..1), the tip's inward
@@ -241,7 +241,7 @@ def _edge_margin(vxi, vyi, exi, eyi, nix, niy, t, th, ux, uy, side, mu, c2, cfx,
     return min(t, 1.0 - t, ulx * nix + uly * niy, inside)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def edge_segment(vxi, vyi, exi, eyi, nix, niy, inv_lli, t, th, phi, side, mu, c2, cfx, cfy, r, h):
     """One classical Runge-Kutta step of `_edge_rates` over h m of tip travel: (t, theta) at its end and
     the estimate of its error (in t and in theta) against the embedded third-order solution with
@@ -259,7 +259,7 @@ def edge_segment(vxi, vyi, exi, eyi, nix, niy, inv_lli, t, th, phi, side, mu, c2
     return t1, th1, h * (d_t - e_t) / 6.0, h * (d_w - e_w) / 6.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _se2(vx, vy, w):
     """Exact displacement (in the frame at the step's start) of a constant body twist (m, m, rad)."""
     if abs(w) < 1e-9:
@@ -269,7 +269,7 @@ def _se2(vx, vy, w):
     return sw * vx - cw * vy, cw * vx + sw * vy
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x, cof_y, r, step, slide_step, exact,
                   contact_tol, slip_fraction, inside_tol, out_poses, out_slips, out_inside, modes, n_modes, record):
     """Push every object of the batch: fills out_poses (B, 3), out_slips (B,), n_modes (B,), out_inside (B,)
@@ -301,7 +301,7 @@ def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x,
         sd, _, _ = _nearest(vx, vy, ex, ey, enx, eny, inv_ll, lx, ly)
         out_inside[b] = sd < r - inside_tol
         if sd > r + 1e-12:
-            hit = _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, lx, ly, c * ux + s * uy, -s * ux + c * uy, r)
+            hit, _ = _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, lx, ly, c * ux + s * uy, -s * ux + c * uy, r)
             travelled = hit if hit <= dist else dist
         if record and k < cap:
             modes[b, k] = NO_CONTACT
@@ -327,7 +327,7 @@ def rollout_batch(verts, poses, starts, directions, distances, mu, ratio, cof_x,
                 # Free: to the end of the push or the next contact, whichever is first.
                 adv = dist - travelled
                 if sd > r + 1e-12:
-                    adv = min(adv, _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, lx, ly, dlx, dly, r))
+                    adv = min(adv, _first_touch(vx, vy, ex, ey, enx, eny, inv_ll, lx, ly, dlx, dly, r)[0])
                 else:  # touching but leaving: leave for the whole step
                     adv = h
                 travelled += adv
