@@ -141,7 +141,7 @@ def test_rollout_refuses_negative_tip_radius_wrong_params_and_outside_cof(model)
     poses, starts, dirs, dists = _batch()
     with pytest.raises(PushlabError, match="tip radius must be a finite number >= 0"):
         model.rollout(BOX, poses, starts, dirs, dists, MEAN, tip_radius=-0.005)
-    with pytest.raises(PushlabError, match="params must hold 1 or 3 parameter sets"):
+    with pytest.raises(PushlabError, match="params must hold 3 parameter sets"):
         model.rollout(BOX, poses, starts, dirs, dists, MEAN.as_arrays(2))
     with pytest.raises(PushlabError, match="lies outside the object"):
         model.rollout(BOX, poses, starts, dirs, dists, MEAN.with_values(cof_x=0.051))

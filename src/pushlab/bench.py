@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 from pushlab.geometry import Polygon, Pose
-from pushlab.params import ParamPrior
+from pushlab.params import ParamPrior, PhysicalParams
 from pushlab.planner import Planner, PlannerConfig
 
 BOX = (0.10, 0.15)
@@ -95,13 +95,19 @@ def plan_ms(model_name: str, repeats: int = 15, clock=time.perf_counter, **kw) -
 
 
 def planning_pushes(n_samples: int = 100, seed: int = 0):
-    """The batch of one planning step (101 candidates x n_samples), as arrays for Model.rollout."""
+    """The batch of one planning step (101 candidates x n_samples), as arrays for Model.rollout, one entry per
+    push (the planner passes the samples' poses and parameters as one block)."""
+    from pushlab.models.base import expand
+
     planner = planner_for("thesis", samples=n_samples, seed=seed)
     planner.plan(POSE, GOAL)
     cands = planner.candidates(POSE, GOAL)
     pushes = [c.to_world(planner.shape, POSE, planner.config.tip_radius) for c in cands]
     samples = planner.samples_for(POSE, None)
-    return planner.rollout_batch(POSE, cands, samples) + (pushes, samples.params)
+    shape, poses, starts, dirs, dists, params, tip = planner.rollout_batch(POSE, cands, samples)
+    n = len(starts)
+    return (shape, expand(poses, n), starts, dirs, dists, PhysicalParams.tile(params, n // len(params)), tip,
+            pushes, samples.params)
 
 
 def filter_ms(model_name: str, particles: int = 1000, repeats: int = 15) -> float:

@@ -266,20 +266,23 @@ class Planner:
         return out
 
     def rollout_batch(self, pose: Pose, cands: list[EdgePush], samples: BeliefSamples) -> tuple:
-        """Every (candidate, sample) pair, candidate-major, as the arguments of `PushModel.rollout`.
+        """Every (candidate, sample) pair, candidate-major, as the arguments of `PushModel.rollout` (the
+        samples' poses and parameters as one block, which the model repeats for every candidate).
 
         Candidates are laid out on `pose`; each sample pushes from its own pose, its start displaced by
         its own offset (and run up from behind when that start would lie inside its object)."""
         starts, dirs, dists = edge_pushes_to_world(self.shape, pose, cands, self.config.tip_radius)
         n_c, n_s = len(cands), len(samples.poses)
-        poses = np.tile(samples.poses, (n_c, 1))
-        starts = np.repeat(starts, n_s, axis=0) + np.tile(samples.offsets, (n_c, 1))
         dirs, dists = np.repeat(dirs, n_s), np.repeat(dists, n_s)
+        # The samples' poses and parameters go as one block, repeated by the model for every candidate.
         # Samples at the candidates' own pose with no offset start clear by construction: the run-up check
         # (a signed distance per push) is needed only for posterior draws.
         if np.any(samples.offsets) or np.ptp(samples.poses, axis=0).any():
+            poses = np.tile(samples.poses, (n_c, 1))
+            starts = np.repeat(starts, n_s, axis=0) + np.tile(samples.offsets, (n_c, 1))
             starts, dists = run_up_starts(self.shape, poses, starts, dirs, dists, self.config.tip_radius)
-        return (self.shape, poses, starts, dirs, dists, PhysicalParams.tile(samples.params, n_c),
+            return self.shape, poses, starts, dirs, dists, samples.params, self.config.tip_radius
+        return (self.shape, samples.poses, np.repeat(starts, n_s, axis=0), dirs, dists, samples.params,
                 self.config.tip_radius)
 
     def plan(self, pose: Pose, goal: Pose, belief=None) -> Plan:

@@ -10,8 +10,9 @@ from hypothesis import strategies as st
 from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon, Pose
 from pushlab.models import MODEL_NAMES, get_model
+from pushlab.models.base import expand
 from pushlab.models.threads import MIN_CHUNK, get_threads, parse_threads, run_chunked, set_threads
-from pushlab.params import ParamPrior
+from pushlab.params import ParamPrior, PhysicalParams
 from pushlab.planner import Planner, PlannerConfig
 
 BOX = Polygon.box(0.10, 0.15)
@@ -33,7 +34,7 @@ def _planning_batch(samples: int, seed: int = 0):
 @pytest.mark.parametrize("name", MODEL_NAMES)
 def test_rollout_is_the_same_for_any_thread_count(name):
     batch = _planning_batch(30)  # 100 candidates x 30 samples: several chunks of MIN_CHUNK
-    assert len(batch[1]) >= 3 * MIN_CHUNK
+    assert len(batch[2]) >= 3 * MIN_CHUNK  # the starts: one per push
     model = get_model(name)
     results = []
     for n in (1, 2, 3):
@@ -43,7 +44,7 @@ def test_rollout_is_the_same_for_any_thread_count(name):
         np.testing.assert_array_equal(other.poses, results[0].poses)
         np.testing.assert_array_equal(other.slip_rule_steps, results[0].slip_rule_steps)
         np.testing.assert_array_equal(other.modes, results[0].modes)
-    assert np.any(results[0].poses != batch[1])  # the pushes moved the object
+    assert np.any(results[0].poses != expand(batch[1], len(batch[2])))  # the pushes moved the object
 
 
 @pytest.mark.parametrize("name", ["thesis", "limit-surface"])
@@ -102,3 +103,24 @@ def test_a_forked_child_starts_its_own_pool():
         child.join()
     assert child.exitcode == 0
     assert queue.get(timeout=10) == [(0, 2 * MIN_CHUNK), (2 * MIN_CHUNK, 4 * MIN_CHUNK)]
+
+
+@pytest.mark.parametrize("name", MODEL_NAMES)
+def test_a_repeated_block_of_poses_and_parameters_is_the_full_batch(name):
+    """The planner passes its samples' poses and parameters once, the model repeating them for every
+    candidate (push b takes entry b mod the block's size): the same numbers as the arrays written out."""
+    planner = Planner(BOX, ParamPrior.table_4_2(0.10), PlannerConfig(samples=7), np.random.default_rng(3))
+    cands = planner.candidates(POSE, GOAL)[:9]
+    samples = planner.samples_for(POSE, None)
+    samples.poses[:, 0] += np.linspace(-0.002, 0.002, 7)  # poses that differ, within the run-up margin
+    shape, poses, starts, dirs, dists, params, tip = planner.rollout_batch(POSE, cands, samples)
+    n = len(starts)
+    model = get_model(name)
+    block = model.rollout(shape, samples.poses, starts, dirs, dists, samples.params, tip, record_modes=True)
+    full = model.rollout(shape, expand(samples.poses, n), starts, dirs, dists,
+                         PhysicalParams.tile(samples.params, n // 7), tip, record_modes=True)
+    np.testing.assert_array_equal(block.poses, full.poses)
+    np.testing.assert_array_equal(block.modes, full.modes)
+    assert len(np.unique(block.poses[:, 0].round(9))) > 7  # the samples and candidates push differently
+    with pytest.raises(PushlabError, match="poses must have shape"):
+        model.rollout(shape, samples.poses[:5], starts, dirs, dists, samples.params, tip)

@@ -14,7 +14,7 @@ import numpy as np
 
 from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon, Pose, to_object_frames
-from pushlab.params import PhysicalParams
+from pushlab.params import PARAM_NAMES, PhysicalParams
 from pushlab.push import DEFAULT_TIP_RADIUS, Push
 
 # Mode codes recorded per integration step; names as `predict --json` prints them.
@@ -95,33 +95,59 @@ class PushModel(Protocol):
 
 
 def check_batch(shape: Polygon, poses, starts, directions, distances, params: PhysicalParams, tip_radius: float):
-    """Validated rollout inputs as float arrays poses (B, 3), starts (B, 2), directions (B,), distances (B,).
+    """Validated rollout inputs as float arrays poses (P, 3), starts (B, 2), directions (B,), distances (B,).
 
-    directions and distances may be one value for the whole batch; params must have 1 or B entries.
+    B pushes, one per start. poses may be one block of P poses repeated (push b from pose b mod P, P
+    dividing B: a planning step's samples once per candidate), params likewise any number of entries
+    dividing B (1 for all); directions and distances may be one value for the whole batch. Checking a
+    repeated block once is what makes a planning step's check cheap (`expand` gives the full arrays).
     Refuses (PushlabError) non-finite values, mismatched shapes, positions and angles beyond
     MAX_COORDINATE and MAX_ANGLE, negative distances or tip radius, pushes longer than
     MAX_PUSH_DISTANCE, and a centre of friction outside the shape.
     """
     poses = np.atleast_2d(np.asarray(poses, float))  # no copy of a float batch: the models only read it
     starts = np.atleast_2d(np.asarray(starts, float))
-    n = len(poses)
+    n = max(len(poses), len(starts))
+    if starts.shape != (n, 2):
+        raise PushlabError(f"starts must have shape ({n}, 2), got {starts.shape}")
+    if poses.ndim != 2 or poses.shape[1] != 3 or not _divides(len(poses), n):
+        raise PushlabError(f"poses must have shape ({n}, 3) (one per start, {n} starts) or be a block of P "
+                           f"poses repeated (P dividing {n}), got {poses.shape}")
     directions, distances = np.asarray(directions, float), np.asarray(distances, float)
     for label, arr in (("directions", directions), ("distances", distances)):
         if arr.size not in (1, n) or arr.ndim > 1:
-            raise PushlabError(f"{label} must have shape ({n},) (one per pose) or be one value, got {arr.shape}")
+            raise PushlabError(f"{label} must have shape ({n},) (one per start) or be one value, got {arr.shape}")
     directions = np.broadcast_to(directions.reshape(-1), (n,))
     distances = np.broadcast_to(distances.reshape(-1), (n,))
-    for label, arr, shp in (("poses", poses, (n, 3)), ("starts", starts, (n, 2))):
-        if arr.shape != shp:
-            raise PushlabError(f"{label} must have shape {shp}, got {arr.shape}")
     if not _plainly_valid(poses, starts, directions, distances):
         _refuse_values(poses, starts, directions, distances)
     if not (np.isfinite(tip_radius) and tip_radius >= 0):
         raise PushlabError(f"tip radius must be a finite number >= 0 m, got {tip_radius}")
-    if len(params) not in (1, n):
-        raise PushlabError(f"params must hold 1 or {n} parameter sets (one per pose), got {len(params)}")
+    if not _divides(len(params), n):
+        raise PushlabError(f"params must hold {n} parameter sets (one per start), 1, or a block repeated (a "
+                           f"number dividing {n}), got {len(params)}")
     params.check_cof_inside(shape)
     return poses, starts, directions, distances
+
+
+def _divides(p: int, n: int) -> bool:
+    return p >= 1 and n % p == 0 or p == n
+
+
+def param_columns(params: PhysicalParams, n: int) -> list[np.ndarray]:
+    """The parameters as contiguous float columns (mu_s, mu_p, tau, mass, cof_x, cof_y) of one common block
+    size dividing n (a scalar field broadcast to it); PushlabError if the fields' sizes do not fit."""
+    values = [np.asarray(getattr(params, name), float).reshape(-1) for name in PARAM_NAMES]
+    size = max(v.size for v in values)
+    if any(v.size not in (1, size) for v in values) or not _divides(size, n):
+        raise PushlabError(f"parameter fields must hold 1 or the same number of values dividing {n}, got sizes "
+                           f"{[v.size for v in values]}")
+    return [np.ascontiguousarray(np.broadcast_to(v, (size,))) for v in values]
+
+
+def expand(block: np.ndarray, n: int) -> np.ndarray:
+    """A block of rows (P, ...) repeated to n rows (P dividing n, as `check_batch` allows)."""
+    return block if len(block) == n else np.tile(block, (n // len(block),) + (1,) * (block.ndim - 1))
 
 
 def _within(arr: np.ndarray, low: float, high: float) -> bool:

@@ -24,7 +24,7 @@ import numpy as np
 
 from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon
-from pushlab.models.base import Rollout, check_batch, starts_inside
+from pushlab.models.base import Rollout, check_batch, expand, param_columns, starts_inside
 from pushlab.params import PhysicalParams
 from pushlab.push import DEFAULT_TIP_RADIUS
 
@@ -83,10 +83,11 @@ class ExactLimitSurfaceModel:
 
         poses, starts, directions, distances = (np.ascontiguousarray(a) for a in check_batch(
             shape, poses, starts, directions, distances, params, tip_radius))
-        n = len(poses)
+        n = len(starts)
+        poses = expand(poses, n)
         verts = np.ascontiguousarray(shape.vertices, dtype=float)
         pts, weights = uniform_support(shape if self.support is None else self.support, int(self.support_points))
-        mu = np.ascontiguousarray(np.broadcast_to(np.asarray(params.mu_p, float), (n,)))
+        mu = expand(param_columns(params, n)[1], n)
         out = np.empty((n, 3))
         slips = np.zeros(n, dtype=np.int64)
         n_modes = np.zeros(n, dtype=np.int64)

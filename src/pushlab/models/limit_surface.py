@@ -44,6 +44,8 @@ from pushlab.models.base import (
     STICKING,
     Rollout,
     check_batch,
+    expand,
+    param_columns,
     starts_inside,
 )
 from pushlab.models.contact import first_contact_distance, nearest_boundary
@@ -214,14 +216,15 @@ class LimitSurfaceModel:
         c (B,) and mu_p (B,) as float arrays; raises PushlabError on bad input."""
         poses, starts, directions, distances = check_batch(shape, poses, starts, directions, distances, params,
                                                            tip_radius)
-        n = len(poses)
-        params = params.as_arrays(n) if len(params) != n else params
+        n = len(starts)
+        poses = expand(poses, n)
+        _, mu_p, tau, _, cof_x, cof_y = (expand(column, n) for column in param_columns(params, n))
         cof = np.empty((n, 2))
-        cof[:, 0], cof[:, 1] = params.cof_x, params.cof_y
-        c = self.ratio(shape, cof, params.tau)
+        cof[:, 0], cof[:, 1] = cof_x, cof_y
+        c = self.ratio(shape, cof, tau)
         if np.any(~np.isfinite(c) | (c <= 0)):
             raise PushlabError("torque ratio must be > 0: tau must be > 0 with torque_from='tau'")
-        mu = np.broadcast_to(np.asarray(params.mu_p, float), (n,))
+        mu = mu_p
         return poses, starts, directions, distances, cof, c, mu
 
     def rollout(self, shape: Polygon, poses, starts, directions, distances, params: PhysicalParams,

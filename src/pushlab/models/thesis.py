@@ -88,7 +88,7 @@ import numpy as np
 
 from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon
-from pushlab.models.base import START_INSIDE_TOL, Rollout, check_batch
+from pushlab.models.base import START_INSIDE_TOL, Rollout, check_batch, param_columns
 from pushlab.params import GRAVITY, PhysicalParams
 from pushlab.push import DEFAULT_TIP_RADIUS
 
@@ -126,9 +126,8 @@ class ThesisModel:
 
         pose, tip, dirs, dists = (np.ascontiguousarray(a) for a in check_batch(
             shape, poses, starts, directions, distances, params, tip_radius))
-        n = len(pose)
-        cols = [np.ascontiguousarray(np.broadcast_to(np.asarray(getattr(params, f), float), (n,)))
-                for f in ("mu_s", "mu_p", "tau", "mass", "cof_x", "cof_y")]
+        n = len(tip)
+        cols = param_columns(params, n)  # a repeated block of poses or parameters goes to the kernel as it is
         out = np.empty((n, 3))
         slips = np.zeros(n, dtype=np.int64)
         inside = np.zeros(n, dtype=np.bool_)
@@ -141,10 +140,9 @@ class ThesisModel:
         verts = np.ascontiguousarray(shape.vertices, dtype=float)
 
         def push(lo, hi):
-            rollout_batch(verts, pose[lo:hi], tip[lo:hi], dirs[lo:hi], dists[lo:hi], *(col[lo:hi] for col in cols),
-                          float(tip_radius), float(self.step), TURN_TOL, ROTATION_TOL, EDGE_MARGIN, CONTACT_TOL,
-                          PENETRATION_COUNT_TOL, GRAVITY,
-                          self.slip, shape.is_convex, SLIP_TOL, START_INSIDE_TOL, out[lo:hi], slips[lo:hi],
+            rollout_batch(verts, pose, tip[lo:hi], dirs[lo:hi], dists[lo:hi], *cols, lo, float(tip_radius),
+                          float(self.step), TURN_TOL, ROTATION_TOL, EDGE_MARGIN, CONTACT_TOL, PENETRATION_COUNT_TOL,
+                          GRAVITY, self.slip, shape.is_convex, SLIP_TOL, START_INSIDE_TOL, out[lo:hi], slips[lo:hi],
                           inside[lo:hi], modes[lo:hi], n_modes[lo:hi], record_modes)
 
         run_chunked(n, push)

@@ -476,10 +476,12 @@ def slip_offset(s, w0, a, b):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, mass, cof_x, cof_y, r, step,
+def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, mass, cof_x, cof_y, first, r, step,
                   turn_tol, rot_tol, edge_margin, contact_tol, count_tol, gravity, slip, convex, slip_tol, inside_tol,
                   out_poses, out_slips, out_inside, modes, n_modes, record):
-    """Push every object of the batch; fills out_poses (B, 3), out_slips (B,), out_inside (B,) (the tip disc
+    """Push every start of the batch, B = len(starts), the batch's pushes first .. first + B - 1 of a whole
+    whose poses (P, 3) and parameters (Q,) are blocks repeated: push i from pose i mod P with parameters
+    i mod Q. Fills out_poses (B, 3), out_slips (B,), out_inside (B,) (the tip disc
     starts deeper in the object than inside_tol (m)) and, if record, modes (B, S) and n_modes (B,) (modes
     pre-filled with -1; steps beyond its S are counted in n_modes, not written; without record n_modes is
     not the step count: a segment's steps are counted only for the record).
@@ -503,8 +505,10 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
     feature0 = 0
     touch_known = False
 
-    for b in range(poses.shape[0]):
-        x, y, th = poses[b, 0], poses[b, 1], poses[b, 2]
+    n_poses, n_params = poses.shape[0], mu_s.shape[0]
+    for b in range(starts.shape[0]):
+        ip, iq = (first + b) % n_poses, (first + b) % n_params
+        x, y, th = poses[ip, 0], poses[ip, 1], poses[ip, 2]
         px, py = starts[b, 0], starts[b, 1]
         same_start = (x == x_prev and y == y_prev and th == th_prev and px == px_prev and py == py_prev
                       and directions[b] == dir_prev)
@@ -517,15 +521,15 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
             dir_prev = directions[b]
             ux, uy = math.cos(dir_prev), math.sin(dir_prev)
         rem = distances[b]
-        cfx, cfy = cof_x[b], cof_y[b]
+        cfx, cfy = cof_x[iq], cof_y[iq]
         r2_max = 0.0  # one square root: sqrt is monotone and correctly rounded, so the same R
         for i in range(nv):
             r2_max = max(r2_max, (vx[i] - cfx) * (vx[i] - cfx) + (vy[i] - cfy) * (vy[i] - cfy))
         r_max = math.sqrt(r2_max)
-        weight = mu_s[b] * mass[b] * gravity
-        torque = tau[b] * weight * r_max
-        ch = 1.0 / math.sqrt(1.0 + mu_p[b] * mu_p[b])  # cos and sin of the cone's half-angle atan(mu_p)
-        sh = mu_p[b] * ch
+        weight = mu_s[iq] * mass[iq] * gravity
+        torque = tau[iq] * weight * r_max
+        ch = 1.0 / math.sqrt(1.0 + mu_p[iq] * mu_p[iq])  # cos and sin of the cone's half-angle atan(mu_p)
+        sh = mu_p[iq] * ch
         slips = 0
         k = 0
         # The boundary query (sd, nl, pl) of the current configuration is at hand (`known`); the start's
