@@ -46,11 +46,13 @@ _allowed: set[int] | None = None  # the cores this process was given, before pin
 
 
 def pin_one_core() -> int | None:
-    """Pin this process to one core (the lowest it may use); returns the core, or None if not possible."""
+    """Pin this process to one core, the highest it may use (core 0 takes the devices' interrupts and most
+    timer ticks, /proc/interrupts: on this 2-core machine a planning step there varies by 25 % from run to
+    run, on core 1 by 3 %); returns the core, or None if not possible."""
     global _pinned, _allowed
     try:
         _allowed = set(os.sched_getaffinity(0))
-        core = min(_allowed)
+        core = max(_allowed)
         os.sched_setaffinity(0, {core})
         _pinned = core
     except (AttributeError, OSError):

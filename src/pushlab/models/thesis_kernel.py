@@ -506,6 +506,12 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
     touch_known = False
 
     n_poses, n_params = poses.shape[0], mu_s.shape[0]
+    # Per parameter set, at its first push (a planning step's 100 sets serve its 101 candidates): mu_s m g,
+    # the torque tau mu_s m g R (R the largest distance from the centre of friction to a vertex) and the
+    # cone's cos/sin.
+    weights, torques = np.empty(n_params), np.empty(n_params)
+    cones_c, cones_s = np.empty(n_params), np.empty(n_params)
+    ready = np.zeros(n_params, dtype=np.bool_)
     for b in range(starts.shape[0]):
         ip, iq = (first + b) % n_poses, (first + b) % n_params
         x, y, th = poses[ip, 0], poses[ip, 1], poses[ip, 2]
@@ -522,14 +528,16 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
             ux, uy = math.cos(dir_prev), math.sin(dir_prev)
         rem = distances[b]
         cfx, cfy = cof_x[iq], cof_y[iq]
-        r2_max = 0.0  # one square root: sqrt is monotone and correctly rounded, so the same R
-        for i in range(nv):
-            r2_max = max(r2_max, (vx[i] - cfx) * (vx[i] - cfx) + (vy[i] - cfy) * (vy[i] - cfy))
-        r_max = math.sqrt(r2_max)
-        weight = mu_s[iq] * mass[iq] * gravity
-        torque = tau[iq] * weight * r_max
-        ch = 1.0 / math.sqrt(1.0 + mu_p[iq] * mu_p[iq])  # cos and sin of the cone's half-angle atan(mu_p)
-        sh = mu_p[iq] * ch
+        if not ready[iq]:
+            ready[iq] = True
+            r2_max = 0.0  # one square root: sqrt is monotone and correctly rounded, so the same R
+            for i in range(nv):
+                r2_max = max(r2_max, (vx[i] - cfx) * (vx[i] - cfx) + (vy[i] - cfy) * (vy[i] - cfy))
+            weights[iq] = mu_s[iq] * mass[iq] * gravity
+            torques[iq] = tau[iq] * weights[iq] * math.sqrt(r2_max)
+            cones_c[iq] = 1.0 / math.sqrt(1.0 + mu_p[iq] * mu_p[iq])  # cos and sin of the half-angle atan(mu_p)
+            cones_s[iq] = mu_p[iq] * cones_c[iq]
+        weight, torque, ch, sh = weights[iq], torques[iq], cones_c[iq], cones_s[iq]
         slips = 0
         k = 0
         # The boundary query (sd, nl, pl) of the current configuration is at hand (`known`); the start's
