@@ -24,6 +24,7 @@ from pushlab.planner import Planner, PlannerConfig
 BOX = (0.10, 0.15)
 POSE = Pose(0.0, 0.0, 0.0)
 GOAL = Pose(0.30, 0.05, 0.2)  # 4.1.3's kind of goal: well beyond one push
+WARM_UP_PLANS = 3  # plans before a planning step is timed
 
 
 def machine() -> dict:
@@ -90,9 +91,11 @@ def planner_for(model_name: str, samples: int = 100, num_locations: int = 10, nu
 
 def plan_ms(model_name: str, repeats: int = 15, clock=time.perf_counter, **kw) -> float:
     """Median time (ms; wall clock, or `clock`) of one Planner.plan (PlannerConfig defaults unless kw), after
-    one warm-up; the warm-up sets the last best push, so the step has 10 x 10 + 1 = 101 candidates."""
+    WARM_UP_PLANS plans; the first sets the last best push, so the step has 10 x 10 + 1 = 101 candidates, and
+    the rest bring the caches and the allocator to the steady state of a loop that plans push after push."""
     planner = planner_for(model_name, **kw)
-    planner.plan(POSE, GOAL)
+    for _ in range(WARM_UP_PLANS):
+        planner.plan(POSE, GOAL)
     return _median_ms(lambda: planner.plan(POSE, GOAL), repeats, clock)
 
 
