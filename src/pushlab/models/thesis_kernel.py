@@ -225,11 +225,11 @@ def _decide(ghx, ghy, l_gc, gcx, gcy, nx, ny, ccx, ccy, weight, torque, ch, sh):
     f0x, f0y = -(fsx + frx), -(fsy + fry)
     e1x, e1y = ch * nix - sh * niy, sh * nix + ch * niy
     e2x, e2y = ch * nix + sh * niy, -sh * nix + ch * niy
-    ok1 = e1x * ccx + e1y * ccy > 0.0
-    ok2 = e2x * ccx + e2y * ccy > 0.0
     outside = _len(f0x, f0y) * ch - (f0x * nix + f0y * niy)  # > 0: f0 outside the cone
     if outside <= 0.0:
         return TRANSLATION_AND_ROTATION, outside
+    ok1 = e1x * ccx + e1y * ccy > 0.0
+    ok2 = e2x * ccx + e2y * ccy > 0.0
     fr_norm = _len(frx, fry)
     fs_norm = _len(fsx, fsy)
     if fr_norm == 0.0:
@@ -334,18 +334,18 @@ def _first_root(b, c):
 @njit(cache=True, error_model="numpy", inline="always")
 def _rotation_frame(s, q0x, q0y, ux, uy, tx, ty, nx, ny, h_line, side, r):
     """The box turned about G to keep the tip on its line after tip travel s (m), in the box's frame at the
-    segment's start (see `rotation_segment`): G to the contact point (m) and the push's unit direction."""
+    segment's start (see `rotation_segment`): G to the contact point (m) and the push's direction (times
+    |q|^2, m^2: only its direction counts)."""
     qx, qy = q0x + ux * s, q0y + uy * s
-    d2 = qx * qx + qy * qy
-    w = side * math.sqrt(max(d2 - h_line * h_line, 0.0))
+    w = side * math.sqrt(max(qx * qx + qy * qy - h_line * h_line, 0.0))
     vx, vy = w * tx + h_line * nx, w * ty + h_line * ny  # the tip, |v| = |q|
-    ct, st = (vx * qx + vy * qy) / d2, (vx * qy - vy * qx) / d2  # the turn since the start
+    ct, st = vx * qx + vy * qy, vx * qy - vy * qx  # the turn since the start, times |q|^2
     return w * tx + (h_line - r) * nx, w * ty + (h_line - r) * ny, ct * ux + st * uy, -st * ux + ct * uy
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _push_signs(gx, gy, ux, uy, e1x, e1y, e2x, e2y):
-    """The six signs through which Alg 2.1 and the vote see the push (ux, uy) with unit G-to-contact (gx, gy)
+    """The six signs through which Alg 2.1 and the vote see the push (ux, uy) with G-to-contact (gx, gy)
     and cone edges e1, e2: u.g, g x u, u.e1, u.e2, g x e1, g x e2 (in that order, as values)."""
     return (ux * gx + uy * gy, gx * uy - gy * ux, ux * e1x + uy * e1y, ux * e2x + uy * e2y, gx * e1y - gy * e1x,
             gx * e2y - gy * e2x)
@@ -357,13 +357,13 @@ def _rotation_holds(s, signs, q0x, q0y, ux, uy, tx, ty, nx, ny, h_line, side, r,
     """Whether ROTATION_ONLY holds at tip travel s (m) with the push's six signs as at the start (`signs`;
     the vote, made of three of them, then stays) and the tip pushing in (see `rotation_segment`)."""
     gcx, gcy, ubx, uby = _rotation_frame(s, q0x, q0y, ux, uy, tx, ty, nx, ny, h_line, side, r)
-    l_gc = _len(gcx, gcy)
-    now = _push_signs(gcx / l_gc, gcy / l_gc, ubx, uby, e1x, e1y, e2x, e2y)
+    now = _push_signs(gcx, gcy, ubx, uby, e1x, e1y, e2x, e2y)  # their signs: no need to normalise
     for i in range(6):
         if now[i] * signs[i] <= 0.0:
             return False
     if ubx * nx + uby * ny >= 0.0:
         return False
+    l_gc = _len(gcx, gcy)
     state, _ = _decide(gcx / l_gc, gcy / l_gc, l_gc, gcx, gcy, nx, ny, ubx, uby, weight, torque, ch, sh)
     return state == ROTATION_ONLY
 
@@ -396,8 +396,7 @@ def rotation_segment(px, py, gx, gy, nx, ny, ux, uy, w_a, w_b, rem, r, weight, t
     if margin < -b < travel:  # |w| turns back at the tip's closest approach to G: one monotone stretch of w
         travel = -b
     gcx, gcy, ubx, uby = _rotation_frame(0.0, q0x, q0y, ux, uy, tx, ty, nx, ny, h_line, side, r)
-    l_gc = _len(gcx, gcy)
-    signs = _push_signs(gcx / l_gc, gcy / l_gc, ubx, uby, e1x, e1y, e2x, e2y)
+    signs = _push_signs(gcx, gcy, ubx, uby, e1x, e1y, e2x, e2y)
     if not _rotation_holds(travel, signs, q0x, q0y, ux, uy, tx, ty, nx, ny, h_line, side, r,
                            weight, torque, ch, sh, e1x, e1y, e2x, e2y):
         # ROTATION_ONLY holds on one interval for one pattern of the signs (tests): bisection, the same as
