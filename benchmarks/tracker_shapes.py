@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from pushlab.geometry import DISC_ORDER, Pose, parse_shape
+from pushlab.geometry import DISC_ORDER, parse_shape
 from pushlab.world import World
 
 SHAPES = ("box:0.10x0.15", "rect1", "rect2", "rect3", "tri1", "tri2", "tri3", "ellip1", "ellip2", "ellip3", "hex",
@@ -25,13 +25,7 @@ def measure(shape_text: str, n: int, seed: int) -> tuple[np.ndarray, int]:
     """Errors (n, 3): perceived minus true pose (m, m, rad modulo the symmetry), and the symmetry order."""
     shape = parse_shape(shape_text)
     world = World("paper", seed=seed, actuation_noise=False, shape=shape)
-    rng = np.random.default_rng(seed)
-    errors = []
-    for _ in range(n):
-        true = Pose(rng.uniform(-0.05, 0.3), rng.uniform(-0.1, 0.1), rng.uniform(-math.pi, math.pi))
-        start = Pose(true.x + rng.normal(0, 0.01), true.y + rng.normal(0, 0.01), true.theta + rng.normal(0, 0.05))
-        errors.append(world.perception_error(true, start))
-    return np.array(errors), shape.symmetry_order
+    return world.perception_errors(n, np.random.default_rng(seed)), shape.symmetry_order
 
 
 def main() -> None:

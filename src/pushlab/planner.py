@@ -53,6 +53,7 @@ from pushlab.errors import PushlabError
 from pushlab.estimation import BeliefSamples, run_up_starts
 from pushlab.geometry import Polygon, Pose, angle_difference, wrap_angle
 from pushlab.models import PushModel, get_model
+from pushlab.models.base import expand
 from pushlab.models.contact import first_contact_distance
 from pushlab.params import ParamPrior, PhysicalParams
 from pushlab.push import APPROACH_CLEARANCE, DEFAULT_TIP_RADIUS, DESCENT_BACK, Push
@@ -272,18 +273,16 @@ class Planner:
         Candidates are laid out on `pose`; each sample pushes from its own pose, its start displaced by
         its own offset (and run up from behind when that start would lie inside its object)."""
         starts, dirs, dists = edge_pushes_to_world(self.shape, pose, cands, self.config.tip_radius)
-        n_c, n_s = len(cands), len(samples.poses)
-        dirs, dists = np.repeat(dirs, n_s), np.repeat(dists, n_s)
+        n_s = len(samples.poses)
+        starts, dirs, dists = np.repeat(starts, n_s, axis=0), np.repeat(dirs, n_s), np.repeat(dists, n_s)
         # The samples' poses and parameters go as one block, repeated by the model for every candidate.
         # Samples at the candidates' own pose with no offset start clear by construction: the run-up check
         # (a signed distance per push) is needed only for posterior draws.
         if np.any(samples.offsets) or np.ptp(samples.poses, axis=0).any():
-            poses = np.tile(samples.poses, (n_c, 1))
-            starts = np.repeat(starts, n_s, axis=0) + np.tile(samples.offsets, (n_c, 1))
-            starts, dists = run_up_starts(self.shape, poses, starts, dirs, dists, self.config.tip_radius)
-            return self.shape, poses, starts, dirs, dists, samples.params, self.config.tip_radius
-        return (self.shape, samples.poses, np.repeat(starts, n_s, axis=0), dirs, dists, samples.params,
-                self.config.tip_radius)
+            n = len(starts)
+            starts, dists = run_up_starts(self.shape, expand(samples.poses, n), starts + expand(samples.offsets, n),
+                                          dirs, dists, self.config.tip_radius)
+        return self.shape, samples.poses, starts, dirs, dists, samples.params, self.config.tip_radius
 
     def plan(self, pose: Pose, goal: Pose, belief=None) -> Plan:
         """The best push from `pose` (world frame) toward `goal`; `belief` (a ParticleFilter) is needed by

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from pushlab.geometry import DISC_ORDER, Polygon, Pose
+from pushlab.geometry import DISC_ORDER, Polygon
 from pushlab.push import Push
 from pushlab.world import World
 from pushlab.world.scene import DEFAULT_BOX_SIZE, SceneConfig, areal_density, build_scene, compile_scene
@@ -49,14 +49,7 @@ def test_a_tip_in_the_slot_pushes_its_bottom():
                                    Polygon(0.05 * np.stack([np.cos(np.linspace(0, 2 * np.pi, 41)[:-1]),
                                                             np.sin(np.linspace(0, 2 * np.pi, 41)[:-1])], 1))])
 def test_tracker_fits_any_outline_within_the_thesis_error(shape):
-    world = World("paper", seed=4, shape=shape, actuation_noise=False)
-    rng = np.random.default_rng(4)
-    errors = []
-    for _ in range(15):
-        true = Pose(rng.uniform(-0.05, 0.3), rng.uniform(-0.1, 0.1), rng.uniform(-math.pi, math.pi))
-        start = Pose(true.x + rng.normal(0, 0.01), true.y + rng.normal(0, 0.01), true.theta + rng.normal(0, 0.05))
-        errors.append(world.perception_error(true, start))
-    e = np.array(errors)
+    e = World("paper", seed=4, shape=shape, actuation_noise=False).perception_errors(15, np.random.default_rng(4))
     assert np.mean(np.hypot(e[:, 0], e[:, 1])) < 0.02
     if shape.symmetry_order >= DISC_ORDER:
         assert np.all(e[:, 2] == 0.0)  # a disc: position only

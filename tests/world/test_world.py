@@ -54,14 +54,7 @@ def tracker_errors():
     """Signed errors (x, y m; theta rad) of World.observe over 100 random box poses, seed 1: the scanner's
     defaults (range noise, per-sweep tilt and pan jitter, per-line jitter), tracker started 1 cm / 3 deg off,
     5 scans averaged."""
-    world = World("paper", seed=1, actuation_noise=False)
-    rng = np.random.default_rng(1)
-    errors = []
-    for _ in range(100):
-        true = Pose(rng.uniform(-0.05, 0.3), rng.uniform(-0.1, 0.1), rng.uniform(-math.pi, math.pi))
-        start = Pose(true.x + rng.normal(0, 0.01), true.y + rng.normal(0, 0.01), true.theta + rng.normal(0, 0.05))
-        errors.append(world.perception_error(true, start))
-    return np.array(errors)
+    return World("paper", seed=1, actuation_noise=False).perception_errors(100, np.random.default_rng(1))
 
 
 def test_tracker_error_in_thesis_range(tracker_errors):

@@ -131,7 +131,8 @@ def check_batch(shape: Polygon, poses, starts, directions, distances, params: Ph
 
 
 def _divides(p: int, n: int) -> bool:
-    return p >= 1 and n % p == 0 or p == n
+    """Whether a block of p entries repeats exactly to n (an empty batch takes an empty block)."""
+    return p == n or (p >= 1 and n % p == 0)
 
 
 def param_columns(params: PhysicalParams, n: int) -> list[np.ndarray]:

@@ -227,6 +227,11 @@ def _slip_segment(ends, g, gc, n, u, remaining, weight, torque, mu_p):
     return travel, w_end - w0, t
 
 
+def _edge_ends(vertices, edge, position, th):
+    """Edge `edge`'s two end points in the world, the object at `position` with heading th (rad)."""
+    return [_add(position, _rot(vertices[i % len(vertices)], th)) for i in (edge, edge + 1)]
+
+
 def _first_root(b, c):
     """The smallest positive root of s^2 + 2 b s + c = 0, inf if none."""
     if b * b - c < 0.0:
@@ -372,9 +377,8 @@ def rollout_one(vertices, pose, start, direction, distance, mu_s, mu_p, tau, mas
         g_hat = _scale(gc, 1.0 / l_gc) if l_gc > 1e-12 else n
         torque = tau * weight * r_max
         state = contact_state(gc, n, cc, weight, torque, mu_p)
-        half = math.atan(mu_p)
-        vote = _sign(_sign(_cross(gc, cc)) + _sign(_cross(gc, _rot(n_in, half)))
-                     + _sign(_cross(gc, _rot(n_in, -half))))
+        e1, e2 = _cone_edges(n, mu_p)
+        vote = _sign(_sign(_cross(gc, cc)) + _sign(_cross(gc, e1)) + _sign(_cross(gc, e2)))
         n_steps = 1
         if state == TRANSLATION_AND_ROTATION:
             # Fig 2-9 taken to the limit of small steps: G is dragged along the line from the tip
@@ -400,7 +404,7 @@ def rollout_one(vertices, pose, start, direction, distance, mu_s, mu_p, tau, mas
             segment = None
             if convex and edge is not None and vote == s0:
                 # The turn that keeps the tip on its line is exact for any travel: one segment (see thesis.py).
-                ends = [_add((x, y), _rot(vertices[i % len(vertices)], th)) for i in (edge, edge + 1)]
+                ends = _edge_ends(vertices, edge, (x, y), th)
                 segment = rotation_segment(p, g, n, u, ends, remaining, r, weight, torque, mu_p)
             if segment is not None:  # recorded as one ROTATION_ONLY per step
                 h, ang = segment
@@ -417,7 +421,7 @@ def rollout_one(vertices, pose, start, direction, distance, mu_s, mu_p, tau, mas
             along = _dot(cg_hat, n_in)
             segment = None
             if convex and along > 1e-9 and edge is not None:
-                ends = [_add((x, y), _rot(vertices[i % len(vertices)], th)) for i in (edge, edge + 1)]
+                ends = _edge_ends(vertices, edge, (x, y), th)
                 segment = _slip_segment(ends, g, gc, n, u, remaining, weight, torque, mu_p)
             if segment is not None:  # the exact segment, recorded as one TRANSLATION_ONLY per step
                 h, dw, t = segment

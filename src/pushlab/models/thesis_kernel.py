@@ -5,7 +5,7 @@ line by line in `pushlab.models.reference`; this is the same arithmetic,
 rearranged for speed:
 - all vectors are pairs of float locals (no arrays inside the loop);
 - the polygon's edge vectors, unit normals and 1/|edge|^2 are computed once;
-- per push, atan(mu_p), its cosine and sine, R and mu_s m g are computed once;
+- per parameter set, at its first push, the cone's cosine and sine, R, mu_s m g and the torque;
 - the object's cos/sin(theta) are carried and updated by the turn of each step, and the
   final heading is the start's plus the turn they record (one atan2 a push); the cosines and
   sines of a pose's heading and of a push's direction are reused while the batch repeats them;
@@ -255,37 +255,6 @@ def _slip_state(w, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh):
     return _decide(gcx / l_gc, gcy / l_gc, l_gc, gcx, gcy, nx, ny, ux, uy, weight, torque, ch, sh)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
-def _illinois_trial(lo, hi, m_lo, m_hi, it, width, tol):
-    """The next trial of a bracketed change between lo (holds, margin m_lo > 0) and hi (not, m_hi <= 0), the
-    it-th: the Illinois variant of regula falsi, at least tol inside the bracket, a bisection when four trials
-    did not halve the bracket (width: its size four trials ago). Returns (trial, width)."""
-    trial = 0.5 * (lo + hi)
-    if it % 4 == 3 and abs(hi - lo) > 0.5 * width:
-        return trial, abs(hi - lo)
-    if m_lo > 0.0 and m_hi <= 0.0 and np.isfinite(m_lo) and np.isfinite(m_hi):
-        if it % 4 == 3:
-            width = abs(hi - lo)
-        trial = hi - m_hi * (hi - lo) / (m_hi - m_lo)
-        # At least tol inside either end: a change within tol of an end is then bracketed next.
-        low, high = min(lo, hi), max(lo, hi)
-        trial = min(max(trial, low + tol), high - tol) if high - low > 2.0 * tol else 0.5 * (lo + hi)
-    return trial, width
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _illinois_update(trial, m, holds, lo, hi, m_lo, m_hi, side):
-    """The bracket (lo, hi, m_lo, m_hi, side) after a trial with margin m (holds: on lo's side); the end kept
-    twice running has its margin halved (Illinois)."""
-    if holds:
-        if side == -1:
-            m_hi *= 0.5
-        return trial, hi, m, m_hi, -1
-    if side == 1:
-        m_lo *= 0.5
-    return lo, trial, m_lo, m, 1
-
-
 @njit(cache=True, error_model="numpy")
 def _slip_change(lo, hi, m_hi, tol, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh):
     """The offset (m) past the change of state between lo (TRANSLATION_ONLY) and hi (not; margin m_hi) on a
@@ -312,10 +281,28 @@ def _slip_change(lo, hi, m_hi, tol, d, tx, ty, nx, ny, ux, uy, weight, torque, c
     it = 0
     width = abs(hi - lo)
     while abs(hi - lo) > tol:
-        trial, width = _illinois_trial(lo, hi, m_lo, m_hi, it, width, tol)
+        trial = 0.5 * (lo + hi)
+        if it % 4 == 3 and abs(hi - lo) > 0.5 * width:  # the bracket did not halve in four trials
+            width = abs(hi - lo)
+        elif m_lo > 0.0 and m_hi <= 0.0 and np.isfinite(m_lo) and np.isfinite(m_hi):
+            if it % 4 == 3:
+                width = abs(hi - lo)
+            trial = hi - m_hi * (hi - lo) / (m_hi - m_lo)
+            # At least tol inside either end: a change within tol of an end is then bracketed next.
+            low, high = min(lo, hi), max(lo, hi)
+            trial = min(max(trial, low + tol), high - tol) if high - low > 2.0 * tol else 0.5 * (lo + hi)
         it += 1
         state, m = _slip_state(trial, d, tx, ty, nx, ny, ux, uy, weight, torque, ch, sh)
-        lo, hi, m_lo, m_hi, side = _illinois_update(trial, m, state == TRANSLATION_ONLY, lo, hi, m_lo, m_hi, side)
+        if state == TRANSLATION_ONLY:
+            lo, m_lo = trial, m
+            if side == -1:
+                m_hi *= 0.5
+            side = -1
+        else:
+            hi, m_hi = trial, m
+            if side == 1:
+                m_lo *= 0.5
+            side = 1
     return hi + tol if hi > lo else hi - tol
 
 
@@ -332,14 +319,21 @@ def _first_root(b, c):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _rotation_turn(s, q0x, q0y, ux, uy, tx, ty, nx, ny, h_line, side):
+    """After tip travel s (m) of a ROTATION_ONLY segment (see `rotation_segment`): the tip's offset w (m)
+    along the edge from G's foot, and the cosine and sine of the box's turn since the start, times |q|^2."""
+    qx, qy = q0x + ux * s, q0y + uy * s
+    w = side * math.sqrt(max(qx * qx + qy * qy - h_line * h_line, 0.0))
+    vx, vy = w * tx + h_line * nx, w * ty + h_line * ny  # the tip in the start's box frame, |v| = |q|
+    return w, vx * qx + vy * qy, vx * qy - vy * qx
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def _rotation_frame(s, q0x, q0y, ux, uy, tx, ty, nx, ny, h_line, side, r):
     """The box turned about G to keep the tip on its line after tip travel s (m), in the box's frame at the
     segment's start (see `rotation_segment`): G to the contact point (m) and the push's direction (times
     |q|^2, m^2: only its direction counts)."""
-    qx, qy = q0x + ux * s, q0y + uy * s
-    w = side * math.sqrt(max(qx * qx + qy * qy - h_line * h_line, 0.0))
-    vx, vy = w * tx + h_line * nx, w * ty + h_line * ny  # the tip, |v| = |q|
-    ct, st = vx * qx + vy * qy, vx * qy - vy * qx  # the turn since the start, times |q|^2
+    w, ct, st = _rotation_turn(s, q0x, q0y, ux, uy, tx, ty, nx, ny, h_line, side)
     return w * tx + (h_line - r) * nx, w * ty + (h_line - r) * ny, ct * ux + st * uy, -st * ux + ct * uy
 
 
@@ -411,10 +405,7 @@ def rotation_segment(px, py, gx, gy, nx, ny, ux, uy, w_a, w_b, rem, r, weight, t
                 travel = mid
         if travel <= 2.0 * tol:  # the change is at hand (or round-off disagrees with the decision): a step
             return -1.0, 1.0, 0.0
-    qx, qy = q0x + ux * travel, q0y + uy * travel
-    w = side * math.sqrt(max(qx * qx + qy * qy - h_line * h_line, 0.0))
-    vx, vy = w * tx + h_line * nx, w * ty + h_line * ny
-    ct, st = vx * qx + vy * qy, vx * qy - vy * qx
+    _, ct, st = _rotation_turn(travel, q0x, q0y, ux, uy, tx, ty, nx, ny, h_line, side)
     norm = _len(ct, st)
     return travel, ct / norm, st / norm
 
@@ -446,6 +437,15 @@ def _rotation_step(px, py, gx, gy, nx, ny, ccx, ccy, h_line, s0, vote):
     elif not same:
         sa = -sa
     return ca, sa, on_line
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _edge_offsets(vx, vy, edge, x, y, c, s, gx, gy, tx, ty):
+    """The offsets (m) of edge `edge`'s two ends along unit tangent (tx, ty) from G (gx, gy), the object at
+    (x, y) with heading cosine c and sine s (world)."""
+    j = edge + 1 if edge + 1 < vx.shape[0] else 0
+    return ((x + c * vx[edge] - s * vy[edge] - gx) * tx + (y + s * vx[edge] + c * vy[edge] - gy) * ty,
+            (x + c * vx[j] - s * vy[j] - gx) * tx + (y + s * vx[j] + c * vy[j] - gy) * ty)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -607,7 +607,7 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
             e1x, e1y = ch * nix - sh * niy, sh * nix + ch * niy
             e2x, e2y = ch * nix + sh * niy, -sh * nix + ch * niy
             n_rec = 1
-            rigid = False
+            same_query = False
             if state == TRANSLATION_ONLY and slip:
                 # The contact slips (its force is outside the cone): the box translates along CG by
                 # as much as keeps the tip on the edge (see thesis.py).
@@ -624,9 +624,7 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                         w0 = gcx * tx + gcy * ty
                         rate_a = ux * tx + uy * ty
                         rate_b = (ux * nix + uy * niy) / dist_g
-                        j = edge + 1 if edge + 1 < nv else 0
-                        w_i = (x + c * vx[edge] - s * vy[edge] - gx) * tx + (y + s * vx[edge] + c * vy[edge] - gy) * ty
-                        w_j = (x + c * vx[j] - s * vy[j] - gx) * tx + (y + s * vx[j] + c * vy[j] - gy) * ty
+                        w_i, w_j = _edge_offsets(vx, vy, edge, x, y, c, s, gx, gy, tx, ty)
                         w_end = max(w_i, w_j) if rate_a + rate_b * w0 > 0.0 else min(w_i, w_j)
                         travel = slip_travel(w_end - w0, w0, rate_a, rate_b)
                 if travel > slip_tol:
@@ -684,7 +682,7 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                     ca, sa = (1.0 - kh * kh) / (1.0 + kh * kh), vote * 2.0 * kh / (1.0 + kh * kh)
                     # The rigid motion that carries the tip's point of the box along with the tip.
                     gnx, gny = px + ccx + ca * cgx - sa * cgy, py + ccy + sa * cgx + ca * cgy
-                    rigid = True
+                    same_query = True
                 else:  # Fig 2-6: turn about G keeping the tip on the edge's offset line
                     gnx, gny = gx, gy
                     h_line = (px - gx) * nx + (py - gy) * ny
@@ -694,10 +692,7 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                     if edge >= 0:
                         # The turn that keeps the tip on its line is exact for any travel: one segment
                         # to the change of state or the edge's end (see thesis.py).
-                        j = edge + 1 if edge + 1 < nv else 0
-                        tx, ty = -ny, nx
-                        w_i = (x + c * vx[edge] - s * vy[edge] - gx) * tx + (y + s * vx[edge] + c * vy[edge] - gy) * ty
-                        w_j = (x + c * vx[j] - s * vy[j] - gx) * tx + (y + s * vx[j] + c * vy[j] - gy) * ty
+                        w_i, w_j = _edge_offsets(vx, vy, edge, x, y, c, s, gx, gy, -ny, nx)
                         travel, ca, sa = rotation_segment(px, py, gx, gy, nx, ny, ux, uy, w_i, w_j, rem, r,
                                                           weight, torque, ch, sh, e1x, e1y, e2x, e2y, edge_margin,
                                                           rot_tol)
@@ -705,10 +700,10 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                         h = travel
                         ccx, ccy = ux * h, uy * h
                         n_rec = count_steps(h, step) if record else 1
-                        rigid = True  # the tip stays on its line within the edge: the same boundary query
+                        same_query = True  # the tip stays on its line within the edge
                     else:
                         ca, sa, on_line = _rotation_step(px, py, gx, gy, nx, ny, ccx, ccy, h_line, s0, vote)
-                        rigid = False
+                        same_query = False
                 ox, oy = x - gx, y - gy
                 x, y = gnx + ca * ox - sa * oy, gny + sa * ox + ca * oy
                 c, s = c * ca - s * sa, s * ca + c * sa
@@ -720,9 +715,10 @@ def rollout_batch(verts, poses, starts, directions, distances, mu_s, mu_p, tau, 
                     modes[b, j] = state
             k += n_rec
             known = True
-            if rigid:
-                # The step maps the tip's point of the box onto the tip's new place, so the boundary
-                # query is unchanged (the reference's re-query finds a round-off depth, ~1e-17 m).
+            if same_query:
+                # A TRANSLATION_AND_ROTATION segment maps the tip's point of the box onto the tip's new place,
+                # a ROTATION_ONLY segment keeps the tip on its line within the edge: the boundary query is
+                # unchanged (the reference's re-query finds a round-off depth, ~1e-17 m).
                 continue
             wx, wy = px - x, py - y
             plx, ply = c * wx + s * wy, -s * wx + c * wy

@@ -11,6 +11,7 @@ control of the gripper knuckle.
 
 from __future__ import annotations
 
+import math
 import os
 
 import numpy as np
@@ -134,6 +135,16 @@ class World:
         self._lost = not found  # no scan saw enough of the top face: out of view, not a pose to fit
         self._estimate = self.tracker.average(found, self._estimate)
         return self._estimate
+
+    def perception_errors(self, n: int, rng: np.random.Generator) -> np.ndarray:
+        """`perception_error` at n random table poses (x in [-0.05, 0.3] m, |y| <= 0.1 m, any heading), the
+        tracker each time started N(0, 1 cm) in x and y and N(0, 0.05 rad) in heading off: errors (n, 3)."""
+        errors = []
+        for _ in range(n):
+            true = Pose(rng.uniform(-0.05, 0.3), rng.uniform(-0.1, 0.1), rng.uniform(-math.pi, math.pi))
+            start = Pose(true.x + rng.normal(0, 0.01), true.y + rng.normal(0, 0.01), true.theta + rng.normal(0, 0.05))
+            errors.append(self.perception_error(true, start))
+        return np.array(errors).reshape(n, 3)
 
     def perception_error(self, true_pose: Pose, tracker_start: Pose, settle: bool = False) -> np.ndarray:
         """For measuring the tracker: one `observe()` of the box placed at `true_pose` (at rest there first
