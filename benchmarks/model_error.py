@@ -17,13 +17,13 @@ import math
 
 import numpy as np
 
+from pushlab.control.stop_and_look import GOAL
 from pushlab.experiments.config import Cell
 from pushlab.experiments.worlds import world_truth
 from pushlab.geometry import Pose, wrap_angle
-from pushlab.loop import GOAL
 from pushlab.models import get_model, predict
 from pushlab.params import ParamPrior, PhysicalParams
-from pushlab.planner import Planner, PlannerConfig
+from pushlab.planning.planner import Planner, PlannerConfig
 from pushlab.world import World
 
 

@@ -14,7 +14,8 @@ import math
 
 import numpy as np
 
-from pushlab.geometry import DISC_ORDER, parse_shape
+from pushlab.geometry import DISC_ORDER
+from pushlab.shapes import parse_shape
 from pushlab.world import World
 
 SHAPES = ("box:0.10x0.15", "rect1", "rect2", "rect3", "tri1", "tri2", "tri3", "ellip1", "ellip2", "ellip3", "hex",

@@ -7,16 +7,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pushlab.errors import PushlabError
-from pushlab.geometry import (
-    DISC_ORDER,
-    Polygon,
-    Pose,
-    angle_difference,
-    convex_hull,
-    parse_shape,
-    pose_distance,
-    wrap_angle,
-)
+from pushlab.geometry import DISC_ORDER, Polygon, Pose, angle_difference, convex_hull, pose_distance, wrap_angle
+from pushlab.shapes import parse_shape
 
 
 def test_box_is_counter_clockwise_with_outward_normals():

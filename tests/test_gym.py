@@ -9,10 +9,10 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import pushlab.gym  # noqa: F401  (registers the environments)
+from pushlab.control.stop_and_look import GOAL
 from pushlab.geometry import Pose
-from pushlab.loop import GOAL
 from pushlab.params import ParamPrior
-from pushlab.planner import EdgePush, Planner, PlannerConfig
+from pushlab.planning.planner import EdgePush, Planner, PlannerConfig
 
 IDS = ("pushlab/PushModel-v0", "pushlab/Push-v0")
 

@@ -353,33 +353,3 @@ def _dedupe(points: np.ndarray) -> np.ndarray:
     if len(keep) > 1 and np.linalg.norm(keep[0] - keep[-1]) <= 1e-12:
         keep.pop()
     return np.array(keep)
-
-
-SHAPE_FORMS = "box:WxL, polygon:X1,Y1,X2,Y2,... (m, object frame, in order around the outline) or a shape name"
-
-
-def parse_shape(text: str, shapes_file=None) -> Polygon:
-    """Parse a shape argument: `box:WxL` (m, W along the object's x and L along its y),
-    `polygon:X1,Y1,X2,Y2,...` (object frame, m, in order around the outline) or NAME, one of the
-    MIT push dataset's outlines (rect1-3, tri1-3, ellip1-3, hex, butter) read from `shapes_file`
-    (default: `pushlab.data.shapes.default_shapes_file()`)."""
-    kind, sep, rest = text.partition(":")
-    if kind == "box" and sep:
-        try:
-            width, length = (float(v) for v in rest.lower().split("x"))
-        except ValueError:
-            raise PushlabError(f"malformed box size {rest!r}: expected WxL in m, for example 0.10x0.15") from None
-        return Polygon.box(width, length)
-    if kind == "polygon" and sep:
-        try:
-            values = [float(v) for v in rest.split(",")]
-        except ValueError:
-            raise PushlabError(f"malformed polygon {rest!r}: expected X1,Y1,X2,Y2,... in m") from None
-        if len(values) < 6 or len(values) % 2:
-            raise PushlabError(f"malformed polygon {rest!r}: expected an even number (at least 6) of coordinates")
-        return Polygon(np.reshape(values, (-1, 2)), name=text)
-    if sep:
-        raise PushlabError(f"unknown shape {text!r}: expected {SHAPE_FORMS}")
-    from pushlab.data.shapes import named_shape  # the dataset reader imports this module
-
-    return named_shape(text, shapes_file)

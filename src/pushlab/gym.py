@@ -12,7 +12,7 @@ Both are the feedback loop of thesis Chapter 4 with the planner replaced by the 
   outline (-1 ... 1 once round it counter-clockwise from vertex 0), the angle to the edge's inward
   normal (times MAX_ANGLE), and the distance pushed after contact (-1 ... 1 maps onto
   DISTANCE_RANGE m). The tip starts 1 cm clear of the contact, as the planner's pushes do
-  (`pushlab.planner.EdgePush`), placed on the perceived pose;
+  (`pushlab.planning.planner.EdgePush`), placed on the perceived pose;
 - reward: the decrease of the perceived pose distance to the goal (thesis 4.3.2, m);
 - terminated: the perceived distance is below the goal tolerance (0.03), or the world reports a
   fault (unwanted contact, object lost; `info["fault"]`); truncated: after `max_pushes` pushes;
@@ -27,12 +27,12 @@ import math
 import gymnasium
 import numpy as np
 
+from pushlab.control.stop_and_look import GOAL, GOAL_TOLERANCE, MAX_PUSHES, OBJECT_LOST
 from pushlab.experiments.config import Cell
 from pushlab.experiments.trial import start_pose
 from pushlab.experiments.worlds import make_world
 from pushlab.geometry import Pose, pose_distance, wrap_angle
-from pushlab.loop import GOAL, GOAL_TOLERANCE, MAX_PUSHES, OBJECT_LOST
-from pushlab.planner import EdgePush
+from pushlab.planning.planner import EdgePush
 from pushlab.push import DEFAULT_TIP_RADIUS
 
 MAX_ANGLE = math.radians(36.0)  # rad: the planner's candidate angles (4.1.3)
@@ -92,7 +92,7 @@ class PushEnv(gymnasium.Env):
         return EdgePush(edge, float(around - edge), float(a[1] * MAX_ANGLE), float(distance))
 
     def action_of(self, push: EdgePush) -> np.ndarray:
-        """The action naming `push` (for example a `pushlab.planner.Plan.edge_push`): the inverse of edge_push."""
+        """The action naming `push` (for example a `pushlab.planning.Plan.edge_push`): the inverse of edge_push."""
         low, high = DISTANCE_RANGE
         return np.clip(np.array([2.0 * (push.edge + push.place) / len(self.shape) - 1.0, push.angle / MAX_ANGLE,
                                  2.0 * (push.distance - low) / (high - low) - 1.0]), -1.0, 1.0)

@@ -163,7 +163,7 @@ class ParamPrior:
 
     def centred_on(self, values: dict[str, float]) -> ParamPrior:
         """The same prior with each named parameter's interval moved, width kept, to be centred on its
-        value (for example an object's fitted parameters, `pushlab.fitted`); frictions and tau stay
+        value (for example an object's fitted parameters, `pushlab.models.fitted`); frictions and tau stay
         within their physical ranges (>= 0; tau <= 1), which may narrow an interval there."""
         low, high = {}, {}
         for name, value in values.items():

@@ -13,7 +13,7 @@ from pushlab.models import MODEL_NAMES, get_model
 from pushlab.models.base import expand
 from pushlab.models.threads import MIN_CHUNK, get_threads, parse_threads, run_chunked, set_threads
 from pushlab.params import ParamPrior, PhysicalParams
-from pushlab.planner import Planner, PlannerConfig
+from pushlab.planning.planner import Planner, PlannerConfig
 
 BOX = Polygon.box(0.10, 0.15)
 POSE, GOAL = Pose(0.0, 0.0, 0.0), Pose(0.30, 0.05, 0.2)

@@ -2,10 +2,10 @@
 
 import numpy as np
 
+from pushlab.control.stop_and_look import GOAL, OBJECT_LOST, run_experiment
 from pushlab.geometry import Pose
-from pushlab.loop import GOAL, OBJECT_LOST, run_experiment
 from pushlab.params import ParamPrior
-from pushlab.planner import Planner, PlannerConfig
+from pushlab.planning.planner import Planner, PlannerConfig
 from pushlab.world import World
 
 FAR = Pose(2.5, 2.5, 0.0)  # m, world: off the table and out of the laser's sweep

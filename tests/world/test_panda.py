@@ -10,6 +10,7 @@ import pytest
 
 from pushlab.errors import PushlabError
 from pushlab.geometry import Pose
+from pushlab.perception.scanner import LaserScanner
 from pushlab.push import Push
 from pushlab.world.arm.collision import ArmCollision
 from pushlab.world.arm.model import PUSH_SITE, RETRACT_Q, load_panda_spec
@@ -17,7 +18,6 @@ from pushlab.world.arm.motion import plan_joint_path
 from pushlab.world.arm.panda import PandaPusher, PandaSettings
 from pushlab.world.arm.push import point_line_distance
 from pushlab.world.arm.safety import ArmSafetyFilter
-from pushlab.world.scanner import LaserScanner
 from pushlab.world.scene import SceneConfig, build_scene, compile_scene
 from pushlab.world.sim import Sim
 

@@ -2,8 +2,8 @@
 
 import numpy as np
 
+from pushlab.control.stop_and_look import GOAL
 from pushlab.geometry import Pose
-from pushlab.loop import GOAL
 from pushlab.push import Push
 from pushlab.world import World
 from pushlab.world.video import MARKER_GROUP, with_caption

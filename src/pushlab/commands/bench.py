@@ -1,4 +1,4 @@
-"""`pushlab bench [--threads N] [--json]`: the speed figures (see `pushlab.bench`)."""
+"""`pushlab bench [--threads N] [--json]`: the speed figures (see `pushlab.experiments.bench`)."""
 
 from __future__ import annotations
 
@@ -18,8 +18,8 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
-    from pushlab.bench import run_all, table
     from pushlab.errors import PushlabError
+    from pushlab.experiments.bench import run_all, table
     from pushlab.models.threads import parse_threads
 
     if args.mujoco_pushes < 1 or args.repeats < 1:

@@ -33,9 +33,9 @@ from pushlab.experiments.config import (
 from pushlab.experiments.runner import run_campaign
 from pushlab.experiments.store import ResultStore
 from pushlab.experiments.worlds import check_cells_buildable
-from pushlab.fitted import read_fitted_for
+from pushlab.models.fitted import read_fitted_for
 from pushlab.models.threads import parse_threads
-from pushlab.planner import LOOKAHEADS
+from pushlab.planning.planner import LOOKAHEADS
 
 HELP = "Run the thesis Chapter 4 campaign (methods x costs x materials, plus the baseline) into SQLite."
 

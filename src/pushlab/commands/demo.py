@@ -10,6 +10,7 @@ import numpy as np
 
 from pushlab.commands.loop_args import add_loop_arguments
 from pushlab.commands.shape_args import add_shape_arguments
+from pushlab.control.stop_and_look import PushRecord, run_experiment
 from pushlab.errors import PushlabError
 from pushlab.estimation import FilterConfig, ParticleFilter
 from pushlab.experiments.config import (
@@ -20,16 +21,17 @@ from pushlab.experiments.config import (
     parse_goal,
     planning_model,
 )
+from pushlab.experiments.log_figure import plot_demo
 from pushlab.experiments.trial import start_pose
-from pushlab.fitted import planning_prior_and_model, read_fitted_for
-from pushlab.geometry import Pose, parse_shape, pose_distance
-from pushlab.loop import PushRecord, run_experiment
+from pushlab.geometry import Pose, pose_distance
+from pushlab.models.fitted import read_fitted_for
 from pushlab.outputs import check_output_folder
 from pushlab.params import ParamPrior
-from pushlab.planner import LOOKAHEADS, Planner, PlannerConfig
-from pushlab.planner import METHODS as PLANNER_METHODS
-from pushlab.plots import plot_demo
+from pushlab.planning.planner import LOOKAHEADS, Planner, PlannerConfig
+from pushlab.planning.planner import METHODS as PLANNER_METHODS
+from pushlab.planning.prior import planning_prior_and_model
 from pushlab.push import check_calibration_offset
+from pushlab.shapes import parse_shape
 from pushlab.world.arm.safety import ArmSafetyFilter
 from pushlab.world.materials import MATERIALS
 from pushlab.world.world import World, video_available

@@ -8,7 +8,7 @@ import sys
 from pushlab.errors import PushlabError
 from pushlab.models import MODEL_NAMES
 
-DEFAULT_MUJOCO_SAMPLE = 50  # = pushlab.evaluate.DEFAULT_MUJOCO_SAMPLE (not imported: keeps the CLI start light)
+DEFAULT_MUJOCO_SAMPLE = 50  # = realdata.evaluate.DEFAULT_MUJOCO_SAMPLE (not imported: keeps the CLI start light)
 
 HELP = "Replay real pushes (MIT push dataset) through the models; report final pose errors."
 
@@ -32,7 +32,7 @@ def add_arguments(p) -> None:
 
 
 def run(args) -> int:
-    from pushlab.evaluate import EVAL_MODELS, evaluate, format_table
+    from pushlab.realdata.evaluate import EVAL_MODELS, evaluate, format_table
 
     if args.figure and not args.fit:
         raise PushlabError("--figure draws the learning curve of --fit: add --fit")
@@ -50,7 +50,7 @@ def run(args) -> int:
                 raise PushlabError(f"unknown model {m!r}: allowed {', '.join(allowed)}, all")
     result = evaluate(args.data, models, do_fit=args.fit, seed=args.seed, mujoco_pushes=args.mujoco_sample)
     if args.figure:
-        from pushlab.learning_curve import plot_learning_curve
+        from pushlab.realdata.learning_curve import plot_learning_curve
 
         plot_learning_curve(result, args.figure)
     if args.json:

@@ -6,8 +6,8 @@ import json
 from pathlib import Path
 
 from pushlab.errors import PushlabError
-from pushlab.fitted import DEFAULT_TRAIN_PUSHES
 from pushlab.models import MODEL_NAMES
+from pushlab.realdata.fit import DEFAULT_TRAIN_PUSHES
 
 HELP = "Fit one object's push model (pusher friction, torque ratio, centre of friction) to real pushes."
 
@@ -28,7 +28,7 @@ def add_arguments(p) -> None:
 
 
 def run(args) -> int:
-    from pushlab.fitted import fit_object
+    from pushlab.realdata.fit import fit_object
 
     out = Path(args.out)
     if not out.parent.is_dir():

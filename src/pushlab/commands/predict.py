@@ -7,10 +7,11 @@ import math
 
 from pushlab.commands.shape_args import add_shape_arguments
 from pushlab.errors import PushlabError
-from pushlab.geometry import Pose, parse_shape
+from pushlab.geometry import Pose
 from pushlab.models import MODEL_NAMES, get_model, predict
 from pushlab.params import ParamPrior, parse_params
 from pushlab.push import DEFAULT_TIP_RADIUS, Push
+from pushlab.shapes import parse_shape
 
 HELP = "Predict where one push moves the object."
 
@@ -50,7 +51,7 @@ def run(args) -> int:
         raise PushlabError(f"--tip-radius must be a finite number >= 0 m, got {args.tip_radius}")
     prior = ParamPrior.for_shape(shape)
     if args.params.endswith(".json"):  # a fitted object: its parameters as the fit read them
-        from pushlab.fitted import fitted_params, model_reading_tau
+        from pushlab.models.fitted import fitted_params, model_reading_tau
 
         model, params = model_reading_tau(args.model), fitted_params(args.params, prior.mean())
     else:

@@ -37,10 +37,11 @@ import numpy as np
 
 from pushlab.errors import PushlabError
 from pushlab.estimation import ESTIMATORS
-from pushlab.geometry import Polygon, Pose, parse_shape
+from pushlab.geometry import Polygon, Pose
 from pushlab.models import MODEL_NAMES
-from pushlab.planner import LOOKAHEADS
+from pushlab.planning.planner import LOOKAHEADS
 from pushlab.push import check_calibration_offset
+from pushlab.shapes import parse_shape
 
 MATERIALS = ("paper", "acrylic", "cotton", "rubber")
 METHODS = ("sampling", "mean", "belief", "baseline")
@@ -88,7 +89,7 @@ class Cell:
     shape: str = DEFAULT_SHAPE
     outline: tuple[tuple[float, float], ...] = ()  # the shape's vertices (object frame, m); () for the default
     goal: tuple[float, float, float] = TASKS["thesis"]
-    lookahead: str = "greedy"  # the planner's look-ahead (pushlab.planner.LOOKAHEADS)
+    lookahead: str = "greedy"  # the planner's look-ahead (pushlab.planning.planner.LOOKAHEADS)
     prior_centre: tuple[tuple[str, float], ...] = ()  # a fitted object's (name, value): the prior's centres
 
     def grid_values(self) -> dict:

@@ -17,14 +17,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from pushlab.costs import SAFE_BAND_HALF_WIDTH, distance_cost, safety_cost  # noqa: E402
+from pushlab.control.stop_and_look import GOAL  # noqa: E402
 from pushlab.experiments import stats  # noqa: E402
 from pushlab.experiments import thesis_numbers as tn  # noqa: E402
+from pushlab.experiments.log_figure import plot_experiment_log  # noqa: E402
 from pushlab.experiments.outcomes import observations_outside  # noqa: E402
 from pushlab.experiments.tables import MATERIAL_ORDER, baseline, physics  # noqa: E402
 from pushlab.geometry import Polygon  # noqa: E402
-from pushlab.loop import GOAL  # noqa: E402
-from pushlab.plots import plot_experiment_log  # noqa: E402
+from pushlab.planning.costs import SAFE_BAND_HALF_WIDTH, distance_cost, safety_cost  # noqa: E402
 
 OURS, BASE = "#1f77b4", "#d62728"
 

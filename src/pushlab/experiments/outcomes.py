@@ -12,8 +12,8 @@ import math
 
 import numpy as np
 
-from pushlab.costs import SAFE_BAND_HALF_WIDTH, safety_cost
 from pushlab.geometry import angle_difference, pose_distance
+from pushlab.planning.costs import SAFE_BAND_HALF_WIDTH, safety_cost
 
 
 def final_poses(record: dict) -> tuple[list, list]:

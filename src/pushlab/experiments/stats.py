@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pushlab.costs import SAFE_BAND_HALF_WIDTH, safety_cost
+from pushlab.control.stop_and_look import GOAL_TOLERANCE
 from pushlab.experiments.outcomes import (
     counted_pushes,
     final_distances,
@@ -19,7 +19,7 @@ from pushlab.experiments.outcomes import (
     termination,
 )
 from pushlab.geometry import pose_distance
-from pushlab.loop import GOAL_TOLERANCE
+from pushlab.planning.costs import SAFE_BAND_HALF_WIDTH, safety_cost
 
 
 def mean_sd(values) -> dict:

@@ -16,14 +16,14 @@ import time
 
 import numpy as np
 
+from pushlab.control.stop_and_look import GOAL_TOLERANCE, run_experiment
 from pushlab.estimation import FilterConfig, ParticleFilter
 from pushlab.experiments.config import Cell
 from pushlab.experiments.worlds import make_world, world_truth
-from pushlab.fitted import planning_prior_and_model
 from pushlab.geometry import Pose
-from pushlab.loop import GOAL_TOLERANCE, run_experiment
 from pushlab.params import ParamPrior
-from pushlab.planner import BaselinePlanner, Planner, PlannerConfig
+from pushlab.planning.planner import BaselinePlanner, Planner, PlannerConfig
+from pushlab.planning.prior import planning_prior_and_model
 
 START_HALF_RANGE = (0.01, 0.02)  # m: 4.1.1, x within +-1 cm and y within +-2 cm of the origin
 

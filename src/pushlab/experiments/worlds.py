@@ -66,8 +66,8 @@ def make_world(cell: Cell, start: Pose, seed: int):
 
 
 def _model_world(cell: Cell, start: Pose, seed: int):
-    from pushlab.loop import ModelWorld
     from pushlab.params import PhysicalParams
+    from pushlab.world.model_world import ModelWorld
 
     t = world_truth(cell)
     shape = cell.polygon()

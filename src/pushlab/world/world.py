@@ -18,12 +18,12 @@ import numpy as np
 
 from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon, Pose, angle_difference
+from pushlab.perception.scanner import DEFAULT_RANGE_NOISE, LaserScanner
+from pushlab.perception.tracker import TopFaceTracker
 from pushlab.push import DEFAULT_TIP_RADIUS, DIRECTION_NOISE, START_NOISE, Push, check_calibration_offset
 from pushlab.world.pusher import Pusher, TipPusher
-from pushlab.world.scanner import DEFAULT_RANGE_NOISE, LaserScanner
 from pushlab.world.scene import DEFAULT_BOX_SIZE, SceneConfig, build_scene, compile_scene
 from pushlab.world.sim import Sim
-from pushlab.world.tracker import TopFaceTracker
 from pushlab.world.video import add_markers, render_top, with_caption
 
 SCANS_PER_OBSERVATION = 5  # thesis 4.2 averages five perceived poses

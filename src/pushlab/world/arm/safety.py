@@ -1,6 +1,6 @@
 """Beyond the thesis (5.1.3): reject candidate pushes whose arm motion would touch the box elsewhere.
 
-`ArmSafetyFilter` is a `candidate_filter(pose, push) -> bool` for `pushlab.planner.Planner`:
+`ArmSafetyFilter` is a `candidate_filter(pose, push) -> bool` for `pushlab.planning.planner.Planner`:
 for a box at `pose` (world frame, m, rad) and a candidate `push`, it solves the pre-push
 pose (mink IK) and the straight stroke (Alg 3.6) on its own copy of the world, and
 accepts the push only when the arm, save the stylus, keeps `clearance` (m) from the box

@@ -9,9 +9,9 @@ import pytest
 
 from pushlab.cli import main
 from pushlab.errors import PushlabError
-from pushlab.fitted import FIT_NAMES, fitted_params, read_fitted
+from pushlab.models.fitted import FIT_NAMES, fitted_params, read_fitted
 from pushlab.params import ParamPrior
-from tests.test_evaluate import _linked_data, needs_data
+from tests.realdata.test_evaluate import _linked_data, needs_data
 
 FITTED = {"model": "limit-surface", "shape": "rect1", "surface": "abs", "vel": 10,
           "params": {"mu_p": 0.15, "tau": 0.3, "cof_x": 0.004, "cof_y": -0.002}, "train_pushes": 50,
@@ -46,9 +46,9 @@ def test_predict_with_a_fitted_file_uses_its_values_and_tau_reading(tmp_path, ca
     assert main(["predict", "--model", "limit-surface", *push, "--params", str(path)]) == 0
     fitted = json.loads(capsys.readouterr().out)["pose"]
     # The same push with the values given by hand to the model reading c = tau R.
-    from pushlab.fitted import model_reading_tau
     from pushlab.geometry import Polygon, Pose
     from pushlab.models import predict
+    from pushlab.models.fitted import model_reading_tau
     from pushlab.push import Push
 
     params = fitted_params(path, ParamPrior.table_4_2(0.09).mean())
@@ -63,8 +63,9 @@ def test_predict_with_a_fitted_file_uses_its_values_and_tau_reading(tmp_path, ca
 
 @needs_data
 def test_fit_writes_the_object_and_beats_the_physics_defaults_on_the_other_pushes(tmp_path, capsys):
-    from pushlab import evaluate as ev
-    from pushlab.data import load_eval_dir, read_shapes
+    from pushlab.realdata import evaluate as ev
+    from pushlab.realdata import load_eval_dir
+    from pushlab.shapes import read_shapes
 
     data = _linked_data(tmp_path, ("rect2",))
     out = tmp_path / "rect2.json"

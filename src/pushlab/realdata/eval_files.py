@@ -15,8 +15,7 @@ from pathlib import Path
 import numpy as np
 import scipy.io
 
-from pushlab.data._errors import corrupt, missing
-from pushlab.errors import PushlabError
+from pushlab.errors import PushlabError, corrupt_file, missing_file
 
 WHAT = ("MIT push eval .mat (MATLAB v5) with record_all structs "
         "(init_pose_gt, final_pose_gt, final_pose_sim, init_tip_pt, final_tip_pt), mu, shape_id, vel")
@@ -58,7 +57,7 @@ def read_eval(path) -> EvalFile:
     """Read one eval .mat file; PushlabError naming the file on a missing or corrupt one."""
     path = Path(path)
     if not path.is_file():
-        raise missing(path, WHAT)
+        raise missing_file(path, WHAT)
     try:
         mat = scipy.io.loadmat(str(path), squeeze_me=True, struct_as_record=False)
         records = np.atleast_1d(mat["record_all"])
@@ -76,9 +75,9 @@ def read_eval(path) -> EvalFile:
         vel, ls_type = int(round(float(mat["vel"]))), str(mat["ls_type"])
     except (OSError, ValueError, KeyError, TypeError, AttributeError, IndexError, NotImplementedError,
             zlib.error, scipy.io.matlab.MatReadError) as exc:
-        raise corrupt(path, WHAT, f"{type(exc).__name__}: {exc}") from None
+        raise corrupt_file(path, WHAT, f"{type(exc).__name__}: {exc}") from None
     if ls_type not in LS_TYPES:
-        raise corrupt(path, WHAT, f"ls_type {ls_type!r} is not one of {', '.join(LS_TYPES)}")
+        raise corrupt_file(path, WHAT, f"ls_type {ls_type!r} is not one of {', '.join(LS_TYPES)}")
     return EvalFile(path, surface, shape, ls_type, vel, mu, **fields)
 
 

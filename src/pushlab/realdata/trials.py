@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pushlab.data._errors import corrupt, missing
+from pushlab.errors import corrupt_file, missing_file
 
 WHAT = "MIT push trial JSON with tip_pose, object_pose, ft_wrench rows [t, a, b, c]"
 _NAME = re.compile(r"surface=(?P<surface>[^_]+)_shape=(?P<shape>[^_]+)_a=(?P<a>[-0-9.]+)_v=(?P<v>[-0-9.]+)"
@@ -32,7 +32,7 @@ class Trial:
 def read_trial(path) -> Trial:
     path = Path(path)
     if not path.is_file():
-        raise missing(path, WHAT)
+        raise missing_file(path, WHAT)
     try:
         doc = json.loads(path.read_text())
         arrays = {}
@@ -42,7 +42,7 @@ def read_trial(path) -> Trial:
                 raise ValueError(f"{key} must be a non-empty list of 4-number rows, got shape {arr.shape}")
             arrays[key] = arr
     except (OSError, UnicodeDecodeError, json.JSONDecodeError, KeyError, TypeError, ValueError) as exc:
-        raise corrupt(path, WHAT, str(exc)) from None
+        raise corrupt_file(path, WHAT, str(exc)) from None
     match = _NAME.search(path.stem)
     info: dict = {}
     if match:

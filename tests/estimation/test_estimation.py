@@ -10,24 +10,24 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import stats
 
+from pushlab.control.stop_and_look import GOAL, run_experiment
 from pushlab.errors import PushlabError
-from pushlab.estimation import (
+from pushlab.estimation.particle_filter import (
     STATE_NAMES,
-    TRACKER_ERROR,
     FilterConfig,
     ParticleFilter,
-    TrackerErrorModel,
     _reflect,
     _systematic,
     run_up_starts,
 )
 from pushlab.geometry import Polygon, Pose, pose_distance
-from pushlab.loop import GOAL, ModelWorld, run_experiment
 from pushlab.models import get_model
 from pushlab.models.reference import rollout_one
 from pushlab.params import ParamPrior
-from pushlab.planner import Planner, PlannerConfig
+from pushlab.perception.error_model import TRACKER_ERROR, TrackerErrorModel
+from pushlab.planning.planner import Planner, PlannerConfig
 from pushlab.push import Push
+from pushlab.world.model_world import ModelWorld
 
 BOX = Polygon.box(0.10, 0.15)
 PRIOR = ParamPrior.table_4_2(0.10)

@@ -15,7 +15,7 @@ FIELDS = (("pos_mm", "mean position error (mm)"), ("angle_deg", "mean angle erro
 
 
 def plot_learning_curve(result: dict, path) -> Path:
-    """Draw `result["learning_curve"]` (from `pushlab.evaluate.evaluate` with do_fit): one panel each for
+    """Draw `result["learning_curve"]` (from `pushlab.realdata.evaluate.evaluate` with do_fit): one panel each for
     position (mm) and angle (deg) error against training pushes per group; a colour per model, a line
     style per (surface, speed), and the file poly4 baseline of the same test half in thin black in the
     same style. Writes a PNG; returns its path."""

@@ -19,7 +19,7 @@ import numpy as np
 
 from pushlab.geometry import Polygon, Pose
 from pushlab.params import ParamPrior, PhysicalParams
-from pushlab.planner import Planner, PlannerConfig
+from pushlab.planning.planner import Planner, PlannerConfig
 
 BOX = (0.10, 0.15)
 POSE = Pose(0.0, 0.0, 0.0)
@@ -286,7 +286,7 @@ def table(res: dict) -> str:
     return "\n".join(lines)
 
 
-def main() -> int:  # python -m pushlab.bench
+def main() -> int:  # python -m pushlab.experiments.bench
     res = run_all(lambda m: print(m, file=sys.stderr))
     print(table(res))
     return 0

@@ -4,10 +4,11 @@ import math
 
 import numpy as np
 
+from pushlab.control.stop_and_look import GOAL, run_experiment
 from pushlab.geometry import Polygon, Pose
-from pushlab.loop import GOAL, ModelWorld, run_experiment
 from pushlab.params import ParamPrior
-from pushlab.planner import Planner, PlannerConfig
+from pushlab.planning.planner import Planner, PlannerConfig
+from pushlab.world.model_world import ModelWorld
 
 BOX = Polygon.box(0.10, 0.15)
 PRIOR = ParamPrior.table_4_2(0.10)

@@ -1,4 +1,5 @@
-"""The object outlines of the MIT push dataset (`shapes.json`)."""
+"""Named outlines and shape strings: `parse_shape` (box:WxL, polygon:..., or a name) and the MIT push
+dataset's outlines (`shapes.json`)."""
 
 from __future__ import annotations
 
@@ -8,10 +9,10 @@ from pathlib import Path
 
 import numpy as np
 
-from pushlab.data._errors import corrupt, missing
-from pushlab.errors import PushlabError
-from pushlab.geometry import SHAPE_FORMS, Polygon
+from pushlab.errors import PushlabError, corrupt_file, missing_file
+from pushlab.geometry import Polygon
 
+SHAPE_FORMS = "box:WxL, polygon:X1,Y1,X2,Y2,... (m, object frame, in order around the outline) or a shape name"
 WHAT = "MIT push shapes.json: {'shapes': {name: [[x m, y m], ...]}}"
 
 
@@ -19,7 +20,7 @@ def read_shapes(path) -> dict[str, np.ndarray]:
     """Outline (N, 2) of each shape in its object frame (m), vertices in order, by name."""
     path = Path(path)
     if not path.is_file():
-        raise missing(path, WHAT)
+        raise missing_file(path, WHAT)
     try:
         doc = json.loads(path.read_text())
         shapes = doc["shapes"]
@@ -31,9 +32,9 @@ def read_shapes(path) -> dict[str, np.ndarray]:
             out[str(name)] = arr
     except (OSError, UnicodeDecodeError, json.JSONDecodeError, KeyError, TypeError, ValueError,
             AttributeError) as exc:
-        raise corrupt(path, WHAT, str(exc)) from None
+        raise corrupt_file(path, WHAT, str(exc)) from None
     if not out:
-        raise corrupt(path, WHAT, "no shapes")
+        raise corrupt_file(path, WHAT, "no shapes")
     return out
 
 
@@ -43,7 +44,7 @@ def default_shapes_file() -> Path:
     env = os.environ.get("PUSHLAB_SHAPES")
     if env:
         return Path(env)
-    return Path(__file__).resolve().parents[3].parent / "shared" / "data" / "mit-push" / "shapes.json"
+    return Path(__file__).resolve().parents[2].parent / "shared" / "data" / "mit-push" / "shapes.json"
 
 
 def named_shape(name: str, shapes_file=None) -> Polygon:
@@ -60,3 +61,28 @@ def named_shape(name: str, shapes_file=None) -> Polygon:
 def shape_polygon(name: str, outline: np.ndarray) -> Polygon:
     """The outline as a Polygon (its true boundary, convex or not)."""
     return Polygon(outline, name=name)
+
+
+def parse_shape(text: str, shapes_file=None) -> Polygon:
+    """Parse a shape argument: `box:WxL` (m, W along the object's x and L along its y),
+    `polygon:X1,Y1,X2,Y2,...` (object frame, m, in order around the outline) or NAME, one of the
+    MIT push dataset's outlines (rect1-3, tri1-3, ellip1-3, hex, butter) read from `shapes_file`
+    (default: `default_shapes_file()`)."""
+    kind, sep, rest = text.partition(":")
+    if kind == "box" and sep:
+        try:
+            width, length = (float(v) for v in rest.lower().split("x"))
+        except ValueError:
+            raise PushlabError(f"malformed box size {rest!r}: expected WxL in m, for example 0.10x0.15") from None
+        return Polygon.box(width, length)
+    if kind == "polygon" and sep:
+        try:
+            values = [float(v) for v in rest.split(",")]
+        except ValueError:
+            raise PushlabError(f"malformed polygon {rest!r}: expected X1,Y1,X2,Y2,... in m") from None
+        if len(values) < 6 or len(values) % 2:
+            raise PushlabError(f"malformed polygon {rest!r}: expected an even number (at least 6) of coordinates")
+        return Polygon(np.reshape(values, (-1, 2)), name=text)
+    if sep:
+        raise PushlabError(f"unknown shape {text!r}: expected {SHAPE_FORMS}")
+    return named_shape(text, shapes_file)

@@ -3,12 +3,19 @@ import math
 import numpy as np
 import pytest
 
-from pushlab.costs import distance_cost, get_cost, safety_cost
+from pushlab.control.stop_and_look import GOAL
 from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon, Pose
-from pushlab.loop import GOAL
 from pushlab.params import ParamPrior
-from pushlab.planner import REACH_MARGIN, BaselinePlanner, Planner, PlannerConfig, edge_pushes_to_world, far_edge
+from pushlab.planning.costs import distance_cost, get_cost, safety_cost
+from pushlab.planning.planner import (
+    REACH_MARGIN,
+    BaselinePlanner,
+    Planner,
+    PlannerConfig,
+    edge_pushes_to_world,
+    far_edge,
+)
 from pushlab.push import DEFAULT_TIP_RADIUS, DESCENT_BACK
 
 BOX = Polygon.box(0.10, 0.15)

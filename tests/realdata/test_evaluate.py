@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from pushlab.cli import main
-from pushlab.data import PushGroup
-from pushlab.evaluate import (
+from pushlab.realdata import PushGroup
+from pushlab.realdata.evaluate import (
     MIT_TIP_RADIUS,
     curve_subsets,
     default_params,
@@ -25,7 +25,7 @@ from pushlab.evaluate import (
     split,
 )
 
-DATA = Path(os.environ.get("PUSHLAB_MIT_PUSH", Path(__file__).resolve().parents[1] / ".." / "shared" / "data"
+DATA = Path(os.environ.get("PUSHLAB_MIT_PUSH", Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
                            / "mit-push"))
 needs_data = pytest.mark.skipif(not (DATA / "eval").is_dir(),
                                 reason=f"MIT push data not found at {DATA} (set PUSHLAB_MIT_PUSH)")
@@ -195,7 +195,7 @@ def test_text_table_and_fit_report_on_the_held_out_half(tmp_path, capsys):
 
 
 def test_mujoco_sample_is_seeded_sorted_and_capped():
-    from pushlab.evaluate import mujoco_sample
+    from pushlab.realdata.evaluate import mujoco_sample
 
     a = mujoco_sample(396, 50, 0, "abs/rect1/10")
     np.testing.assert_array_equal(a, mujoco_sample(396, 50, 0, "abs/rect1/10"))
@@ -206,7 +206,7 @@ def test_mujoco_sample_is_seeded_sorted_and_capped():
 
 def test_mujoco_replay_takes_boxes_only():
     from pushlab.errors import PushlabError
-    from pushlab.world.mit_replay import box_size_of
+    from pushlab.realdata.mit_replay import box_size_of
 
     assert box_size_of(SQUARE) == pytest.approx((0.09, 0.09))
     tri = np.array([[0.045, 0.045], [-0.1315, 0.045], [0.045, -0.08061]])
@@ -217,7 +217,7 @@ def test_mujoco_replay_takes_boxes_only():
 
 
 def test_mujoco_replay_of_a_centre_push_moves_the_box_straight_by_the_push_after_contact():
-    from pushlab.world.mit_replay import replay
+    from pushlab.realdata.mit_replay import replay
 
     # Tip 5 mm clear of the left face, 30 mm push through the centre: the box moves ~25 mm along x.
     start = [-0.045 - MIT_TIP_RADIUS - 0.005, 0.0]

@@ -9,10 +9,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pushlab.data import load_eval_dir, read_eval, read_shapes, read_trial, shape_polygon
-from pushlab.data.shapes import named_shape
 from pushlab.errors import PushlabError
 from pushlab.geometry import DISC_ORDER, Polygon
+from pushlab.realdata import load_eval_dir, read_eval, read_trial
+from pushlab.shapes import named_shape, read_shapes, shape_polygon
 
 DATA = Path(os.environ.get("PUSHLAB_MIT_PUSH", Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
                            / "mit-push"))

@@ -6,8 +6,8 @@ import matplotlib.image as mpimg
 import numpy as np
 import pytest
 
+from pushlab.experiments.log_figure import plot_demo
 from pushlab.geometry import Polygon
-from pushlab.plots import plot_demo
 
 BOX = Polygon.box(0.10, 0.15)
 

@@ -48,7 +48,6 @@ from functools import cached_property
 
 import numpy as np
 
-from pushlab.costs import get_cost
 from pushlab.errors import PushlabError
 from pushlab.estimation import BeliefSamples, run_up_starts
 from pushlab.geometry import Polygon, Pose, angle_difference, wrap_angle
@@ -56,6 +55,7 @@ from pushlab.models import PushModel, get_model
 from pushlab.models.base import expand
 from pushlab.models.contact import first_contact_distance
 from pushlab.params import ParamPrior, PhysicalParams
+from pushlab.planning.costs import get_cost
 from pushlab.push import APPROACH_CLEARANCE, DEFAULT_TIP_RADIUS, DESCENT_BACK, Push
 
 METHODS = ("sampling", "mean", "belief")

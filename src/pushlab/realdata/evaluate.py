@@ -11,7 +11,7 @@ not the centroid); torque from uniform pressure over the true outline, passed to
 models as tau = c / R (see `pushlab.params`; R the largest COF-to-vertex distance).
 mu_s and mass are irrelevant quasi-statically (they scale every force alike).
 
-`mujoco` (a predictor name beside the models): the MuJoCo world (`pushlab.world.mit_replay`)
+`mujoco` (a predictor name beside the models): the MuJoCo world (`pushlab.realdata.mit_replay`)
 on a seeded sample of `mujoco_sample` pushes per (surface, shape, speed), boxes (rect1-3) only;
 with it every predictor is reported on that same sample (other shapes are skipped). It is not
 fitted: physics defaults (pusher friction the files' mu) also under `fit`.
@@ -36,15 +36,15 @@ from dataclasses import dataclass
 import numpy as np
 from tqdm import tqdm
 
-from pushlab.data import PushGroup, load_eval_dir, read_shapes
-from pushlab.data.shapes import shape_polygon
 from pushlab.errors import PushlabError
-from pushlab.fitted import FIT_NAMES, model_reading_tau
 from pushlab.geometry import Polygon, to_object_frames, to_world_frames, wrap_angle
 from pushlab.models import MODEL_NAMES
 from pushlab.models.contact import nearest_boundary
+from pushlab.models.fitted import FIT_NAMES, model_reading_tau
 from pushlab.models.limit_surface import torque_ratio
 from pushlab.params import PhysicalParams
+from pushlab.realdata import PushGroup, load_eval_dir
+from pushlab.shapes import read_shapes, shape_polygon
 
 MIT_TIP_RADIUS = 0.00475  # m, the dataset's steel pusher
 DEFAULT_MU_S = 0.3  # box-table friction; drops out of quasi-static models
@@ -260,7 +260,7 @@ def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, p
     curve: dict[tuple, list] = {}  # (model, surface, vel, n) -> [pos arrays, ang arrays]
     rows, fits, moved = [], [], 0
     if use_mujoco:
-        from pushlab.world.mit_replay import box_size_of
+        from pushlab.realdata.mit_replay import box_size_of
 
         def _is_box(outline):
             try:
@@ -306,7 +306,7 @@ def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, p
             predictions[name] = predict(model, replay, values, test)
             bar.update(1)
         if use_mujoco:
-            from pushlab.world.mit_replay import replay as mujoco_replay
+            from pushlab.realdata.mit_replay import replay as mujoco_replay
 
             predictions[MUJOCO] = mujoco_replay(outlines[group.shape], group.init_pose[test], replay.starts[test],
                                                 replay.directions[test], replay.distances[test],
