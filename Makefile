@@ -12,10 +12,10 @@ export MUJOCO_GL ?= egl
 
 .PHONY: demo test lint bench clean
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml constraints.txt
 	python3 -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[test]'
+	$(PY) -m pip install -q -c constraints.txt -e '.[test]'
 	touch $(STAMP)
 
 demo: $(STAMP)
@@ -24,8 +24,9 @@ demo: $(STAMP)
 lint: $(STAMP)
 	$(VENV)/bin/ruff check src tests benchmarks
 
+# Every core (pytest-xdist), the 15 slowest tests listed at the end.
 test: lint
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n auto --durations=15
 
 bench: $(STAMP)
 	$(VENV)/bin/pushlab bench
