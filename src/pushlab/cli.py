@@ -1,7 +1,9 @@
 """The `pushlab` command: one sub-command per module in `pushlab.commands`.
 
 Each command module defines HELP, `add_arguments(parser)` and `run(args) -> int`.
-Bad input (a PushlabError) prints one line on stderr and exits 2; `--help` shows every default.
+Bad input (a PushlabError) prints one line on stderr and exits 2; a fault that stopped a run part-way (a
+PushlabFault: the store gone, the disk full) prints one line naming what is kept and exits 3; `--help` shows
+every default.
 """
 
 from __future__ import annotations
@@ -12,7 +14,7 @@ import re
 import sys
 from importlib.metadata import version
 
-from pushlab.errors import PushlabError
+from pushlab.errors import EXIT_BAD_INPUT, EXIT_FAULT, PushlabError, PushlabFault
 
 COMMANDS = ("demo", "predict", "campaign", "report", "evaluate", "fit", "bench")
 
@@ -24,7 +26,7 @@ class _Parser(argparse.ArgumentParser):
 
     def error(self, message):  # one line, exit 2, as for every other bad input
         print(f"pushlab: error: {message}", file=sys.stderr)
-        raise SystemExit(2)
+        raise SystemExit(EXIT_BAD_INPUT)
 
 
 class _DefaultsFormatter(argparse.HelpFormatter):
@@ -74,7 +76,10 @@ def main(argv: list[str] | None = None) -> int:
         return int(args.run(args) or 0)
     except PushlabError as exc:
         print(f"pushlab {args.command}: error: {exc}", file=sys.stderr)
-        return 2
+        return EXIT_BAD_INPUT
+    except PushlabFault as exc:
+        print(f"pushlab {args.command}: fault: {exc}", file=sys.stderr)
+        return EXIT_FAULT
     except KeyboardInterrupt:  # Ctrl-C: one line, no traceback (campaign says more: what is stored)
         print(f"\npushlab {args.command}: interrupted", file=sys.stderr)
         return 130

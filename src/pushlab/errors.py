@@ -1,13 +1,21 @@
-"""The one exception type the command line turns into a single line and exit code 2, and the wording of
-unreadable data files."""
+"""The exception types the command line turns into a single line (PushlabError: exit 2, PushlabFault: exit 3),
+and the wording of unreadable data files."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
+EXIT_BAD_INPUT = 2  # a PushlabError: nothing was run or written
+EXIT_FAULT = 3  # a PushlabFault: a run stopped part-way; the message names what is kept
+
 
 class PushlabError(ValueError):
     """Bad input: the message names the value and what is allowed."""
+
+
+class PushlabFault(RuntimeError):
+    """A fault that stopped a run part-way (the store gone, the disk full): the message names what was
+    lost, what is kept and how to go on."""
 
 
 def missing_file(path: Path, what: str) -> PushlabError:

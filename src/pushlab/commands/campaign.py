@@ -12,7 +12,7 @@ from pathlib import Path
 
 from pushlab.commands.loop_args import add_loop_arguments
 from pushlab.commands.shape_args import add_shape_arguments
-from pushlab.errors import PushlabError
+from pushlab.errors import PushlabError, PushlabFault
 from pushlab.experiments.config import (
     COSTS,
     DEFAULT_METHODS,
@@ -31,7 +31,7 @@ from pushlab.experiments.config import (
     resolve_shape,
 )
 from pushlab.experiments.runner import run_campaign
-from pushlab.experiments.store import ResultStore
+from pushlab.experiments.store import ResultStore, StoreFault
 from pushlab.experiments.worlds import check_cells_buildable
 from pushlab.models.fitted import read_fitted_for
 from pushlab.models.threads import parse_threads
@@ -130,6 +130,20 @@ def _goal(args) -> tuple[float, float, float]:
 
 
 
+def resume_command(argv: list[str], out: Path) -> str:
+    """The command that continues the campaign typed as `argv` from the store at `out`."""
+    given, i = [], 0
+    while i < len(argv):
+        token = argv[i]
+        if token == "--out" and i + 1 < len(argv):
+            given += ["--out", str(out)]
+            i += 2
+            continue
+        given.append(f"--out={out}" if token.startswith("--out=") else token)
+        i += 1
+    return shlex.join(["pushlab", *given] + ([] if "--resume" in given else ["--resume"]))
+
+
 def run(args) -> int:
     config = config_from_args(args)
     workers = _int(args.workers, "--workers", 1, MAX_WORKERS) if args.workers is not None else (os.cpu_count() or 1)
@@ -147,10 +161,13 @@ def run(args) -> int:
         wall = time.perf_counter() - t0
     except KeyboardInterrupt:
         stored = len(store.done_keys())
-        resume = shlex.join(["pushlab", *argv] + ([] if "--resume" in argv else ["--resume"]))
         print(f"pushlab campaign: interrupted; {stored} of {len(config.trials_list())} trials are stored in "
-              f"{str(out)!r}. Continue with: {resume}", file=sys.stderr)
+              f"{str(out)!r}. Continue with: {resume_command(argv, out)}", file=sys.stderr)
         return 130
+    except StoreFault as fault:
+        hint = f"; continue with: {resume_command(argv, fault.kept)}" if fault.kept is not None else \
+            "; run the campaign again"
+        raise PushlabFault(f"{fault} ({len(config.trials_list())} in the campaign){hint}") from None
     except PushlabError:
         if fresh and not store.done_keys():  # a refused run leaves no store behind
             store.close()

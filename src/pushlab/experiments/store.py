@@ -10,6 +10,15 @@ after kill -9 is never refused. The writer runs in WAL mode and turns the file
 back into a plain rollback-journal database when it closes, so a finished store
 is one file that `ResultStore.open` reads without write access (even in a
 read-only folder).
+
+Nothing is lost silently: every write is checked, and after every write the
+writer checks that the file at the store's path is still the one it opened.
+A store deleted, replaced or moved while the campaign runs stops it with a
+StoreFault (exit 3) naming what is kept: a moved store keeps its trials where
+it went; a deleted or replaced one is rescued, from the still-open file, into a
+new file beside it (or in the working folder when its folder went too). A full
+disk or any other failed write stops it at once, the trials stored before it
+intact.
 """
 
 from __future__ import annotations
@@ -22,7 +31,7 @@ import sqlite3
 from pathlib import Path
 from urllib.parse import quote
 
-from pushlab.errors import PushlabError
+from pushlab.errors import PushlabError, PushlabFault
 from pushlab.outputs import check_output_file
 
 # What every stored result holds (see `pushlab.experiments.trial.run_trial`) and its record.
@@ -69,6 +78,16 @@ def _connect_readonly(path: Path) -> sqlite3.Connection:
     return conn
 
 
+class StoreFault(PushlabFault):
+    """The store could not take a trial (gone, moved, replaced, the disk full, a failed write).
+
+    `stored` trials are kept at `kept` (None when none could be kept); the message says what happened."""
+
+    def __init__(self, message: str, stored: int, kept: Path | None):
+        super().__init__(message)
+        self.stored, self.kept = stored, kept
+
+
 class ResultStore:
     """Open with `ResultStore.create(path, resume)` to run a campaign or `ResultStore.open(path)` to read."""
 
@@ -76,6 +95,7 @@ class ResultStore:
         self.conn = conn
         self.path = path
         self._lock_fd = lock_fd
+        self._identity = _identity(os.fstat(lock_fd)) if lock_fd is not None else None
 
     @classmethod
     def create(cls, path, resume: bool) -> ResultStore:
@@ -119,8 +139,11 @@ class ResultStore:
         return cls(_connect_readonly(path), path)
 
     def set_meta(self, key: str, value) -> None:
-        with self.conn:
-            self.conn.execute("INSERT OR REPLACE INTO meta VALUES (?, ?)", (key, json.dumps(value)))
+        try:
+            with self.conn:
+                self.conn.execute("INSERT OR REPLACE INTO meta VALUES (?, ?)", (key, json.dumps(value)))
+        except sqlite3.Error as exc:
+            raise self._write_fault(exc) from None
 
     def meta(self) -> dict:
         try:
@@ -143,21 +166,90 @@ class ResultStore:
         self.set_meta("campaign", given)
 
     def add_cells(self, cells) -> None:
-        with self.conn:
-            self.conn.executemany("INSERT OR IGNORE INTO cells VALUES (?, ?)",
-                                  [(c.hash, json.dumps(c.to_dict(), sort_keys=True)) for c in cells])
+        try:
+            with self.conn:
+                self.conn.executemany("INSERT OR IGNORE INTO cells VALUES (?, ?)",
+                                      [(c.hash, json.dumps(c.to_dict(), sort_keys=True)) for c in cells])
+        except sqlite3.Error as exc:
+            raise self._write_fault(exc) from None
 
     def done_keys(self) -> set[tuple[str, int]]:
         return {(h, int(i)) for h, i in self._rows("SELECT cell_hash, trial_index FROM trials")}
 
     def write_trial(self, result: dict) -> bool:
-        """Write one finished trial in one transaction; False when its key was already there."""
-        with self.conn:
-            cur = self.conn.execute(
-                "INSERT OR IGNORE INTO trials (cell_hash, trial_index, seed, result, wall_s) VALUES (?, ?, ?, ?, ?)",
-                (result["cell_hash"], int(result["trial_index"]), json.dumps(result["seed"]),
-                 json.dumps(result, default=float), float(result["wall_s"])))
+        """Write one finished trial in one transaction; False when its key was already there.
+
+        Raises StoreFault when the write fails (the disk full, an I/O error) or when the store's file is no
+        longer at its path (deleted, replaced, moved), checked before and after the write."""
+        self.check_in_place()
+        try:
+            with self.conn:
+                cur = self.conn.execute(
+                    "INSERT OR IGNORE INTO trials (cell_hash, trial_index, seed, result, wall_s) "
+                    "VALUES (?, ?, ?, ?, ?)",
+                    (result["cell_hash"], int(result["trial_index"]), json.dumps(result["seed"]),
+                     json.dumps(result, default=float), float(result["wall_s"])))
+        except sqlite3.Error as exc:
+            raise self._write_fault(exc) from None
+        self.check_in_place()
         return cur.rowcount == 1
+
+    def stored_count(self) -> int:
+        """How many trials the open file holds (readable even when the disk is full or the path is gone)."""
+        return int(self.conn.execute("SELECT count(*) FROM trials").fetchone()[0])
+
+    def check_in_place(self) -> None:
+        """Raise StoreFault unless the file at the store's path is the one this writer opened."""
+        if self._identity is None:
+            return
+        try:
+            now = _identity(os.stat(self.path))
+        except OSError:
+            now = None
+        if now == self._identity:
+            return
+        stored = self.stored_count()
+        linked = os.fstat(self._lock_fd).st_nlink > 0
+        where = _fd_path(self._lock_fd) if linked else None
+        if where is not None and where != self.path.resolve():  # moved (or its folder renamed): kept where it is
+            raise StoreFault(f"the store {str(self.path)!r} was moved to {str(where)!r} while the campaign ran; "
+                             f"its {stored} trials are kept there", stored, where)
+        what = "deleted" if now is None else "replaced by another file"
+        rescue = self._rescue()
+        if rescue is None:
+            raise StoreFault(f"the store {str(self.path)!r} was {what} while the campaign ran and could not be "
+                             f"rescued: its {stored} trials are lost", 0, None)
+        raise StoreFault(f"the store {str(self.path)!r} was {what} while the campaign ran; its {stored} trials "
+                         f"are rescued to {str(rescue)!r}", stored, rescue)
+
+    def _write_fault(self, exc: sqlite3.Error) -> StoreFault:
+        stored = self.stored_count()
+        if getattr(exc, "sqlite_errorcode", None) == sqlite3.SQLITE_FULL:
+            why = "the disk is full"
+        else:
+            why = f"a write failed ({exc})"
+        return StoreFault(f"{why}: the campaign stopped; the {stored} trials stored before it are kept in "
+                          f"{str(self.path)!r}", stored, self.path)
+
+    def _rescue(self) -> Path | None:
+        """Copy the open (unlinked) database into a new file beside the old path, else in the working folder."""
+        folder = self.path.parent if self.path.parent.is_dir() else Path.cwd()
+        for n in range(1000):
+            target = folder / f"{self.path.stem}.rescued{'' if n == 0 else f'-{n}'}{self.path.suffix}"
+            if not target.exists():
+                break
+        else:
+            return None
+        try:
+            dest = sqlite3.connect(str(target))
+            try:
+                self.conn.backup(dest)
+            finally:
+                dest.close()
+        except (sqlite3.Error, OSError):
+            target.unlink(missing_ok=True)
+            return None
+        return target
 
     def cells(self) -> dict[str, dict]:
         try:
@@ -198,6 +290,18 @@ class ResultStore:
         if self._lock_fd is not None:
             os.close(self._lock_fd)
             self._lock_fd = None
+
+
+def _identity(st: os.stat_result) -> tuple[int, int]:
+    return st.st_dev, st.st_ino
+
+
+def _fd_path(fd: int) -> Path | None:
+    """Where an open file is now (Linux /proc), or None when that cannot be told."""
+    try:
+        return Path(os.readlink(f"/proc/self/fd/{fd}"))
+    except OSError:
+        return None
 
 
 def _lock(path: Path, conn: sqlite3.Connection) -> int:
