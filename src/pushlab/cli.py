@@ -67,9 +67,26 @@ def _attach_negative_values(argv: list[str]) -> list[str]:
     return out
 
 
+def _empty_value(argv: list[str]) -> str | None:
+    """The option (or argument) given an empty value, if any: an empty string never silently means the default."""
+    for i, token in enumerate(argv):
+        name, eq, value = token.partition("=")
+        if token.startswith("--") and eq and not value.strip():
+            return name
+        if not token.strip():
+            previous = argv[i - 1] if i > 0 else ""
+            return previous if previous.startswith("--") else f"argument {i + 1}"
+    return None
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     command = argv[0] if argv and argv[0] in COMMANDS else None
+    empty = _empty_value(argv)
+    if empty is not None:
+        print(f"pushlab{' ' + command if command else ''}: error: {empty} is empty: give a value (or leave the "
+              "option out for its default)", file=sys.stderr)
+        return EXIT_BAD_INPUT
     args = build_parser(command).parse_args(_attach_negative_values(argv))
     args.argv = list(argv)  # as typed, for messages that repeat the command (campaign's --resume hint)
     try:

@@ -3,6 +3,8 @@ Each stops the campaign with one line and exit 3 naming what is kept and the com
 
 from __future__ import annotations
 
+import errno
+import os
 import shutil
 from pathlib import Path
 
@@ -119,3 +121,22 @@ def test_every_write_is_checked(tmp_path):
             store.set_meta("campaign", {"x": "y" * 10_000})
     finally:
         store.close()
+
+
+def test_a_report_that_cannot_finish_removes_what_it_wrote(small_store, tmp_path, capsys, monkeypatch):
+    from matplotlib.figure import Figure
+
+    savefig, calls = Figure.savefig, []
+
+    def fills_the_disk(self, *args, **kwargs):  # the third figure meets a full disk
+        calls.append(1)
+        if len(calls) == 3:
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        return savefig(self, *args, **kwargs)
+
+    monkeypatch.setattr(Figure, "savefig", fills_the_disk)
+    out = tmp_path / "report"
+    assert run_cli("report", str(small_store), "--out", str(out)) == 3
+    line = _fault_line(capsys)
+    assert "No space left on device; nothing of it was left behind" in line, line
+    assert not out.exists() and len(calls) == 3

@@ -25,7 +25,7 @@ from pushlab.experiments.log_figure import plot_demo
 from pushlab.experiments.trial import start_pose
 from pushlab.geometry import Pose, pose_distance
 from pushlab.models.fitted import read_fitted_for
-from pushlab.outputs import check_output_folder
+from pushlab.outputs import check_output_folder, staged_folder
 from pushlab.params import ParamPrior
 from pushlab.planning.planner import LOOKAHEADS, Planner, PlannerConfig
 from pushlab.planning.planner import METHODS as PLANNER_METHODS
@@ -33,7 +33,7 @@ from pushlab.planning.prior import planning_prior_and_model
 from pushlab.push import check_calibration_offset
 from pushlab.shapes import parse_shape
 from pushlab.world.arm.safety import ArmSafetyFilter
-from pushlab.world.materials import MATERIALS
+from pushlab.world.materials import MATERIALS, get_material
 from pushlab.world.world import World, video_available
 
 HELP = "Run one experiment (thesis Chapter 4) in the MuJoCo world and draw its log."
@@ -88,8 +88,11 @@ def run(args) -> int:
         raise PushlabError("--arm-safe needs --pusher panda: the kinematic tip has no arm to check")
     calibration = check_calibration_offset(parse_cof_offset(args.calibration_offset or "0,0", "--calibration-offset"))
     model = planning_model(args.model, args.estimator)
-    fitted = read_fitted_for(args.params, [args.shape or DEFAULT_SHAPE]) if args.params else None
-    out = check_output_folder(args.out)  # before the experiment, not after it
+    fitted = read_fitted_for(args.params, [args.shape]) if args.params else None
+    shape = parse_shape(args.shape, args.shapes_file)
+    goal = parse_goal(GOAL_TEXT if args.goal is None else args.goal)
+    get_material(args.material)
+    out = check_output_folder(args.out)  # before the experiment, not after it; created only to write
     can_render, render_note = video_available()
     video = args.video and can_render
     if args.video and not can_render:
@@ -97,8 +100,6 @@ def run(args) -> int:
     root = np.random.SeedSequence(args.seed)
     start_seq, plan_seq, world_seq, filter_seq = root.spawn(4)
     start = start_pose(np.random.default_rng(start_seq))
-    shape = parse_shape(args.shape or DEFAULT_SHAPE, args.shapes_file)
-    goal = parse_goal(args.goal or GOAL_TEXT)
     world = World(material=args.material, seed=int(world_seq.generate_state(1)[0]), start_pose=start,
                   perception="laser", actuation_noise=True, pusher=args.pusher, video=video, goal_marker=goal,
                   calibration_offset=calibration, shape=shape)
@@ -119,17 +120,19 @@ def run(args) -> int:
     order = world.shape.symmetry_order
     record = run_experiment(world, planner, goal, mean_params=prior.mean(), estimator=estimator,
                             on_push=lambda i, rec: _print_row(i, rec, goal, order), state_model=planning)
-    out.mkdir(parents=True, exist_ok=True)
     result = record.to_dict()
-    (out / "experiment.json").write_text(json.dumps(result, indent=1))
     verdict = "reached the goal" if record.reached else f"stopped ({record.fault or 'push limit'})"
-    plot_demo(result, world.shape, out / "experiment.png",
-              title=f"{args.material} box, {args.pusher}, seed {args.seed}: {verdict} after {len(record.pushes)} "
-                    f"pushes (distance to the goal: {'believed' if estimator else 'perceived'} "
-                    f"{record.final_perceived_distance:.3f}, "
-                    f"true {record.final_true_distance:.3f})",
-              views=(start_view, world.render_top()) if can_render else None,
-              note=f"No rendered view: {render_note}.")
+    with staged_folder(out) as stage:  # all the files or none
+        (stage / "experiment.json").write_text(json.dumps(result, indent=1))
+        plot_demo(result, world.shape, stage / "experiment.png",
+                  title=f"{args.material} box, {args.pusher}, seed {args.seed}: {verdict} after "
+                        f"{len(record.pushes)} pushes (distance to the goal: "
+                        f"{'believed' if estimator else 'perceived'} {record.final_perceived_distance:.3f}, "
+                        f"true {record.final_true_distance:.3f})",
+                  views=(start_view, world.render_top()) if can_render else None,
+                  note=f"No rendered view: {render_note}.")
+        if video:
+            world.save_gif(stage / "experiment.gif")
     print(f"{verdict} after {len(record.pushes)} pushes ({record.termination_rule}): estimated distance "
           f"{record.final_perceived_distance:.3f}, true distance {record.final_true_distance:.3f}")
     if estimator is not None:
@@ -137,6 +140,5 @@ def run(args) -> int:
         print("final belief: " + ", ".join(f"{k} {v:.3f}" for k, v in b.items()))
     print(f"wrote {out / 'experiment.json'} and {out / 'experiment.png'}")
     if video:
-        world.save_gif(out / "experiment.gif")
         print(f"wrote {out / 'experiment.gif'}")
     return 0

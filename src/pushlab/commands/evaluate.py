@@ -7,6 +7,7 @@ import sys
 
 from pushlab.errors import PushlabError
 from pushlab.models import MODEL_NAMES
+from pushlab.outputs import check_output_file, write_atomically
 
 DEFAULT_MUJOCO_SAMPLE = 50  # = realdata.evaluate.DEFAULT_MUJOCO_SAMPLE (not imported: keeps the CLI start light)
 
@@ -34,12 +35,14 @@ def add_arguments(p) -> None:
 def run(args) -> int:
     from pushlab.realdata.evaluate import EVAL_MODELS, evaluate, format_table
 
-    if args.figure and not args.fit:
+    if args.figure is not None and not args.fit:
         raise PushlabError("--figure draws the learning curve of --fit: add --fit")
     if args.seed < 0:
         raise PushlabError(f"--seed must be an integer >= 0, got {args.seed}")
     if args.mujoco_sample < 1:
         raise PushlabError(f"--mujoco-sample must be at least 1, got {args.mujoco_sample}")
+    if args.figure is not None:
+        check_output_file(args.figure, "--figure", suffix=".png")  # before the work, not after it
     allowed = (*EVAL_MODELS, "mujoco")
     if args.model == "all":
         models = list(EVAL_MODELS)
@@ -52,7 +55,8 @@ def run(args) -> int:
     if args.figure:
         from pushlab.realdata.learning_curve import plot_learning_curve
 
-        plot_learning_curve(result, args.figure)
+        with write_atomically(args.figure) as temp:
+            plot_learning_curve(result, temp)
     if args.json:
         json.dump(result, sys.stdout)
         print()

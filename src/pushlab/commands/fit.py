@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
-from pushlab.errors import PushlabError
 from pushlab.models import MODEL_NAMES
+from pushlab.outputs import check_output_file, write_text_atomically
 from pushlab.realdata.fit import DEFAULT_TRAIN_PUSHES
 
 HELP = "Fit one object's push model (pusher friction, torque ratio, centre of friction) to real pushes."
@@ -30,11 +29,9 @@ def add_arguments(p) -> None:
 def run(args) -> int:
     from pushlab.realdata.fit import fit_object
 
-    out = Path(args.out)
-    if not out.parent.is_dir():
-        raise PushlabError(f"--out {args.out}: the folder {out.parent} does not exist")
+    out = check_output_file(args.out, suffix=".json")  # before the fit, not after it
     doc = fit_object(args.data, args.shape, args.model, args.pushes, args.surface, args.vel, args.seed)
-    out.write_text(json.dumps(doc, indent=1) + "\n")
+    write_text_atomically(out, json.dumps(doc, indent=1) + "\n")
     if args.json:
         print(json.dumps(doc))
     else:

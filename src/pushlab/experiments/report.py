@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import base64
 import html
+from pathlib import Path
 
 from pushlab.errors import PushlabError
 from pushlab.experiments import belief_report as br
@@ -17,7 +18,7 @@ from pushlab.experiments import tables as tb
 from pushlab.experiments import thesis_numbers as tn
 from pushlab.experiments.figures import all_figures
 from pushlab.experiments.store import ResultStore
-from pushlab.outputs import check_output_folder
+from pushlab.outputs import check_output_folder, staged_folder
 
 SPREAD_NOTE = ("Our ± is one sample standard deviation; the thesis's ± values are as printed "
                "(they look like variances, not standard deviations).")
@@ -162,8 +163,15 @@ def write_report(store_path, out_dir) -> dict:
     """Write report.md, report.html and figures/*.png into `out_dir`; returns the built data."""
     data = build(store_path)  # a refused store creates nothing
     out = check_output_folder(out_dir)
+    with staged_folder(out) as stage:  # a report that cannot finish leaves nothing of it behind
+        figures = _write_files(data, stage)
+    data["figures"] = [(caption, out / path.relative_to(stage)) for caption, path in figures]
+    return data
+
+
+def _write_files(data: dict, out: Path) -> list[tuple[str, Path]]:
+    """Write report.md, report.html and figures/*.png into `out`; returns the figures (caption, path)."""
     figdir = out / "figures"
-    out.mkdir(parents=True, exist_ok=True)
     figures = all_figures(data["trials"], figdir)
     belief_fig = br.posterior_figure(data["trials"], figdir)
     if belief_fig is not None:
@@ -206,5 +214,4 @@ def write_report(store_path, out_dir) -> dict:
     h.append("</body></html>")
     (out / "report.md").write_text("\n".join(md) + "\n", encoding="utf-8")
     (out / "report.html").write_text("\n".join(h) + "\n", encoding="utf-8")
-    data["figures"] = figures
-    return data
+    return figures
