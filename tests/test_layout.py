@@ -2,7 +2,7 @@
 floor or below, and no two modules import each other, however indirectly.
 
 Floors, lowest first (a package's modules share its floor; `pushlab.x.y` belongs to `x`):
-the vocabulary (errors, outputs, geometry, params, push, shapes), models, perception, world,
+the vocabulary (errors, limits, outputs, geometry, params, push, shapes), models, perception, world,
 estimation, planning, control and realdata, experiments, and the front ends (commands, cli, gym).
 Within a floor, modules may import each other as long as no cycle forms.
 """
@@ -15,7 +15,7 @@ import pytest
 SRC = Path(__file__).resolve().parents[1] / "src" / "pushlab"
 
 FLOORS = [
-    {"__init__", "errors", "outputs"},
+    {"__init__", "errors", "limits", "outputs"},
     {"geometry", "params", "push", "shapes"},
     {"models"},
     {"perception"},

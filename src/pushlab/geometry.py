@@ -17,6 +17,7 @@ import numpy as np
 import shapely
 
 from pushlab.errors import PushlabError
+from pushlab.limits import MAX_VERTICES, check_count, real_array
 
 # 4.3.2: a rotation of 5 degrees counts as much as 1 cm of translation.
 ANGLE_WEIGHT_M_PER_RAD = 0.01 * 180.0 / 5.0 / math.pi
@@ -25,7 +26,7 @@ ANGLE_WEIGHT_M_PER_RAD = 0.01 * 180.0 / 5.0 / math.pi
 DISC_ORDER = 16
 MAX_SYMMETRY_ORDER = 128
 SYMMETRY_TOLERANCE = 1e-3  # symmetric difference under this fraction of the area counts as the same outline
-MIN_AREA = 1e-6  # m^2 (1 cm^2): smaller outlines are degenerate
+MIN_AREA = 1e-4  # m^2 (1 cm^2): smaller outlines are degenerate
 
 
 def _wrap(angle, period):
@@ -134,10 +135,11 @@ class Polygon:
     """
 
     def __init__(self, vertices, name: str = "polygon"):
-        given = np.asarray(vertices, dtype=float)
+        given = real_array(vertices, f"{name}: polygon vertices")
         if given.ndim != 2 or given.shape[1] != 2 or not np.all(np.isfinite(given)):
             raise PushlabError(f"{name}: polygon vertices must be a finite (N, 2) array, got shape {given.shape}")
-        verts = _dedupe(given)
+        check_count(len(given), f"{name}: the number of vertices", 0, MAX_VERTICES)
+        verts = _dedupe(given) if len(given) else given
         if len(verts) < 3:
             raise PushlabError(f"{name}: a polygon needs at least 3 distinct vertices, got {len(verts)}")
         poly = shapely.Polygon(verts)

@@ -16,6 +16,7 @@ from dataclasses import dataclass, fields, replace
 import numpy as np
 
 from pushlab.errors import PushlabError
+from pushlab.limits import MAX_SAMPLES, check_count, check_rng, real_array
 
 GRAVITY = 9.81  # m/s^2
 
@@ -72,12 +73,12 @@ class PhysicalParams:
 
     def __post_init__(self):
         for name, low, high, allowed in _BOUNDS:
-            value = np.asarray(getattr(self, name), float)
+            value = real_array(getattr(self, name), name)
             bad = ~np.isfinite(value) | (value < low) | (value > high) | ((value <= 0) if name == "mass" else False)
             if np.any(bad):
                 raise PushlabError(f"{name} must be {allowed}, got {_shown(value, bad)}")
         for name in ("cof_x", "cof_y"):
-            value = np.asarray(getattr(self, name), float)
+            value = real_array(getattr(self, name), name)
             if not np.all(np.isfinite(value)):
                 raise PushlabError(f"{name} must be a finite number of m, got {_shown(value, ~np.isfinite(value))}")
 
@@ -181,7 +182,9 @@ class ParamPrior:
         return PhysicalParams(**{n: 0.5 * (getattr(self.low, n) + getattr(self.high, n)) for n in PARAM_NAMES})
 
     def sample(self, rng: np.random.Generator, n: int, fixed: tuple[str, ...] = ()) -> PhysicalParams:
-        """Draw n parameter sets (arrays of shape (n,)); names in `fixed` stay at the mean."""
+        """Draw n parameter sets (arrays of shape (n,)), n in [1, MAX_SAMPLES]; names in `fixed` stay at the mean."""
+        check_rng(rng)
+        n = check_count(n, "the number of parameter samples n", 1, MAX_SAMPLES)
         out = {}
         for name in PARAM_NAMES:
             lo, hi = float(getattr(self.low, name)), float(getattr(self.high, name))

@@ -16,7 +16,7 @@ oblique to the edge than the push, G outruns the tip (3 of 17,577 of these pushe
 import numpy as np
 import pytest
 
-from pushlab.geometry import Polygon, convex_hull, wrap_angle
+from pushlab.geometry import MIN_AREA, Polygon, convex_hull, wrap_angle
 from pushlab.models.thesis import ThesisModel
 from pushlab.params import PhysicalParams
 
@@ -32,7 +32,7 @@ def _batches(seed: int, tip_radius: float):
     rng = np.random.default_rng(seed)
     for _ in range(SHAPES):
         hull = np.zeros((3, 2))
-        while _area(hull) < 1e-5:  # no sliver: outlines need an area
+        while _area(hull) < MIN_AREA:  # no sliver: outlines need an area (1 cm^2)
             k = rng.integers(3, 8)
             ang, rad = np.sort(rng.uniform(0, 2 * np.pi, k)), rng.uniform(0.01, 0.04, k)
             hull = convex_hull(np.stack([rad * np.cos(ang), rad * np.sin(ang)], 1))

@@ -33,6 +33,7 @@ from pushlab.experiments.config import (
 from pushlab.experiments.runner import run_campaign
 from pushlab.experiments.store import ResultStore, StoreFault
 from pushlab.experiments.worlds import check_cells_buildable
+from pushlab.limits import MAX_EPISODE_PUSHES, MAX_SAMPLES
 from pushlab.models.fitted import read_fitted_for
 from pushlab.models.threads import parse_threads
 from pushlab.planning.planner import LOOKAHEADS
@@ -78,7 +79,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 # Upper bounds: a campaign's trial list, each planning batch and the worker pool are sized by these.
-MAX_TRIALS, MAX_SAMPLES, MAX_PUSHES, MAX_WORKERS = 10_000, 10_000, 1_000, 256
+MAX_TRIALS, MAX_WORKERS = 10_000, 256
 
 
 def _int(text: str, what: str, low: int, high: int | None = None) -> int:
@@ -109,7 +110,7 @@ def config_from_args(args) -> CampaignConfig:
         world=args.world,
         perception=args.perception,
         samples=_int(args.samples, "--samples", 1, MAX_SAMPLES),
-        max_pushes=_int(args.max_pushes, "--max-pushes", 1, MAX_PUSHES),
+        max_pushes=_int(args.max_pushes, "--max-pushes", 1, MAX_EPISODE_PUSHES),
         calibration_offsets=calibration,
         model=planning_model(args.model, args.estimator),
         estimator=args.estimator,

@@ -6,6 +6,7 @@ import json
 import sys
 
 from pushlab.errors import PushlabError
+from pushlab.limits import MAX_MUJOCO_PUSHES, check_count
 from pushlab.models import MODEL_NAMES
 from pushlab.outputs import check_output_file, write_atomically
 
@@ -22,8 +23,8 @@ def add_arguments(p) -> None:
                         "sample of the box pushes), a comma-separated list of them, or all (default: the models "
                         "and limit-surface-exact, not mujoco)")
     p.add_argument("--mujoco-sample", type=int, default=DEFAULT_MUJOCO_SAMPLE,
-                   help=f"pushes per shape and speed simulated with --model mujoco (seeded; default "
-                        f"{DEFAULT_MUJOCO_SAMPLE})")
+                   help=f"pushes per shape and speed simulated with --model mujoco (seeded; 1 to "
+                        f"{MAX_MUJOCO_PUSHES}; default {DEFAULT_MUJOCO_SAMPLE})")
     p.add_argument("--fit", action="store_true",
                    help="fit pusher friction, torque ratio and centre of friction per shape and speed on a seeded "
                         "half of the pushes, report on the other half, with a learning curve (10-200 pushes)")
@@ -39,8 +40,7 @@ def run(args) -> int:
         raise PushlabError("--figure draws the learning curve of --fit: add --fit")
     if args.seed < 0:
         raise PushlabError(f"--seed must be an integer >= 0, got {args.seed}")
-    if args.mujoco_sample < 1:
-        raise PushlabError(f"--mujoco-sample must be at least 1, got {args.mujoco_sample}")
+    check_count(args.mujoco_sample, "--mujoco-sample", 1, MAX_MUJOCO_PUSHES)
     if args.figure is not None:
         check_output_file(args.figure, "--figure", suffix=".png")  # before the work, not after it
     allowed = (*EVAL_MODELS, "mujoco")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+from pushlab.limits import MAX_TRAIN_PUSHES, check_count
 from pushlab.models import MODEL_NAMES
 from pushlab.outputs import check_output_file, write_text_atomically
 from pushlab.realdata.fit import DEFAULT_TRAIN_PUSHES
@@ -17,7 +18,8 @@ def add_arguments(p) -> None:
     p.add_argument("--model", default="limit-surface",
                    help=f"one of {', '.join(MODEL_NAMES)} (default limit-surface)")
     p.add_argument("--pushes", type=int, default=DEFAULT_TRAIN_PUSHES,
-                   help=f"training pushes, a seeded choice of the group's (default {DEFAULT_TRAIN_PUSHES}); "
+                   help=f"training pushes, a seeded choice of the group's, 1 to {MAX_TRAIN_PUSHES} "
+                        f"(default {DEFAULT_TRAIN_PUSHES}); "
                         "the rest measure fit_error")
     p.add_argument("--surface", help="the surface (default: the only one in the data)")
     p.add_argument("--vel", type=int, default=10, help="push speed in mm/s (default 10)")
@@ -29,6 +31,7 @@ def add_arguments(p) -> None:
 def run(args) -> int:
     from pushlab.realdata.fit import fit_object
 
+    check_count(args.pushes, "--pushes", 1, MAX_TRAIN_PUSHES)
     out = check_output_file(args.out, suffix=".json")  # before the fit, not after it
     doc = fit_object(args.data, args.shape, args.model, args.pushes, args.surface, args.vel, args.seed)
     write_text_atomically(out, json.dumps(doc, indent=1) + "\n")

@@ -51,9 +51,10 @@ def run(args) -> int:
         raise PushlabError(f"--tip-radius must be a finite number >= 0 m, got {args.tip_radius}")
     prior = ParamPrior.for_shape(shape)
     if args.params.endswith(".json"):  # a fitted object: its parameters as the fit read them
-        from pushlab.models.fitted import fitted_params, model_reading_tau
+        from pushlab.models.fitted import model_reading_tau, read_fitted_for
 
-        model, params = model_reading_tau(args.model), fitted_params(args.params, prior.mean())
+        fitted = read_fitted_for(args.params, [args.shape])  # another shape's fit is refused, as in demo
+        model, params = model_reading_tau(args.model), prior.mean().with_values(**fitted)
     else:
         params = parse_params(args.params, prior)
     final, modes = predict(model, shape, pose, push, params, args.tip_radius)

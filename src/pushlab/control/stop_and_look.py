@@ -17,12 +17,16 @@ P(pose distance to the goal < tolerance) >= the filter's `stop_probability`
 
 from __future__ import annotations
 
+import math
+import numbers
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from typing import Protocol
 
+from pushlab.errors import PushlabError
 from pushlab.estimation import ParticleFilter
 from pushlab.geometry import Polygon, Pose, pose_distance
+from pushlab.limits import MAX_EPISODE_PUSHES, check_count
 from pushlab.models import PushModel, get_model, predict
 from pushlab.params import PhysicalParams
 from pushlab.planning.planner import Plan
@@ -31,6 +35,7 @@ from pushlab.push import DEFAULT_TIP_RADIUS, Push
 GOAL = Pose(0.20, 0.0, 0.0)  # 4.1.2: 20 cm along x, no rotation
 GOAL_TOLERANCE = 0.03
 MAX_PUSHES = 15
+MAX_GOAL_DISTANCE = 2.0  # m from the start: beyond any table the loop's pushes (<= 10 cm each) work on
 OBJECT_LOST = "object lost"  # the fault when perception no longer sees the object (knocked out of view)
 
 
@@ -104,6 +109,23 @@ def _arrived(q: Pose, goal: Pose, tolerance: float, estimator: ParticleFilter | 
     return estimator.probability_within(goal, tolerance) >= estimator.config.stop_probability
 
 
+def _check_experiment(goal, mean_params, max_pushes, tolerance) -> None:
+    """Refuse (PushlabError, TypeError naming the argument) what run_experiment cannot run as asked."""
+    if not isinstance(goal, Pose):
+        raise TypeError(f"goal must be a Pose, got {type(goal).__name__}")
+    if not isinstance(mean_params, PhysicalParams):
+        raise TypeError(f"mean_params must be a PhysicalParams (e.g. prior.mean()), got {type(mean_params).__name__}")
+    check_count(max_pushes, "max_pushes", 1, MAX_EPISODE_PUSHES)
+    check_tolerance(tolerance)
+
+
+def check_tolerance(tolerance) -> float:
+    """The goal tolerance as a float; refuses (PushlabError) anything but a finite number > 0."""
+    if isinstance(tolerance, bool) or not isinstance(tolerance, numbers.Real) or not 0 < tolerance < math.inf:
+        raise PushlabError(f"tolerance must be a finite distance > 0, got {tolerance!r}")
+    return float(tolerance)
+
+
 def run_experiment(world: World, planner: PushPlanner, goal: Pose = GOAL, *, mean_params: PhysicalParams,
                    state_model: PushModel | None = None, max_pushes: int = MAX_PUSHES,
                    tolerance: float = GOAL_TOLERANCE, tip_radius: float = DEFAULT_TIP_RADIUS,
@@ -117,9 +139,14 @@ def run_experiment(world: World, planner: PushPlanner, goal: Pose = GOAL, *, mea
     fault and is the last one. `final_perceived_distance` is the distance of the robot's final
     estimate (the scan, or the posterior mean) to the goal.
     """
+    _check_experiment(goal, mean_params, max_pushes, tolerance)
     state_model = state_model or get_model("thesis")
     planner.reset()
     start_true = world.true_pose()
+    away = math.hypot(goal.x - start_true.x, goal.y - start_true.y)
+    if away > MAX_GOAL_DISTANCE:
+        raise PushlabError(f"goal ({goal.x:g}, {goal.y:g}) m is {away:g} m from the object: at most "
+                           f"{MAX_GOAL_DISTANCE:g} m allowed")
     q = world.observe()
     if estimator is not None:
         estimator.initialize(q)

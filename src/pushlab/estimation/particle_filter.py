@@ -38,6 +38,7 @@ import numpy as np
 
 from pushlab.errors import PushlabError
 from pushlab.geometry import DISC_ORDER, Polygon, Pose, angle_difference, pose_distance, to_object_frames, wrap_angle
+from pushlab.limits import MAX_PARTICLES, check_count, check_rng
 from pushlab.models import PushModel
 from pushlab.params import PARAM_NAMES, ParamPrior, PhysicalParams
 from pushlab.perception.error_model import TRACKER_ERROR, TrackerErrorModel
@@ -68,8 +69,7 @@ class FilterConfig:
     tracker: TrackerErrorModel = field(default=TRACKER_ERROR)
 
     def __post_init__(self):
-        if self.particles < 10:
-            raise PushlabError(f"the filter needs at least 10 particles, got {self.particles}")
+        check_count(self.particles, "FilterConfig.particles (the filter needs at least 10)", 10, MAX_PARTICLES)
         if not 0.0 < self.stop_probability < 1.0:
             raise PushlabError(f"stop probability must be in (0, 1), got {self.stop_probability}")
         if not 0.0 < self.resample_ess <= 1.0 or not 0.0 <= self.jitter < 1.0:
@@ -114,7 +114,7 @@ class ParticleFilter:
                  rng: np.random.Generator | None = None, tip_radius: float = DEFAULT_TIP_RADIUS):
         self.shape, self.prior, self.model = shape, prior, model
         self.config = config or FilterConfig()
-        self.rng = rng if rng is not None else np.random.default_rng(0)
+        self.rng = check_rng(rng) if rng is not None else np.random.default_rng(0)
         self.tip_radius = tip_radius
         self._low = np.array([float(getattr(prior.low, n)) for n in PARAM_NAMES]
                              + [-self.config.offset_limit] * 2)

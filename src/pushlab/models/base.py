@@ -14,6 +14,7 @@ import numpy as np
 
 from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon, Pose, to_object_frames
+from pushlab.limits import MAX_BATCH, real_array
 from pushlab.params import PARAM_NAMES, PhysicalParams
 from pushlab.push import DEFAULT_TIP_RADIUS, Push
 
@@ -101,19 +102,21 @@ def check_batch(shape: Polygon, poses, starts, directions, distances, params: Ph
     dividing B: a planning step's samples once per candidate), params likewise any number of entries
     dividing B (1 for all); directions and distances may be one value for the whole batch. Checking a
     repeated block once is what makes a planning step's check cheap (`expand` gives the full arrays).
-    Refuses (PushlabError) non-finite values, mismatched shapes, positions and angles beyond
-    MAX_COORDINATE and MAX_ANGLE, negative distances or tip radius, pushes longer than
-    MAX_PUSH_DISTANCE, and a centre of friction outside the shape.
+    Refuses (PushlabError) more than MAX_BATCH pushes, complex or non-numeric arrays, non-finite values,
+    mismatched shapes, positions and angles beyond MAX_COORDINATE and MAX_ANGLE, negative distances or
+    tip radius, pushes longer than MAX_PUSH_DISTANCE, and a centre of friction outside the shape.
     """
-    poses = np.atleast_2d(np.asarray(poses, float))  # no copy of a float batch: the models only read it
-    starts = np.atleast_2d(np.asarray(starts, float))
+    poses = np.atleast_2d(real_array(poses, "poses"))  # no copy of a float batch: the models only read it
+    starts = np.atleast_2d(real_array(starts, "starts"))
     n = max(len(poses), len(starts))
+    if n > MAX_BATCH:
+        raise PushlabError(f"a rollout of {n:,} pushes is beyond the limit of {MAX_BATCH:,} a call: split the batch")
     if starts.shape != (n, 2):
         raise PushlabError(f"starts must have shape ({n}, 2), got {starts.shape}")
     if poses.ndim != 2 or poses.shape[1] != 3 or not _divides(len(poses), n):
         raise PushlabError(f"poses must have shape ({n}, 3) (one per start, {n} starts) or be a block of P "
                            f"poses repeated (P dividing {n}), got {poses.shape}")
-    directions, distances = np.asarray(directions, float), np.asarray(distances, float)
+    directions, distances = real_array(directions, "directions"), real_array(distances, "distances")
     for label, arr in (("directions", directions), ("distances", distances)):
         if arr.size not in (1, n) or arr.ndim > 1:
             raise PushlabError(f"{label} must have shape ({n},) (one per start) or be one value, got {arr.shape}")

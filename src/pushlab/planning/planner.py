@@ -51,6 +51,7 @@ import numpy as np
 from pushlab.errors import PushlabError
 from pushlab.estimation import BeliefSamples, run_up_starts
 from pushlab.geometry import Polygon, Pose, angle_difference, wrap_angle
+from pushlab.limits import MAX_CANDIDATES, MAX_SAMPLES, check_count, check_rng
 from pushlab.models import PushModel, get_model
 from pushlab.models.base import expand
 from pushlab.models.contact import first_contact_distance
@@ -126,8 +127,10 @@ class PlannerConfig:
         if self.lookahead not in LOOKAHEADS:
             raise PushlabError(f"unknown look-ahead {self.lookahead!r}: allowed {', '.join(LOOKAHEADS)}")
         get_cost(self.cost)
-        if self.num_locations < 1 or self.num_angles < 1 or self.samples < 1:
-            raise PushlabError("num_locations, num_angles and samples must be at least 1")
+        for name, high in (("num_locations", MAX_CANDIDATES), ("num_angles", MAX_CANDIDATES),
+                           ("num_lookahead", MAX_CANDIDATES), ("samples", MAX_SAMPLES),
+                           ("lookahead_samples", MAX_SAMPLES)):
+            check_count(getattr(self, name), f"PlannerConfig.{name}", 1, high)
         if not self.push_distances or any(d <= 0 for d in self.push_distances):
             raise PushlabError(f"push distances must be positive (m), got {list(self.push_distances)}")
 
@@ -171,7 +174,7 @@ class Planner:
         self.shape = shape.simplified(PLAN_OUTLINE_TOLERANCE) if len(shape) > PLAN_MAX_VERTICES else shape
         self.prior = prior
         self.config = config or PlannerConfig()
-        self.rng = rng if rng is not None else np.random.default_rng(0)
+        self.rng = check_rng(rng) if rng is not None else np.random.default_rng(0)
         self.model = model or get_model(self.config.model)
         self.cost = get_cost(self.config.cost)
         self.candidate_filter = candidate_filter

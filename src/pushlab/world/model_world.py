@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon, Pose
+from pushlab.limits import check_rng
 from pushlab.models import PushModel, get_model, predict
 from pushlab.models.base import check_start_outside
 from pushlab.params import ParamPrior, PhysicalParams
@@ -21,11 +23,16 @@ class ModelWorld:
     def __init__(self, shape: Polygon, start: Pose, true_params: PhysicalParams, rng: np.random.Generator,
                  model: PushModel | None = None, sigma_xy: float = 0.0, sigma_theta: float = 0.0,
                  tip_radius: float = DEFAULT_TIP_RADIUS, calibration_offset=(0.0, 0.0)):
+        if not (np.isfinite(sigma_xy) and sigma_xy >= 0 and np.isfinite(sigma_theta) and sigma_theta >= 0):
+            raise PushlabError(f"sigma_xy and sigma_theta must be finite and >= 0 (m, rad), got {sigma_xy}, "
+                               f"{sigma_theta}")
+        if not isinstance(true_params, PhysicalParams):
+            raise TypeError(f"true_params must be a PhysicalParams, got {type(true_params).__name__}")
         self.shape = shape
         self.calibration_offset = check_calibration_offset(calibration_offset)
         self._pose = start
         self.true_params = true_params
-        self.rng = rng
+        self.rng = check_rng(rng)
         self.model = model or get_model("thesis")
         self.sigma_xy, self.sigma_theta = sigma_xy, sigma_theta
         self.tip_radius = tip_radius
@@ -33,7 +40,7 @@ class ModelWorld:
     @classmethod
     def sample(cls, shape: Polygon, prior: ParamPrior, rng: np.random.Generator, **kwargs) -> ModelWorld:
         """A world with true parameters drawn from the prior and the start of 4.1.1 (x +-1 cm, y +-2 cm)."""
-        params = prior.sample(rng, 1).take(0)
+        params = prior.sample(check_rng(rng), 1).take(0)
         start = Pose(rng.uniform(-0.01, 0.01), rng.uniform(-0.02, 0.02), 0.0)
         return cls(shape, start, params, rng, **kwargs)
 
