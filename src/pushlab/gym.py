@@ -27,11 +27,12 @@ import math
 import gymnasium
 import numpy as np
 
-from pushlab.control.stop_and_look import GOAL, GOAL_TOLERANCE, MAX_PUSHES, OBJECT_LOST
+from pushlab.control.stop_and_look import GOAL, GOAL_TOLERANCE, MAX_PUSHES, OBJECT_LOST, check_tolerance
 from pushlab.experiments.config import Cell
 from pushlab.experiments.trial import start_pose
 from pushlab.experiments.worlds import make_world
 from pushlab.geometry import Pose, pose_distance, wrap_angle
+from pushlab.limits import MAX_EPISODE_PUSHES, check_count
 from pushlab.planning.planner import EdgePush
 from pushlab.push import DEFAULT_TIP_RADIUS
 
@@ -48,7 +49,8 @@ class PushEnv(gymnasium.Env):
     def __init__(self, world: str = "model", material: str = "paper", max_pushes: int = MAX_PUSHES,
                  tolerance: float = GOAL_TOLERANCE):
         self.cell = Cell(material=material, method="sampling", cost="distance", world=world)
-        self.max_pushes, self.tolerance = int(max_pushes), float(tolerance)
+        self.max_pushes = check_count(max_pushes, "max_pushes", 1, MAX_EPISODE_PUSHES)
+        self.tolerance = check_tolerance(tolerance)
         self.goal = GOAL
         self.action_space = gymnasium.spaces.Box(-1.0, 1.0, shape=(3,), dtype=np.float64)
         self.observation_space = gymnasium.spaces.Box(np.array([-OBS_RANGE, -OBS_RANGE, -math.pi]),
@@ -57,9 +59,13 @@ class PushEnv(gymnasium.Env):
         self.shape = None
         self._perceived: Pose | None = None
         self._pushes = 0
+        self._ended = self._closed = False
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        if self._closed:
+            raise gymnasium.error.ClosedEnvironmentError("the environment is closed: make a new one")
         super().reset(seed=seed)
+        self._ended = False
         start = start_pose(self.np_random)
         self.world, self.shape = make_world(self.cell, start, int(self.np_random.integers(2**31)))
         self._perceived = self.world.observe()
@@ -67,8 +73,12 @@ class PushEnv(gymnasium.Env):
         return self._observation(), self._info(None)
 
     def step(self, action):
+        if self._closed:
+            raise gymnasium.error.ClosedEnvironmentError("step() after close(): make a new environment")
         if self.world is None:
             raise gymnasium.error.ResetNeeded("call reset() before step()")
+        if self._ended:
+            raise gymnasium.error.ResetNeeded("the episode has ended (terminated or truncated): call reset()")
         push = self.edge_push(action).to_world(self.shape, self._perceived, DEFAULT_TIP_RADIUS)
         before = float(pose_distance(self._perceived, self.goal))
         fault = self.world.execute(push)
@@ -80,11 +90,15 @@ class PushEnv(gymnasium.Env):
         after = float(pose_distance(self._perceived, self.goal))
         terminated = fault is not None or after < self.tolerance
         truncated = not terminated and self._pushes >= self.max_pushes
+        self._ended = terminated or truncated
         return self._observation(), before - after, terminated, truncated, self._info(fault)
 
     def edge_push(self, action) -> EdgePush:
         """The push an action names, in the object frame (see the module docstring)."""
-        a = np.clip(np.asarray(action, float).reshape(3), -1.0, 1.0)
+        a = np.asarray(action)
+        if a.dtype.kind not in "iuf" or a.size != 3 or not np.all(np.isfinite(a)):
+            raise ValueError(f"action must be 3 finite real numbers in [-1, 1], got {action!r}")
+        a = np.clip(a.astype(float).reshape(3), -1.0, 1.0)
         around = 0.5 * (a[0] + 1.0) * len(self.shape)
         edge = min(int(around), len(self.shape) - 1)
         low, high = DISTANCE_RANGE
@@ -96,6 +110,14 @@ class PushEnv(gymnasium.Env):
         low, high = DISTANCE_RANGE
         return np.clip(np.array([2.0 * (push.edge + push.place) / len(self.shape) - 1.0, push.angle / MAX_ANGLE,
                                  2.0 * (push.distance - low) / (high - low) - 1.0]), -1.0, 1.0)
+
+    def render(self):
+        raise NotImplementedError("pushlab environments have no render mode (metadata['render_modes'] is empty); "
+                                  "Push-v0's MuJoCo top view is env.unwrapped.world.render_top()")
+
+    def close(self):
+        self._closed, self.world = True, None
+        super().close()
 
     @property
     def perceived(self) -> Pose:
