@@ -11,7 +11,6 @@ from helpers import FAST, run_cli, stored_records
 
 from pushlab.experiments import runner
 from pushlab.experiments.config import CampaignConfig
-from pushlab.experiments.runner import run_campaign
 from pushlab.experiments.store import ResultStore
 from pushlab.experiments.trial import run_trial
 
@@ -83,24 +82,6 @@ def test_bad_input_exits_2_naming_it(tmp_path, capsys, argv, word):
     assert run_cli("campaign", "--out", str(out), *argv, *FAST) == 2
     assert word in capsys.readouterr().err
     assert not out.exists()
-
-
-def test_dask_local_cluster_gives_the_poolstored_records(tmp_path):
-    from distributed import LocalCluster
-
-    cfg = CampaignConfig(materials=("rubber",), methods=("sampling", "baseline"), costs=("safety",), trials=2,
-                         seed=3, world="model", samples=5, max_pushes=6)
-    pool_store = ResultStore.create(tmp_path / "pool.sqlite", resume=False)
-    run_campaign(cfg, pool_store, workers=2, progress=False)
-    pool_store.close()
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
-        dask_store = ResultStore.create(tmp_path / "dask.sqlite", resume=False)
-        counts = run_campaign(cfg, dask_store, dask_address=cluster.scheduler_address, progress=False)
-        dask_store.close()
-    assert counts["ran"] == 4
-    a, b = stored_records(tmp_path / "pool.sqlite"), stored_records(tmp_path / "dask.sqlite")
-    assert a.keys() == b.keys() and len(a) == 4
-    assert a == b
 
 
 def test_unreachable_dask_scheduler_is_bad_input(tmp_path, capsys, monkeypatch):

@@ -30,7 +30,7 @@ from pushlab.experiments.config import (
     planning_model,
     resolve_shape,
 )
-from pushlab.experiments.runner import run_campaign
+from pushlab.experiments.runner import check_dask_scheduler, run_campaign
 from pushlab.experiments.store import ResultStore, StoreFault
 from pushlab.experiments.worlds import check_cells_buildable
 from pushlab.limits import MAX_EPISODE_PUSHES, MAX_SAMPLES
@@ -46,7 +46,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--trials", default="10", help="trials per cell (default 10)")
     parser.add_argument("--workers", default=None, help="local worker processes (default: the number of cores)")
     parser.add_argument("--dask", default=None, metavar="ADDRESS",
-                        help="run on this Dask scheduler instead (default: local processes)")
+                        help="run on this Dask scheduler (tcp://HOST:PORT) instead (default: local processes); an "
+                             "address where no scheduler answers Dask's handshake within 5 s is refused")
     parser.add_argument("--threads", default="1", help="threads per worker for the planner's rollouts (default 1)")
     parser.add_argument("--resume", action="store_true", help="continue an existing store, skipping finished trials")
     parser.add_argument("--seed", default="0", help="campaign seed (default 0)")
@@ -151,6 +152,8 @@ def run(args) -> int:
     threads = parse_threads(args.threads)
     argv = getattr(args, "argv", sys.argv[1:])
     check_cells_buildable(config.cells())  # a world that cannot be built is refused before the store
+    if args.dask is not None:
+        check_dask_scheduler(args.dask)  # so is an address where no Dask scheduler answers
     out = Path(args.out)
     fresh = not out.exists()
     store = ResultStore.create(out, resume=args.resume)
@@ -169,6 +172,9 @@ def run(args) -> int:
         hint = f"; continue with: {resume_command(argv, fault.kept)}" if fault.kept is not None else \
             "; run the campaign again"
         raise PushlabFault(f"{fault} ({len(config.trials_list())} in the campaign){hint}") from None
+    except PushlabFault as fault:  # the cluster stopped the run: the store is fine
+        raise PushlabFault(f"{fault}; {len(store.done_keys())} of {len(config.trials_list())} trials are stored in "
+                           f"{str(out)!r}; continue with: {resume_command(argv, out)}") from None
     except PushlabError:
         if fresh and not store.done_keys():  # a refused run leaves no store behind
             store.close()

@@ -11,18 +11,19 @@ none behind; they ignore Ctrl-C, which this process handles (it stops them).
 
 from __future__ import annotations
 
+import asyncio
 import ctypes
 import multiprocessing
 import os
 import signal
 import sys
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor, as_completed
 
 from tqdm import tqdm
 
-from pushlab.errors import PushlabError
-from pushlab.experiments.config import CampaignConfig
+from pushlab.errors import PushlabError, PushlabFault
+from pushlab.experiments.config import CampaignConfig, Cell
 from pushlab.experiments.outcomes import final_distances
 from pushlab.experiments.store import ResultStore
 from pushlab.experiments.trial import run_trial
@@ -117,24 +118,78 @@ def _trial_on_threads(cell_dict: dict, index: int, threads: int) -> dict:
 
 
 def _dask_client(address: str):
-    """A client of the Dask scheduler at `address`; PushlabError within DASK_CONNECT_TIMEOUT when none answers."""
-    try:
-        from distributed import Client
-    except ImportError:  # pragma: no cover - distributed is a dependency
-        raise PushlabError("--dask needs the 'distributed' package") from None
+    """A client of the Dask scheduler at `address`, after `check_dask_scheduler`; PushlabError when it fails."""
+    check_dask_scheduler(address)
+    from distributed import Client
+
     try:
         return Client(address, timeout=DASK_CONNECT_TIMEOUT)
     except (OSError, TimeoutError, ValueError) as exc:
         raise PushlabError(f"cannot reach the Dask scheduler at {address!r}: {exc}") from None
 
 
+def check_dask_scheduler(address: str, timeout: float | None = None) -> None:
+    """Refuse (PushlabError, within `timeout` s, DASK_CONNECT_TIMEOUT by default) an address where no Dask
+    scheduler answers: nothing listening, a peer that never speaks (a silent listener, an HTTP server) or
+    that speaks another protocol (garbage frames, a frame claiming exabytes). The check is Dask's own
+    handshake and an `identity` request whose reply must say "Scheduler", under one deadline, in a thread
+    of its own (so it also works when the caller runs an event loop)."""
+    try:
+        from distributed.comm import connect
+    except ImportError:  # pragma: no cover - distributed is a dependency
+        raise PushlabError("--dask needs the 'distributed' package") from None
+    timeout = DASK_CONNECT_TIMEOUT if timeout is None else timeout
+
+    async def identity():
+        comm = await connect(address, timeout=timeout)
+        try:
+            await comm.write({"op": "identity", "reply": True})
+            return await comm.read()
+        finally:
+            comm.abort()
+
+    def probe():
+        return asyncio.run(asyncio.wait_for(identity(), timeout))
+
+    with ThreadPoolExecutor(1, thread_name_prefix="pushlab-dask-check") as pool:
+        try:
+            reply = pool.submit(probe).result()
+        except TimeoutError:
+            raise PushlabError(f"no Dask scheduler at {address!r}: nothing answered Dask's handshake within "
+                               f"{timeout:g} s (a scheduler listens at tcp://HOST:8786 by default)") from None
+        except Exception as exc:  # noqa: BLE001 - whatever a foreign peer makes the reader raise is a refusal
+            raise PushlabError(f"no Dask scheduler at {address!r}: {type(exc).__name__}: "
+                               f"{str(exc).splitlines()[0] if str(exc) else 'the peer does not speak Dask'}") from None
+    if not isinstance(reply, dict) or reply.get("type") != "Scheduler":
+        raise PushlabError(f"no Dask scheduler at {address!r}: the peer answered as "
+                           f"{reply.get('type') if isinstance(reply, dict) else type(reply).__name__!r}, "
+                           "not as a scheduler")
+
+
+def trial_key(cell_hash: str, index: int) -> str:
+    """The Dask task key of one trial: `trial-<cell hash>-<index>` (one task per trial of a run)."""
+    return f"trial-{cell_hash}-{index}"
+
+
 def _run_dask(pending, client, finish, threads: int) -> None:
+    """Each trial a task; each result stored, then released at once, so a worker killed later holds no
+    stored result the scheduler would compute again (and workers' memory stays flat). A task lost with its
+    worker runs again on another; the cluster's failure to run one (KilledWorker, the scheduler gone)
+    stops the campaign with a PushlabFault, the stored trials kept."""
+    from distributed import KilledWorker
     from distributed import as_completed as dask_completed
 
     try:
-        futures = [client.submit(_trial_on_threads, cell_dict, index, threads, pure=False)
-                   for cell_dict, index in pending]
-        for fut in dask_completed(futures):
-            finish(fut.result())
+        tasks = (client.submit(_trial_on_threads, cell_dict, index, threads,
+                               key=trial_key(Cell.from_dict(cell_dict).hash, index))
+                 for cell_dict, index in pending)  # no list of the futures: each is released once stored
+        done = dask_completed(tasks, loop=client.loop)  # this client's loop, not the default client's
+        for fut in done:
+            try:
+                result = fut.result()
+            except (KilledWorker, OSError) as exc:
+                raise PushlabFault(f"the Dask cluster stopped the campaign: {type(exc).__name__}: {exc}") from None
+            finish(result)
+            fut.release()
     finally:
         client.close()
