@@ -54,3 +54,10 @@ def test_step_after_truncation_and_after_close_raises_gymnasiums_error():
         env.step(np.zeros(3))
     with pytest.raises(gymnasium.error.ClosedEnvironmentError):
         env.reset(seed=0)
+
+
+@pytest.mark.parametrize("kwargs, needle", [({"material": "wood"}, "unknown material 'wood'"),
+                                            ({"world": "nosuch"}, "unknown world 'nosuch'")])
+def test_an_unknown_material_or_world_is_refused_at_make(kwargs, needle):
+    with pytest.raises(PushlabError, match=needle):
+        gymnasium.make(ENV, **kwargs)

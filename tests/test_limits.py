@@ -111,3 +111,31 @@ def test_predict_refuses_another_shapes_fit(tmp_path, capsys):
     fit.write_text('{"shape": "rect1", "params": {"mu_p": 0.2, "tau": 0.5, "cof_x": 0.0, "cof_y": 0.0}}')
     _refused(capsys, ["predict", "--model", "limit-surface", "--shape", "box:0.10x0.15", "--pose", "0,0,0",
                       "--from", "-0.10,0", "--to", "-0.01,0", "--params", str(fit)], "fits the object 'rect1'")
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["campaign", "--out", "x" * 300, "--trials", "1"], "bytes is too long"),
+    (["campaign", "--out", "c.sqlite", "--materials", "paper,,rubber"], "material list 'paper,,rubber' has an empty"),
+    (["campaign", "--out", "c.sqlite", "--methods", "baseline,"], "method list 'baseline,' has an empty item"),
+    (["campaign", "--out", "c.sqlite", "--threads", "1000000000"], "--threads must be between 1 and 256"),
+    (["fit", "--data", "/nonexistent", "--shape", "rect1", "--out", "f.json", "--seed", "-1"],
+     "--seed must be between 0 and"),
+    (["predict", "--model", "thesis", "--shape", "box:0.10x0.15", "--pose", "0,0,0", "--from", "-0.10,0", "--to",
+      "-0.01,0", "--params", "tau=1,tau=0"], "parameter tau given twice"),
+    (["predict", "--model", "thesis", "--shape", "box:0.10x0.15", "--shapes-file", "/nonexistent.json", "--pose",
+      "0,0,0", "--from", "-0.10,0", "--to", "-0.01,0"], "/nonexistent.json: file not found"),
+])
+def test_the_hostile_pass_findings_are_refused(tmp_path, monkeypatch, capsys, argv, needle):
+    monkeypatch.chdir(tmp_path)
+    _refused(capsys, argv, needle)
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("make, error, needle", [
+    (lambda: PlannerConfig(model="nosuch"), PushlabError, "unknown model 'nosuch'"),
+    (lambda: ThesisModel().rollout(BOX, np.zeros((1, 3)), [[-0.1, 0]], 0.0, 0.05, {"mu_s": 1}), TypeError,
+     "params must be a PhysicalParams"),
+])
+def test_the_api_refuses_unknown_models_and_untyped_params(make, error, needle):
+    with pytest.raises(error, match=needle):
+        make()

@@ -28,7 +28,8 @@ import gymnasium
 import numpy as np
 
 from pushlab.control.stop_and_look import GOAL, GOAL_TOLERANCE, MAX_PUSHES, OBJECT_LOST, check_tolerance
-from pushlab.experiments.config import Cell
+from pushlab.errors import PushlabError
+from pushlab.experiments.config import MATERIALS, WORLDS, Cell
 from pushlab.experiments.trial import start_pose
 from pushlab.experiments.worlds import make_world
 from pushlab.geometry import Pose, pose_distance, wrap_angle
@@ -48,6 +49,9 @@ class PushEnv(gymnasium.Env):
 
     def __init__(self, world: str = "model", material: str = "paper", max_pushes: int = MAX_PUSHES,
                  tolerance: float = GOAL_TOLERANCE):
+        for what, value, allowed in (("material", material, MATERIALS), ("world", world, WORLDS)):
+            if value not in allowed:
+                raise PushlabError(f"unknown {what} {value!r}: allowed {', '.join(allowed)}")
         self.cell = Cell(material=material, method="sampling", cost="distance", world=world)
         self.max_pushes = check_count(max_pushes, "max_pushes", 1, MAX_EPISODE_PUSHES)
         self.tolerance = check_tolerance(tolerance)

@@ -214,6 +214,8 @@ def parse_params(text: str, prior: ParamPrior) -> PhysicalParams:
             raise PushlabError(f"malformed parameter {item!r}: expected name=value or 'mean'")
         if name not in PARAM_NAMES:
             raise PushlabError(f"unknown parameter {name!r}: allowed {', '.join(PARAM_NAMES)}")
+        if name in values:
+            raise PushlabError(f"parameter {name} given twice in {text!r}: give each at most once")
         try:
             values[name] = float(value)
         except ValueError:

@@ -69,6 +69,8 @@ def parse_shape(text: str, shapes_file=None) -> Polygon:
     MIT push dataset's outlines (rect1-3, tri1-3, ellip1-3, hex, butter) read from `shapes_file`
     (default: `default_shapes_file()`)."""
     kind, sep, rest = text.partition(":")
+    if shapes_file is not None and sep:
+        read_shapes(Path(shapes_file))  # a shapes file given is checked even when the shape needs none
     if kind == "box" and sep:
         try:
             width, length = (float(v) for v in rest.lower().split("x"))

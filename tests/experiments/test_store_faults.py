@@ -112,6 +112,11 @@ def test_a_refused_fresh_campaign_leaves_no_file(tmp_path, capsys, monkeypatch):
     ("UPDATE trials SET result = replace(result, '\"final_true_distance\": ', '\"final_true_distance\": NaN, "
      "\"x\": ')", (), "holds a non-finite number at record.final_true_distance"),
     ("DELETE FROM trials", (), "holds no trials yet: nothing to report"),
+    ("UPDATE trials SET result = json_set(result, '$.record.pushes', 'x')", (),
+     "record.pushes is not a list of the right kind"),
+    ("UPDATE trials SET result = json_set(result, '$.record.pushes', json('[1, 2]'))", (),
+     "record.pushes is not a list of the right kind"),
+    ("UPDATE cells SET config = json_remove(config, '$.method')", (), "lacks method: the store is damaged"),
     ("UPDATE meta SET value = ?", ("{",), "a meta row is not valid JSON"),
 ])
 def test_report_refuses_damaged_rows_and_creates_nothing(store_path, tmp_path, capsys, sql, params, needle):

@@ -36,6 +36,7 @@ from pushlab.experiments.worlds import check_cells_buildable
 from pushlab.limits import MAX_EPISODE_PUSHES, MAX_SAMPLES
 from pushlab.models.fitted import read_fitted_for
 from pushlab.models.threads import parse_threads
+from pushlab.outputs import check_output_file
 from pushlab.planning.planner import LOOKAHEADS
 
 HELP = "Run the thesis Chapter 4 campaign (methods x costs x materials, plus the baseline) into SQLite."
@@ -154,7 +155,7 @@ def run(args) -> int:
     check_cells_buildable(config.cells())  # a world that cannot be built is refused before the store
     if args.dask is not None:
         check_dask_scheduler(args.dask)  # so is an address where no Dask scheduler answers
-    out = Path(args.out)
+    out = check_output_file(args.out)  # a name too long, a folder, a device: refused before anything is made
     fresh = not out.exists()
     store = ResultStore.create(out, resume=args.resume)
     try:

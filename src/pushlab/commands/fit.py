@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from pushlab.limits import MAX_TRAIN_PUSHES, check_count
+from pushlab.limits import MAX_SEED, MAX_TRAIN_PUSHES, check_count
 from pushlab.models import MODEL_NAMES
 from pushlab.outputs import check_output_file, write_text_atomically
 from pushlab.realdata.fit import DEFAULT_TRAIN_PUSHES
@@ -32,6 +32,7 @@ def run(args) -> int:
     from pushlab.realdata.fit import fit_object
 
     check_count(args.pushes, "--pushes", 1, MAX_TRAIN_PUSHES)
+    check_count(args.seed, "--seed", 0, MAX_SEED)
     out = check_output_file(args.out, suffix=".json")  # before the fit, not after it
     doc = fit_object(args.data, args.shape, args.model, args.pushes, args.surface, args.vel, args.seed)
     write_text_atomically(out, json.dumps(doc, indent=1) + "\n")

@@ -292,8 +292,12 @@ def _check_names(what: str, given, allowed) -> None:
 
 
 def parse_names(text: str, what: str, allowed) -> tuple[str, ...]:
-    """A comma-separated list of names, each checked against `allowed`; duplicates dropped."""
-    names = tuple(dict.fromkeys(s.strip() for s in text.split(",") if s.strip()))
+    """A comma-separated list of names, each checked against `allowed`; duplicates dropped, an empty item
+    (`a,,b`, a trailing comma) refused."""
+    items = [s.strip() for s in text.split(",")]
+    if not all(items):
+        raise PushlabError(f"{what} list {text!r} has an empty item: allowed {', '.join(allowed)}, comma-separated")
+    names = tuple(dict.fromkeys(items))
     _check_names(what, names, allowed)
     return names
 

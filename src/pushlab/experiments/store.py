@@ -37,6 +37,8 @@ from pushlab.outputs import check_output_file
 # What every stored result holds (see `pushlab.experiments.trial.run_trial`) and its record.
 RESULT_KEYS = ("cell_hash", "trial_index", "record")
 RECORD_KEYS = ("reached", "fault", "final_true_distance", "final_perceived_distance", "start_true", "goal", "pushes")
+RECORD_LISTS = ("start_true", "goal", "pushes")  # record fields that are lists (pushes: of objects)
+CELL_KEYS = ("material", "method", "cost")  # what every cell row's configuration names
 
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
@@ -252,10 +254,17 @@ class ResultStore:
         return target
 
     def cells(self) -> dict[str, dict]:
+        """Every cell's configuration by hash; a row that is not JSON or lacks a CELL_KEYS field raises
+        PushlabError naming it."""
         try:
-            return {h: json.loads(c) for h, c in self._rows("SELECT hash, config FROM cells")}
+            cells = {h: json.loads(c) for h, c in self._rows("SELECT hash, config FROM cells")}
         except json.JSONDecodeError:
             raise PushlabError(f"{str(self.path)!r}: a cell row is not valid JSON: the store is damaged") from None
+        for h, config in cells.items():
+            missing = [k for k in CELL_KEYS if not isinstance(config, dict) or k not in config]
+            if missing:
+                raise PushlabError(f"{str(self.path)!r}: cell {h!r} lacks {', '.join(missing)}: the store is damaged")
+        return cells
 
     def trials(self) -> list[dict]:
         """Every stored trial result, each with its cell's configuration under "cell", in key order.
@@ -332,6 +341,11 @@ def _parse_result(path: Path, cell_hash: str, index: int, text: str) -> dict:
         f"record.{k}" for k in RECORD_KEYS if not isinstance(record, dict) or k not in record]
     if missing:
         raise PushlabError(f"{where} lacks {', '.join(missing)}: the store is damaged")
+    wrong = [f"record.{k}" for k in RECORD_LISTS if not isinstance(record[k], list)]
+    if not wrong and not all(isinstance(push, dict) for push in record["pushes"]):
+        wrong = ["record.pushes"]
+    if wrong:
+        raise PushlabError(f"{where}: {', '.join(wrong)} is not a list of the right kind: the store is damaged")
     bad = _first_non_finite(record, "record")
     if bad:
         raise PushlabError(f"{where} holds a non-finite number at {bad}: it cannot be reported")

@@ -102,10 +102,13 @@ def check_batch(shape: Polygon, poses, starts, directions, distances, params: Ph
     dividing B: a planning step's samples once per candidate), params likewise any number of entries
     dividing B (1 for all); directions and distances may be one value for the whole batch. Checking a
     repeated block once is what makes a planning step's check cheap (`expand` gives the full arrays).
-    Refuses (PushlabError) more than MAX_BATCH pushes, complex or non-numeric arrays, non-finite values,
-    mismatched shapes, positions and angles beyond MAX_COORDINATE and MAX_ANGLE, negative distances or
-    tip radius, pushes longer than MAX_PUSH_DISTANCE, and a centre of friction outside the shape.
+    Refuses params that are not PhysicalParams (TypeError) and (PushlabError) more than MAX_BATCH pushes,
+    complex or non-numeric arrays, non-finite values, mismatched shapes, positions and angles beyond
+    MAX_COORDINATE and MAX_ANGLE, negative distances or tip radius, pushes longer than MAX_PUSH_DISTANCE,
+    and a centre of friction outside the shape.
     """
+    if not isinstance(params, PhysicalParams):
+        raise TypeError(f"params must be a PhysicalParams (e.g. prior.mean()), got {type(params).__name__}")
     poses = np.atleast_2d(real_array(poses, "poses"))  # no copy of a float batch: the models only read it
     starts = np.atleast_2d(real_array(starts, "starts"))
     n = max(len(poses), len(starts))

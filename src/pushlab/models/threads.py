@@ -15,6 +15,7 @@ from concurrent.futures import ThreadPoolExecutor
 from typing import TypeVar
 
 from pushlab.errors import PushlabError
+from pushlab.limits import MAX_THREADS
 
 # Pushes per chunk at the least: a smaller batch (one prediction, a short filter update) is not worth a thread.
 MIN_CHUNK = 512
@@ -54,13 +55,15 @@ def get_threads() -> int:
 
 
 def parse_threads(text) -> int:
-    """`--threads`'s value (text or int) as an int >= 1; bad input raises PushlabError naming it."""
+    """`--threads`'s value (text or int) as an int in [1, MAX_THREADS]; bad input raises PushlabError naming it."""
     try:
         value = int(text)
     except (TypeError, ValueError):
         value = 0
     if value < 1 or str(value) != str(text).strip():
         raise PushlabError(f"--threads must be a whole number >= 1, got {text!r}")
+    if value > MAX_THREADS:
+        raise PushlabError(f"--threads must be between 1 and {MAX_THREADS}, got {value:,}")
     return value
 
 

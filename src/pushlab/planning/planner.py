@@ -52,7 +52,7 @@ from pushlab.errors import PushlabError
 from pushlab.estimation import BeliefSamples, run_up_starts
 from pushlab.geometry import Polygon, Pose, angle_difference, wrap_angle
 from pushlab.limits import MAX_CANDIDATES, MAX_SAMPLES, check_count, check_rng
-from pushlab.models import PushModel, get_model
+from pushlab.models import MODEL_NAMES, PushModel, get_model
 from pushlab.models.base import expand
 from pushlab.models.contact import first_contact_distance
 from pushlab.params import ParamPrior, PhysicalParams
@@ -126,6 +126,8 @@ class PlannerConfig:
             raise PushlabError(f"unknown candidate edges {self.edges!r}: allowed {', '.join(EDGE_RULES)}")
         if self.lookahead not in LOOKAHEADS:
             raise PushlabError(f"unknown look-ahead {self.lookahead!r}: allowed {', '.join(LOOKAHEADS)}")
+        if self.model not in MODEL_NAMES:
+            raise PushlabError(f"unknown model {self.model!r}: allowed {', '.join(MODEL_NAMES)}")
         get_cost(self.cost)
         for name, high in (("num_locations", MAX_CANDIDATES), ("num_angles", MAX_CANDIDATES),
                            ("num_lookahead", MAX_CANDIDATES), ("samples", MAX_SAMPLES),
