@@ -139,3 +139,26 @@ def test_the_hostile_pass_findings_are_refused(tmp_path, monkeypatch, capsys, ar
 def test_the_api_refuses_unknown_models_and_untyped_params(make, error, needle):
     with pytest.raises(error, match=needle):
         make()
+
+
+def test_docs_limits_table_says_the_constants():
+    from pathlib import Path
+
+    from pushlab import limits
+    from pushlab.commands import campaign
+    from pushlab.control import stop_and_look
+    from pushlab.experiments import runner
+    from pushlab.models import base
+
+    rows = {}
+    for line in (Path(__file__).resolve().parents[1] / "docs" / "limits.md").read_text().splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) >= 3 and (cells[0].startswith("`MAX_") or cells[0] in ("`MIN_AREA`", "`DASK_CONNECT_TIMEOUT`")):
+            rows[cells[0].strip("`")] = cells[1]
+    constants = {name: getattr(limits, name) for name in dir(limits) if name.startswith("MAX_") and name != "MAX_SEED"}
+    constants |= {"MAX_TRIALS": campaign.MAX_TRIALS, "MAX_WORKERS": campaign.MAX_WORKERS, "MIN_AREA": MIN_AREA,
+                  "MAX_PUSH_DISTANCE": base.MAX_PUSH_DISTANCE, "MAX_COORDINATE": base.MAX_COORDINATE,
+                  "MAX_GOAL_DISTANCE": stop_and_look.MAX_GOAL_DISTANCE,
+                  "DASK_CONNECT_TIMEOUT": runner.DASK_CONNECT_TIMEOUT}
+    shown = {name: f"{v:,}" if isinstance(v, int) else f"{v:g}" for name, v in constants.items()}
+    assert rows == shown
