@@ -145,7 +145,6 @@ def test_docs_limits_table_says_the_constants():
     from pathlib import Path
 
     from pushlab import limits
-    from pushlab.commands import campaign
     from pushlab.control import stop_and_look
     from pushlab.experiments import runner
     from pushlab.models import base
@@ -156,7 +155,7 @@ def test_docs_limits_table_says_the_constants():
         if len(cells) >= 3 and (cells[0].startswith("`MAX_") or cells[0] in ("`MIN_AREA`", "`DASK_CONNECT_TIMEOUT`")):
             rows[cells[0].strip("`")] = cells[1]
     constants = {name: getattr(limits, name) for name in dir(limits) if name.startswith("MAX_") and name != "MAX_SEED"}
-    constants |= {"MAX_TRIALS": campaign.MAX_TRIALS, "MAX_WORKERS": campaign.MAX_WORKERS, "MIN_AREA": MIN_AREA,
+    constants |= {"MIN_AREA": MIN_AREA,
                   "MAX_PUSH_DISTANCE": base.MAX_PUSH_DISTANCE, "MAX_COORDINATE": base.MAX_COORDINATE,
                   "MAX_GOAL_DISTANCE": stop_and_look.MAX_GOAL_DISTANCE,
                   "DASK_CONNECT_TIMEOUT": runner.DASK_CONNECT_TIMEOUT}

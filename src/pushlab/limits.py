@@ -25,6 +25,8 @@ MAX_TRAIN_PUSHES = 100_000  # fit --pushes
 MAX_EPISODE_PUSHES = 1_000  # pushes of one experiment or episode (max_pushes)
 MAX_SEED = 2**63 - 1  # --seed: numpy's seed sequence takes any integer >= 0; this keeps it one word
 MAX_THREADS = 256  # --threads: threads for one process's batches
+MAX_TRIALS = 10_000  # campaign --trials (per cell): the campaign's trial list is sized by it
+MAX_WORKERS = 256  # campaign --workers: local worker processes
 
 
 def check_count(value, name: str, low: int, high: int) -> int:

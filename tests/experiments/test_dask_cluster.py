@@ -120,6 +120,20 @@ class _Silent(threading.Thread):
         self.sock.close()
 
 
+class _Garbage(_Silent):
+    """A listener that answers every connection with bytes that are not a Dask frame (a frame header that
+    claims an absurd size made an older client try to allocate exabytes)."""
+
+    def run(self):
+        while True:
+            try:
+                conn = self.sock.accept()[0]
+            except OSError:
+                return
+            conn.sendall(b"\xff" * 64)
+            self.conns.append(conn)
+
+
 class _Http(threading.Thread):
     """An HTTP server (it answers a Dask handshake with a 400 page)."""
 
@@ -136,8 +150,12 @@ class _Http(threading.Thread):
         self.server.server_close()
 
 
-@pytest.mark.parametrize("peer", [_Silent, _Http])
-def test_a_peer_that_is_not_dask_is_refused_with_one_line_and_no_store(tmp_path, peer):
+@pytest.mark.parametrize("peer, why", [
+    (_Silent, "nothing answered Dask's handshake within 1 s (a scheduler listens at tcp://HOST:8786 by default)"),
+    (_Http, "nothing answered Dask's handshake within 1 s (a scheduler listens at tcp://HOST:8786 by default)"),
+    (_Garbage, "ValueError: "),
+])
+def test_a_peer_that_is_not_dask_is_refused_with_one_line_and_no_store(tmp_path, peer, why):
     server = peer()
     server.start()
     out = tmp_path / "campaign.sqlite"
@@ -151,7 +169,7 @@ def test_a_peer_that_is_not_dask_is_refused_with_one_line_and_no_store(tmp_path,
     finally:
         server.close()
     assert proc.returncode == 2, proc.stderr
-    assert proc.stderr.strip().splitlines() == [
-        f"pushlab campaign: error: no Dask scheduler at 'tcp://127.0.0.1:{server.port}': nothing answered Dask's "
-        "handshake within 1 s (a scheduler listens at tcp://HOST:8786 by default)"]
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(
+        f"pushlab campaign: error: no Dask scheduler at 'tcp://127.0.0.1:{server.port}': {why}"), lines
     assert proc.stdout == "" and list(tmp_path.iterdir()) == []

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import sys
 
-from pushlab.limits import MAX_MUJOCO_PUSHES, MAX_REPEATS, check_count
+from pushlab.limits import MAX_MUJOCO_PUSHES, MAX_REPEATS, MAX_THREADS, check_count
 
 HELP = ("Measure planning speed (101 candidates x 100 samples, one core) per model, rollouts/s of the models, "
         "the scalar reference and the MuJoCo world, scaling with samples and candidates, and 101 x 1000 on "
@@ -18,7 +18,8 @@ def add_arguments(parser) -> None:
                         help=f"pushes simulated in MuJoCo, 1 to {MAX_MUJOCO_PUSHES} (default 5)")
     parser.add_argument("--repeats", type=int, default=15,
                         help=f"repeats per planning measurement (median), 1 to {MAX_REPEATS}")
-    parser.add_argument("--threads", default="1", help="threads for the 101 x 1000 planning step (default 1)")
+    parser.add_argument("--threads", default="1",
+                        help=f"threads for the 101 x 1000 planning step, 1 to {MAX_THREADS} (default 1)")
 
 
 def run(args) -> int:

@@ -33,7 +33,7 @@ from pushlab.experiments.config import (
 from pushlab.experiments.runner import check_dask_scheduler, run_campaign
 from pushlab.experiments.store import ResultStore, StoreFault
 from pushlab.experiments.worlds import check_cells_buildable
-from pushlab.limits import MAX_EPISODE_PUSHES, MAX_SAMPLES
+from pushlab.limits import MAX_EPISODE_PUSHES, MAX_SAMPLES, MAX_THREADS, MAX_TRIALS, MAX_WORKERS
 from pushlab.models.fitted import read_fitted_for
 from pushlab.models.threads import parse_threads
 from pushlab.outputs import check_output_file
@@ -44,12 +44,14 @@ HELP = "Run the thesis Chapter 4 campaign (methods x costs x materials, plus the
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", required=True, help="result store (SQLite); refused if it exists, unless --resume")
-    parser.add_argument("--trials", default="10", help="trials per cell (default 10)")
-    parser.add_argument("--workers", default=None, help="local worker processes (default: the number of cores)")
+    parser.add_argument("--trials", default="10", help=f"trials per cell, 1 to {MAX_TRIALS:,} (default 10)")
+    parser.add_argument("--workers", default=None,
+                        help=f"local worker processes, 1 to {MAX_WORKERS} (default: the number of cores)")
     parser.add_argument("--dask", default=None, metavar="ADDRESS",
                         help="run on this Dask scheduler (tcp://HOST:PORT) instead (default: local processes); an "
                              "address where no scheduler answers Dask's handshake within 5 s is refused")
-    parser.add_argument("--threads", default="1", help="threads per worker for the planner's rollouts (default 1)")
+    parser.add_argument("--threads", default="1",
+                        help=f"threads per worker for the planner's rollouts, 1 to {MAX_THREADS} (default 1)")
     parser.add_argument("--resume", action="store_true", help="continue an existing store, skipping finished trials")
     parser.add_argument("--seed", default="0", help="campaign seed (default 0)")
     parser.add_argument("--materials", default=",".join(MATERIALS), help=f"subset of {','.join(MATERIALS)}")
@@ -80,8 +82,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-progress", action="store_true", help=argparse.SUPPRESS)
 
 
-# Upper bounds: a campaign's trial list, each planning batch and the worker pool are sized by these.
-MAX_TRIALS, MAX_WORKERS = 10_000, 256
 
 
 def _int(text: str, what: str, low: int, high: int | None = None) -> int:

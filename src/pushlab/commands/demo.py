@@ -24,6 +24,7 @@ from pushlab.experiments.config import (
 from pushlab.experiments.log_figure import plot_demo
 from pushlab.experiments.trial import start_pose
 from pushlab.geometry import Pose, pose_distance
+from pushlab.limits import MAX_THREADS
 from pushlab.models.fitted import read_fitted_for
 from pushlab.outputs import check_output_folder, staged_folder
 from pushlab.params import ParamPrior
@@ -58,7 +59,8 @@ def _print_row(i: int, rec: PushRecord, goal: Pose, order: int) -> None:
 def add_arguments(p) -> None:
     p.add_argument("--out", default="./pushlab-demo", help="output folder (default ./pushlab-demo)")
     p.add_argument("--seed", type=int, default=0, help="seed of the start pose, samples and noise (default 0)")
-    p.add_argument("--threads", default="1", help="threads for the planner's rollouts (default 1; same plan for any)")
+    p.add_argument("--threads", default="1",
+                   help=f"threads for the planner's rollouts, 1 to {MAX_THREADS} (default 1; same plan for any)")
     p.add_argument("--material", default="paper", help=f"box bottom: {', '.join(MATERIALS)} (default paper)")
     add_shape_arguments(p, default=DEFAULT_SHAPE)
     p.add_argument("--lookahead", default="greedy", choices=LOOKAHEADS,
