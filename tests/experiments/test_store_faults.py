@@ -138,20 +138,21 @@ def test_report_refuses_truncated_or_overwritten_files_and_bad_outs(store_path, 
     assert a_file.read_text() == "precious"
 
 
-def _as_nobody() -> list[str]:
-    """A command prefix running the child as an unprivileged user when the tests run as root (root ignores
-    folder permissions, so only another user shows that reading needs no write access)."""
+def _without_override() -> list[str]:
+    """A command prefix running the child without root's power to ignore file modes, when the tests run as
+    root: the child keeps root's identity (so it can read the checkout and its .venv wherever they are, a
+    0700 home folder included) but loses CAP_DAC_OVERRIDE, CAP_DAC_READ_SEARCH and CAP_FOWNER, so a
+    read-only folder and file are as read-only to it as to any user."""
     if os.geteuid() != 0:
         return []
     setpriv = shutil.which("setpriv")
     if setpriv is None:
-        pytest.skip("running as root without setpriv: cannot drop privileges to test a read-only folder")
-    return [setpriv, "--reuid=65534", "--regid=65534", "--clear-groups"]
+        pytest.skip("running as root without setpriv (util-linux): cannot drop root's file-mode override")
+    return [setpriv, "--bounding-set=-dac_override,-dac_read_search,-fowner", "--"]
 
 
 @pytest.mark.parametrize("journal", ["delete", "wal"])  # wal: an older store, or one whose campaign was killed
 def test_report_reads_a_store_in_a_read_only_folder(store_path, journal):
-    # Outside pytest's tmp folder, which only root may enter.
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
         folder = root / "readonly"
@@ -169,7 +170,7 @@ def test_report_reads_a_store_in_a_read_only_folder(store_path, journal):
         os.chmod(store, 0o444)
         os.chmod(folder, 0o555)
         try:
-            proc = subprocess.run([*_as_nobody(), sys.executable, "-m", "pushlab.cli", "report", str(store),
+            proc = subprocess.run([*_without_override(), sys.executable, "-m", "pushlab.cli", "report", str(store),
                                    "--out", str(out / "report"), "--json"], capture_output=True, text=True, cwd=out,
                                   env={**os.environ, "MPLCONFIGDIR": str(out / ".mpl"), "HOME": str(out)})
         finally:
