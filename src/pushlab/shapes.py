@@ -39,18 +39,24 @@ def read_shapes(path) -> dict[str, np.ndarray]:
 
 
 def default_shapes_file() -> Path:
-    """Where the MIT outlines are read from: $PUSHLAB_SHAPES, else `../shared/data/mit-push/shapes.json`
-    beside the project root (the data stays outside the repository)."""
+    """Where the MIT outlines are read from: $PUSHLAB_SHAPES, else `shared/data/mit-push/shapes.json`
+    beside the project's checkout (the data stays outside the repository) or, for an installed package,
+    beside the current folder."""
     env = os.environ.get("PUSHLAB_SHAPES")
     if env:
         return Path(env)
-    return Path(__file__).resolve().parents[2].parent / "shared" / "data" / "mit-push" / "shapes.json"
+    package = Path(__file__).resolve().parent
+    checkout = package.parents[1] if package.parent.name == "src" else Path.cwd()
+    return checkout.parent / "shared" / "data" / "mit-push" / "shapes.json"
 
 
 def named_shape(name: str, shapes_file=None) -> Polygon:
     """The MIT outline called `name` (rect1-3, tri1-3, ellip1-3, hex, butter) as a Polygon, read from
     `shapes_file` (default `default_shapes_file()`); a PushlabError names the allowed names."""
     path = Path(shapes_file) if shapes_file is not None else default_shapes_file()
+    if shapes_file is None and not path.is_file():
+        raise PushlabError(f"shape {name!r} is a dataset name, but the dataset's outlines are not at {path}: "
+                           f"give --shapes-file PATH or set PUSHLAB_SHAPES (or use {SHAPE_FORMS.split(' or ')[0]})")
     shapes = read_shapes(path)
     if name not in shapes:
         raise PushlabError(f"unknown shape {name!r}: expected {SHAPE_FORMS}; names in {path}: "

@@ -64,7 +64,7 @@ class FilterConfig:
     resample_ess: float = 0.5
     jitter: float = 0.15  # Liu-West kernel width h
     pose_jitter: tuple[float, float] = (0.001, math.radians(0.3))  # m, rad, after resampling
-    stop_probability: float = 0.85  # termination: posterior P(distance < tolerance) at least this (see pushlab.control.stop_and_look)
+    stop_probability: float = 0.85  # termination: posterior P(distance < tolerance) at least this (the loop)
     tracker: TrackerErrorModel = field(default=TRACKER_ERROR)
 
     def __post_init__(self):
