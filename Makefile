@@ -10,7 +10,7 @@ export MENAGERIE_ROOT ?= $(SHARED_MENAGERIE)
 endif
 export MUJOCO_GL ?= egl
 
-.PHONY: demo test lint bench clean
+.PHONY: demo test lint bench install-check clean
 
 $(STAMP): pyproject.toml constraints.txt
 	python3 -m venv $(VENV)
@@ -27,6 +27,10 @@ lint: $(STAMP)
 # Every core (pytest-xdist), the 15 slowest tests listed at the end.
 test: lint
 	$(PY) -m pytest -q -n auto --durations=15
+
+# pushlab as a library: pip install . into a fresh venv beside the oldest numpy/scipy allowed, the demo from elsewhere.
+install-check:
+	bash scripts/check_install.sh
 
 bench: $(STAMP)
 	$(VENV)/bin/pushlab bench
