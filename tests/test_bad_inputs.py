@@ -85,8 +85,8 @@ def test_version_and_every_default_in_help(capsys):
     with pytest.raises(SystemExit):
         main(["campaign", "--help"])
     text = " ".join(capsys.readouterr().out.split())
-    for shown in ("trials per cell, 1 to 10,000 (default 10)", "(default: paper,acrylic,cotton,rubber)", "(default: 0.04)",
-                  "(default 0,0)", "(default: local processes)"):
+    for shown in ("trials per cell, 1 to 10,000 (default 10)", "(default: paper,acrylic,cotton,rubber)",
+                  "(default: 0.04)", "(default 0,0)", "(default: local processes)"):
         assert shown in text
 
 
