@@ -9,7 +9,7 @@ message without the argument's name), "multi-line", "wrote" (files left), "exit 
 
     nice -n 10 python benchmarks/hostile_pass.py --data ../shared/data/mit-push [--json out.json]
 
-Prints the totals by outcome, then every case that is not clean.
+Prints the totals by outcome, then every case that is not clean (and each case's outcome on stderr as it goes).
 """
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ import os
 import shutil
 import signal
 import sqlite3
+import sys
 import tempfile
 import time
 from collections import Counter
@@ -397,9 +398,11 @@ def main() -> None:
         for label, argv in cli_cases(args.data.resolve(), store, damaged):
             outcome, detail = run_cli_case(argv, args.limit)
             results.append({"kind": "cli", "case": label, "outcome": outcome, "detail": detail})
+            print(f"{len(results)} cli {outcome}: {label}", file=sys.stderr, flush=True)
     for label, needle, call in api_cases():
         outcome, detail = run_api_case(needle, call, args.limit)
         results.append({"kind": "api", "case": label, "outcome": outcome, "detail": detail})
+        print(f"{len(results)} api {outcome}: {label}", file=sys.stderr, flush=True)
     totals = {kind: dict(Counter(r["outcome"] for r in results if r["kind"] == kind)) for kind in ("cli", "api")}
     summary = {"cases": len(results), "totals": totals, "wall_s": round(time.perf_counter() - t0, 1)}
     print(json.dumps(summary))
