@@ -41,7 +41,7 @@ def test_a_bad_fitted_file_is_refused_by_name(tmp_path, doc):
 
 
 def test_predict_with_a_fitted_file_uses_its_values_and_tau_reading(tmp_path, capsys):
-    path = _write(tmp_path, FITTED)
+    path = _write(tmp_path, {**FITTED, "shape": "box:0.09x0.09"})  # a fit of the shape pushed (another is refused)
     push = ["--shape", "box:0.09x0.09", "--pose", "0,0,0", "--from", "-0.1,0.01", "--to", "0,0.01", "--json"]
     assert main(["predict", "--model", "limit-surface", *push, "--params", str(path)]) == 0
     fitted = json.loads(capsys.readouterr().out)["pose"]
