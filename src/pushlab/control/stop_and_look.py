@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
-from typing import Protocol
+from typing import Protocol, runtime_checkable
 
 from pushlab.estimation import ParticleFilter
 from pushlab.geometry import Polygon, Pose, pose_distance
@@ -34,24 +34,45 @@ MAX_PUSHES = 15
 OBJECT_LOST = "object lost"  # the fault when perception no longer sees the object (knocked out of view)
 
 
+@runtime_checkable
 class World(Protocol):
-    """What the loop needs of a world: perceive, act, and (for evaluation only) the truth."""
+    """What the loop needs of a world: perceive, act, and (for evaluation only) the truth.
 
-    shape: Polygon
+    `pushlab.world.World` (MuJoCo) and `pushlab.world.ModelWorld` are two; a real robot with its
+    tracker is another (docs: "Your own robot and tracker"). A world may also have
+    `object_lost() -> bool`: when it says True after an observation the loop stops with the fault
+    "object lost".
+    """
 
-    def observe(self) -> Pose: ...
+    shape: Polygon  # the object's outline, object frame (m), counter-clockwise
 
-    def execute(self, push: Push) -> str | None:
-        """Run one push; a fault text (unwanted contact, no motion plan) or None."""
+    def observe(self) -> Pose:
+        """The perceived pose of the object frame in the world frame (m, m, rad)."""
         ...
 
-    def true_pose(self) -> Pose: ...
+    def execute(self, push: Push) -> str | None:
+        """Run one push (world frame, m, rad) and let the object come to rest; a one-line fault text
+        (unwanted contact, no motion plan, ...) that stops the loop, or None."""
+        ...
+
+    def true_pose(self) -> Pose:
+        """The true pose (world frame, m, m, rad), for evaluation only; a robot without ground truth may
+        return its best estimate."""
+        ...
 
 
+@runtime_checkable
 class PushPlanner(Protocol):
-    def plan(self, pose: Pose, goal: Pose, belief=None) -> Plan: ...
+    """What the loop needs of a planner (`pushlab.planning.Planner`, `BaselinePlanner`)."""
 
-    def reset(self) -> None: ...
+    def plan(self, pose: Pose, goal: Pose, belief=None) -> Plan:
+        """The next push from the estimated pose towards the goal (world frame, m, rad); `belief` is the
+        loop's estimator (a `ParticleFilter`) or None."""
+        ...
+
+    def reset(self) -> None:
+        """Forget anything kept between pushes (called when an experiment starts)."""
+        ...
 
 
 @dataclass
