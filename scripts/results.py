@@ -32,7 +32,7 @@ ALL_SHAPES = ("box:0.10x0.15", "rect1", "rect2", "rect3", "tri1", "tri2", "tri3"
 TURN = ["--task", "turn", *[a for s in ALL_SHAPES for a in ("--shape", s)], "--methods", "sampling",
         "--costs", "distance", "--materials", "paper", "--trials", "5"]
 
-# name -> (title, what it shows, the commands; {tmp} is a scratch folder, {docs} docs/results)
+# name -> (title, what it shows, the commands; {tmp} is a scratch folder, {docs} docs/results, {images} docs/images)
 SPECS = {
     "chapter4": ("Chapter 4 reproduced",
                  "The thesis's campaign: sampling and mean planning x distance and safety costs x four "
@@ -51,6 +51,10 @@ SPECS = {
                     [["evaluate", "--data", MIT_PUSH, "--model", "all", "--json"],
                      ["evaluate", "--data", MIT_PUSH, "--model", "all", "--fit", "--figure",
                       "{docs}/learning_curve.png", "--json"]]),
+    "demo": ("The demo's figure",
+             "`make demo`'s experiment (paper box, seed 0) drawn into docs/images/demo/experiment.png for the "
+             "README and the home page.",
+             [["demo", "--out", "{images}/demo"]]),
     "speed": ("Speed",
               "`pushlab bench`: one planning step (101 candidates x 100 parameter samples) per model on one "
               "pinned core, rollouts/s against the scalar reference and the MuJoCo world, the belief filter's "
@@ -80,14 +84,15 @@ def machine() -> dict:
 
 
 def argv_of(command: list[str], tmp: str) -> list[str]:
-    filled = [a.format(tmp=tmp, docs=RESULTS) for a in command]
+    filled = [a.format(tmp=tmp, docs=RESULTS, images=RESULTS.parent / "images") for a in command]
     bin_dir = Path(sys.executable).parent
     return [sys.executable, *filled[1:]] if filled[0] == "python" else [str(bin_dir / "pushlab"), *filled]
 
 
 def shown(command: list[str]) -> str:
     """The command as a reader types it (scratch paths as plain names)."""
-    words = [a.replace("{tmp}/", "").replace("{docs}/", "docs/results/") for a in command]
+    words = [a.replace("{tmp}/", "").replace("{docs}/", "docs/results/").replace("{images}/", "docs/images/")
+             for a in command]
     words = ["../shared/data/mit-push" if w == MIT_PUSH else w for w in words]
     return " ".join(words) if words[0] == "python" else "pushlab " + " ".join(words)
 
@@ -103,7 +108,7 @@ def run(name: str) -> None:
                 sys.exit(f"{shown(command)} failed ({out.returncode}): {out.stderr.strip().splitlines()[-1:]}")
             lines = [ln for ln in out.stdout.splitlines() if ln.startswith("{")]
             record["steps"].append({"command": shown(command), "wall_s": round(time.perf_counter() - t0, 1),
-                                    "output": json.loads(lines[-1])})
+                                    "output": json.loads(lines[-1]) if lines else None})
             print(f"results {name}: {shown(command)} ({record['steps'][-1]['wall_s']} s)", file=sys.stderr)
     RUNS.mkdir(parents=True, exist_ok=True)
     (RUNS / f"{name}.json").write_text(json.dumps(record, indent=1) + "\n")
@@ -212,7 +217,7 @@ def render_page(name: str) -> str:
 def render(out_dir: Path = RESULTS) -> list[Path]:
     """Write a page per stored run into `out_dir`; returns the pages written."""
     written = []
-    for name in SPECS:
+    for name in RENDER:
         if (RUNS / f"{name}.json").exists():
             path = out_dir / f"{name}.md"
             path.write_text(render_page(name))

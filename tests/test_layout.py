@@ -23,7 +23,7 @@ FLOORS = [
     {"estimation"},
     {"planning"},
     {"control", "realdata"},
-    {"experiments"},
+    {"experiments", "results"},
     {"commands", "cli", "gym"},
 ]
 FLOOR = {room: i for i, rooms in enumerate(FLOORS) for room in rooms}

@@ -8,6 +8,9 @@ from pathlib import Path
 
 from pushlab.errors import PushlabError
 
+# What every JSON file and stored record pushlab writes is measured in (its "units" entry).
+UNITS = "SI: m, kg, s, rad; poses [x m, y m, theta rad] in the world frame, outlines in the object frame (m)"
+
 
 def check_output_folder(path, flag: str = "--out") -> Path:
     """The output folder, created if missing and checked writable by writing a scratch file in it;

@@ -8,9 +8,10 @@ import sys
 
 import numpy as np
 
+from pushlab import __version__
 from pushlab.commands.loop_args import add_loop_arguments
 from pushlab.commands.shape_args import add_shape_arguments
-from pushlab.control.stop_and_look import PushRecord, run_experiment
+from pushlab.control.stop_and_look import PushRecord, pose_list, run_experiment
 from pushlab.errors import PushlabError
 from pushlab.estimation import FilterConfig, ParticleFilter
 from pushlab.experiments.config import (
@@ -25,7 +26,7 @@ from pushlab.experiments.log_figure import plot_demo
 from pushlab.experiments.trial import start_pose
 from pushlab.geometry import Pose, pose_distance
 from pushlab.models.fitted import read_fitted_for
-from pushlab.outputs import check_output_folder
+from pushlab.outputs import UNITS, check_output_folder
 from pushlab.params import ParamPrior
 from pushlab.planning.planner import LOOKAHEADS, Planner, PlannerConfig
 from pushlab.planning.planner import METHODS as PLANNER_METHODS
@@ -121,7 +122,13 @@ def run(args) -> int:
                             on_push=lambda i, rec: _print_row(i, rec, goal, order), state_model=planning)
     out.mkdir(parents=True, exist_ok=True)
     result = record.to_dict()
-    (out / "experiment.json").write_text(json.dumps(result, indent=1))
+    config = {"material": args.material, "method": args.method, "cost": "distance", "model": model,
+              "estimator": args.estimator, "shape": args.shape or DEFAULT_SHAPE,
+              "outline": world.shape.vertices.tolist(), "pusher": args.pusher, "lookahead": args.lookahead,
+              "seed": args.seed, "goal": pose_list(goal), "calibration_offset": list(calibration),
+              "params_file": args.params, "world": "mujoco", "perception": "laser"}
+    document = {"pushlab": __version__, "units": UNITS, "config": config, **result}
+    (out / "experiment.json").write_text(json.dumps(document, indent=1))
     verdict = "reached the goal" if record.reached else f"stopped ({record.fault or 'push limit'})"
     plot_demo(result, world.shape, out / "experiment.png",
               title=f"{args.material} box, {args.pusher}, seed {args.seed}: {verdict} after {len(record.pushes)} "

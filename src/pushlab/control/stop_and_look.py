@@ -108,7 +108,8 @@ class ExperimentRecord:
         return asdict(self)
 
 
-def _pose_list(p: Pose) -> list:
+def pose_list(p: Pose) -> list:
+    """A pose as the records keep it: [x m, y m, theta rad] (world frame)."""
     return [float(p.x), float(p.y), float(p.theta)]
 
 
@@ -161,8 +162,8 @@ def run_experiment(world: World, planner: PushPlanner, goal: Pose = GOAL, *, mea
             estimator.predict(plan.push)
             estimator.update(perceived)
             belief = estimator.summary()
-        record = PushRecord(_pose_list(q), _pose_list(true_before), plan.push.to_dict(), _pose_list(plan.predicted),
-                            _pose_list(perceived), _pose_list(world.true_pose()), states, plan.expected_cost, fault,
+        record = PushRecord(pose_list(q), pose_list(true_before), plan.push.to_dict(), pose_list(plan.predicted),
+                            pose_list(perceived), pose_list(world.true_pose()), states, plan.expected_cost, fault,
                             belief)
         records.append(record)
         if on_push is not None:
@@ -176,8 +177,8 @@ def run_experiment(world: World, planner: PushPlanner, goal: Pose = GOAL, *, mea
         fault=fault,
         final_true_distance=float(pose_distance(final_true, goal, order)),
         final_perceived_distance=float(pose_distance(q, goal, order)),
-        start_true=_pose_list(start_true),
-        goal=_pose_list(goal),
+        start_true=pose_list(start_true),
+        goal=pose_list(goal),
         pushes=records,
         symmetry_order=order,
         termination_rule=termination_rule(tolerance, estimator),

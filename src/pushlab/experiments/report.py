@@ -10,14 +10,15 @@ from __future__ import annotations
 import base64
 import html
 
+from pushlab.control.stop_and_look import GOAL_TOLERANCE
 from pushlab.errors import PushlabError
 from pushlab.experiments import belief_report as br
 from pushlab.experiments import stats
 from pushlab.experiments import tables as tb
 from pushlab.experiments import thesis_numbers as tn
 from pushlab.experiments.figures import all_figures
-from pushlab.experiments.store import ResultStore
 from pushlab.outputs import check_output_folder
+from pushlab.results import load
 
 SPREAD_NOTE = ("Our ± is one sample standard deviation; the thesis's ± values are as printed "
                "(they look like variances, not standard deviations).")
@@ -43,12 +44,10 @@ def fmt(value, column: str = "") -> str:
 
 
 def build(store_path) -> dict:
-    """Everything the report shows, from a result store: meta, trials, overall, tables, effect tables."""
-    store = ResultStore.open(store_path)
-    try:
-        trials, meta = store.trials(), store.meta()
-    finally:
-        store.close()
+    """Everything the report shows, from a result store read by `pushlab.results.load`: meta, trials
+    (the stored records), overall, tables, effect tables (the last, per cell, from the trials table)."""
+    loaded = load(store_path)
+    trials, meta = loaded.records, loaded.meta
     if not trials:
         raise PushlabError(f"{str(store_path)!r} holds no trials yet: nothing to report")
     tables = tb.build_tables(trials)
@@ -56,6 +55,7 @@ def build(store_path) -> dict:
     belief = br.parameter_table(trials)
     if belief is not None:
         effects["belief_parameters"] = belief
+    effects["cells"] = cells_table(loaded.trials)
     return {"meta": meta, "trials": trials, "overall": tb.overall(trials), "tables": tables, "effects": effects,
             "terminations": tb.termination_table(trials)}
 
@@ -95,6 +95,23 @@ def _sections(data: dict):
     for t in data["effects"].values():
         yield t["title"], t
     yield data["terminations"]["title"], data["terminations"]
+
+
+CELL_KEYS = ["material", "method", "cost", "model", "estimator", "shape", "lookahead"]
+
+
+def cells_table(trials) -> dict:
+    """Every cell's outcome from the trials DataFrame (`pushlab.results`): trials, the share that stopped
+    by machine termination, the share whose final true pose is within the goal tolerance, mean pushes
+    and the mean final true distance (m)."""
+    frame = trials.assign(true_within=trials.final_true_distance < GOAL_TOLERANCE)
+    agg = frame.groupby(CELL_KEYS, dropna=False, sort=False).agg(
+        trials=("reached", "size"), reached=("reached", "mean"), true_within=("true_within", "mean"),
+        pushes=("pushes", "mean"), distance=("final_true_distance", "mean")).reset_index()
+    return {"title": "Every cell (from pushlab.results.load's trials table)",
+            "columns": [*CELL_KEYS, "trials", "rate reached (machine termination)",
+                        f"rate final true distance < {GOAL_TOLERANCE}", "pushes", "final true distance (m)"],
+            "rows": agg.astype(object).where(agg.notna(), None).values.tolist()}
 
 
 def _pct(p) -> str:

@@ -23,7 +23,7 @@ from pathlib import Path
 from urllib.parse import quote
 
 from pushlab.errors import PushlabError
-from pushlab.outputs import check_output_file
+from pushlab.outputs import UNITS, check_output_file
 
 # What every stored result holds (see `pushlab.experiments.trial.run_trial`) and its record.
 RESULT_KEYS = ("cell_hash", "trial_index", "record")
@@ -141,6 +141,7 @@ class ResultStore:
                 raise PushlabError(f"--resume of {str(self.path)!r} with another configuration ({diffs}): "
                                    "resume with the stored settings or choose another --out")
         self.set_meta("campaign", given)
+        self.set_meta("units", UNITS)
 
     def add_cells(self, cells) -> None:
         with self.conn:

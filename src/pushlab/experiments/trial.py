@@ -16,6 +16,7 @@ import time
 
 import numpy as np
 
+from pushlab import __version__
 from pushlab.control.stop_and_look import GOAL_TOLERANCE, run_experiment
 from pushlab.estimation import FilterConfig, ParticleFilter
 from pushlab.experiments.config import Cell
@@ -55,8 +56,9 @@ def run_trial(cell_dict: dict, index: int) -> dict:
     """Run trial `index` of the cell given as `Cell.to_dict()`; returns a JSON-ready result.
 
     The result holds the cell hash, the trial index, the seed's entropy, the box outline
-    (object frame, m), the ExperimentRecord as a dict, the world's true parameters and offsets
-    (`worlds.world_truth`), and the wall time (s, not part of the outcome).
+    (object frame, m), the ExperimentRecord as a dict (SI units, radians: `pushlab.outputs.UNITS`), the
+    world's true parameters and offsets (`worlds.world_truth`), the pushlab version, and the wall time
+    (s, not part of the outcome).
     """
     t0 = time.perf_counter()
     cell = Cell.from_dict(cell_dict)
@@ -76,5 +78,6 @@ def run_trial(cell_dict: dict, index: int) -> dict:
         "shape": shape.vertices.tolist(),
         "record": record.to_dict(),
         "truth": world_truth(cell),
+        "pushlab": __version__,
         "wall_s": time.perf_counter() - t0,
     }
