@@ -4,65 +4,127 @@
 - ``pushlab/PushModel-v0``: the ModelWorld (the thesis model with hidden true parameters as the truth,
   Gaussian perception noise), fast.
 
+    env = gymnasium.make("pushlab/PushModel-v0", shape="tri1", goal=(0.10, 0.10, math.pi / 2),
+                         material="rubber", render_mode="rgb_array")
+
 Both are the feedback loop of thesis Chapter 4 with the planner replaced by the agent:
 
-- observation: the perceived pose relative to the goal, (x - x_goal, y - y_goal, theta - theta_goal)
-  in the world frame (m, m, rad; the angle wrapped to [-pi, pi), x and y clipped to +-OBS_RANGE m);
+- options (keyword arguments of `gymnasium.make`): `shape`, a shape string as `--shape` takes it
+  (`box:WxL`, `polygon:...`, an MIT name with `shapes_file`), a `Polygon`, or a sequence of them to draw
+  one from per episode; `goal`, a pose (x m, y m, theta rad; world frame; a `Pose` or three numbers),
+  None for the thesis's (0.20, 0, 0), or "random" for one drawn per episode in RANDOM_GOALS (any
+  heading); `material`; `max_pushes`; `tolerance`; `render_mode` None or "rgb_array";
+- `reset(seed=..., options={"shape": ..., "goal": ..., "start": ...})` overrides the shape, the goal
+  or the start pose (x, y, theta rad) for that episode; otherwise the start is that of 4.1.1;
+- observation: a Dict, as goal-conditioned environments have it: "achieved_goal" the perceived pose,
+  "desired_goal" the goal, "observation" their difference (x - x_goal, y - y_goal, theta - theta_goal);
+  world frame, m, m, rad; x and y within +-OBS_RANGE m (clipped), angles wrapped to [-pi, pi);
 - action: one push, three numbers in [-1, 1] (a symmetric, normalised Box): the place on the
   outline (-1 ... 1 once round it counter-clockwise from vertex 0), the angle to the edge's inward
   normal (times MAX_ANGLE), and the distance pushed after contact (-1 ... 1 maps onto
   DISTANCE_RANGE m). The tip starts 1 cm clear of the contact, as the planner's pushes do
   (`pushlab.planning.planner.EdgePush`), placed on the perceived pose;
-- reward: the decrease of the perceived pose distance to the goal (thesis 4.3.2, m);
+- reward: the decrease of the perceived pose distance to the goal (thesis 4.3.2, m; headings modulo
+  the outline's symmetry);
 - terminated: the perceived distance is below the goal tolerance (0.03), or the world reports a
   fault (unwanted contact, object lost; `info["fault"]`); truncated: after `max_pushes` pushes;
-- `reset(seed=...)` draws the start pose of 4.1.1 and the world's seed from the environment's
-  generator, so a seed gives the same episode.
+- `reset(seed=...)` draws the shape, goal and start pose and the world's seed from the environment's
+  generator, so a seed gives the same episode;
+- `render()` with render_mode "rgb_array": an (H, W, 3) uint8 image, the MuJoCo world's top view
+  (needs an offscreen renderer, MUJOCO_GL=egl) or, for the ModelWorld, a matplotlib drawing of the
+  true pose, the perceived pose, the goal and the last push.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import gymnasium
 import numpy as np
 
 from pushlab.control.stop_and_look import GOAL, GOAL_TOLERANCE, MAX_PUSHES, OBJECT_LOST
-from pushlab.experiments.config import Cell
+from pushlab.errors import PushlabError
+from pushlab.experiments.config import DEFAULT_SHAPE, Cell, check_goal
 from pushlab.experiments.trial import start_pose
 from pushlab.experiments.worlds import make_world
-from pushlab.geometry import Pose, pose_distance, wrap_angle
+from pushlab.geometry import Polygon, Pose, pose_distance, wrap_angle
 from pushlab.planning.planner import EdgePush
-from pushlab.push import DEFAULT_TIP_RADIUS
+from pushlab.push import DEFAULT_TIP_RADIUS, Push
+from pushlab.shapes import parse_shape
 
 MAX_ANGLE = math.radians(36.0)  # rad: the planner's candidate angles (4.1.3)
 DISTANCE_RANGE = (0.01, 0.10)  # m pushed after contact
 OBS_RANGE = 1.0  # m: observed offsets are clipped to this
+RANDOM_GOALS = ((0.05, 0.30), 0.15)  # m: x range and |y| bound of goal="random" (inside the workspace)
+RENDER_SIZE = (240, 320)  # pixels (height, width) of render()
+
+
+def _pose_space() -> gymnasium.spaces.Box:
+    return gymnasium.spaces.Box(np.array([-OBS_RANGE, -OBS_RANGE, -math.pi]),
+                                np.array([OBS_RANGE, OBS_RANGE, math.pi]), dtype=np.float64)
 
 
 class PushEnv(gymnasium.Env):
-    """Push a box to GOAL; `world` "mujoco" or "model", `material` as in `pushlab.world.materials`."""
+    """Push an object to a goal; `world` "mujoco" or "model", the other options in the module docstring."""
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 2}
 
     def __init__(self, world: str = "model", material: str = "paper", max_pushes: int = MAX_PUSHES,
-                 tolerance: float = GOAL_TOLERANCE):
-        self.cell = Cell(material=material, method="sampling", cost="distance", world=world)
+                 tolerance: float = GOAL_TOLERANCE, shape=DEFAULT_SHAPE, goal=None, render_mode: str | None = None,
+                 shapes_file=None):
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise PushlabError(f"render_mode {render_mode!r}: allowed None or 'rgb_array'")
+        self.world_kind, self.material, self.shapes_file = world, material, shapes_file
         self.max_pushes, self.tolerance = int(max_pushes), float(tolerance)
-        self.goal = GOAL
+        self.render_mode = render_mode
+        self.shapes = self._shapes(shape)
+        self.goal_option = goal if isinstance(goal, str) and goal == "random" else self._goal(goal)
         self.action_space = gymnasium.spaces.Box(-1.0, 1.0, shape=(3,), dtype=np.float64)
-        self.observation_space = gymnasium.spaces.Box(np.array([-OBS_RANGE, -OBS_RANGE, -math.pi]),
-                                                      np.array([OBS_RANGE, OBS_RANGE, math.pi]), dtype=np.float64)
+        self.observation_space = gymnasium.spaces.Dict(
+            {"observation": _pose_space(), "achieved_goal": _pose_space(), "desired_goal": _pose_space()})
         self.world = None
-        self.shape = None
+        self.shape: Polygon | None = None
+        self.goal = GOAL
         self._perceived: Pose | None = None
+        self._last_push: Push | None = None
         self._pushes = 0
+
+    def _shapes(self, shape) -> list[Polygon]:
+        """The shape option as a list of outlines (one drawn per episode)."""
+        many = isinstance(shape, Sequence) and not isinstance(shape, str)
+        items = list(shape) if many else [shape]
+        if not items:
+            raise PushlabError("shape: an empty list; give a shape string, a Polygon, or a list of them")
+        return [s if isinstance(s, Polygon) else parse_shape(str(s), self.shapes_file) for s in items]
+
+    @staticmethod
+    def _goal(goal) -> Pose:
+        if goal is None:
+            return GOAL
+        pose = goal if isinstance(goal, Pose) else Pose(*(float(v) for v in goal))
+        check_goal(pose.as_array())
+        return pose
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        start = start_pose(self.np_random)
-        self.world, self.shape = make_world(self.cell, start, int(self.np_random.integers(2**31)))
+        options = options or {}
+        rng = self.np_random
+        shapes = self._shapes(options["shape"]) if "shape" in options else self.shapes
+        self.shape = shapes[int(rng.integers(len(shapes)))]
+        if "goal" in options:
+            self.goal = self._goal(options["goal"])
+        elif isinstance(self.goal_option, Pose):
+            self.goal = self.goal_option
+        else:
+            (x_lo, x_hi), y_max = RANDOM_GOALS
+            self.goal = Pose(rng.uniform(x_lo, x_hi), rng.uniform(-y_max, y_max), rng.uniform(-math.pi, math.pi))
+        start = Pose(*(float(v) for v in options["start"])) if "start" in options else start_pose(rng)
+        cell = Cell(material=self.material, method="sampling", cost="distance", world=self.world_kind,
+                    shape=self.shape.name or "polygon", outline=tuple(map(tuple, self.shape.vertices.tolist())))
+        self.world, _ = make_world(cell, start, int(rng.integers(2**31)))
         self._perceived = self.world.observe()
+        self._last_push = None
         self._pushes = 0
         return self._observation(), self._info(None)
 
@@ -70,14 +132,15 @@ class PushEnv(gymnasium.Env):
         if self.world is None:
             raise gymnasium.error.ResetNeeded("call reset() before step()")
         push = self.edge_push(action).to_world(self.shape, self._perceived, DEFAULT_TIP_RADIUS)
-        before = float(pose_distance(self._perceived, self.goal))
+        before = self._distance(self._perceived)
         fault = self.world.execute(push)
         if fault is None:
             self._perceived = self.world.observe()
             if getattr(self.world, "object_lost", bool)():
                 fault = OBJECT_LOST
+        self._last_push = push
         self._pushes += 1
-        after = float(pose_distance(self._perceived, self.goal))
+        after = self._distance(self._perceived)
         terminated = fault is not None or after < self.tolerance
         truncated = not terminated and self._pushes >= self.max_pushes
         return self._observation(), before - after, terminated, truncated, self._info(fault)
@@ -102,15 +165,33 @@ class PushEnv(gymnasium.Env):
         """The perceived pose (world frame, m, rad) the last observation holds."""
         return self._perceived
 
-    def _observation(self) -> np.ndarray:
+    def render(self):
+        """The scene as an (H, W, 3) uint8 image with render_mode "rgb_array", else None."""
+        if self.render_mode != "rgb_array" or self.world is None:
+            return None
+        if hasattr(self.world, "render_top"):
+            return self.world.render_top()
+        from pushlab.experiments.log_figure import draw_model_world  # matplotlib, only when drawing
+
+        return draw_model_world(self.shape, self.world.true_pose(), self._perceived, self.goal, self._last_push,
+                                RENDER_SIZE)
+
+    def _distance(self, pose: Pose) -> float:
+        return float(pose_distance(pose, self.goal, self.shape.symmetry_order))
+
+    def _observation(self) -> dict:
+        seen, goal = self._clipped(self._perceived.as_array()), self._clipped(self.goal.as_array())
         d = self._perceived.as_array() - self.goal.as_array()
-        return np.array([np.clip(d[0], -OBS_RANGE, OBS_RANGE), np.clip(d[1], -OBS_RANGE, OBS_RANGE),
-                         float(wrap_angle(d[2]))])
+        return {"observation": self._clipped(d), "achieved_goal": seen, "desired_goal": goal}
+
+    @staticmethod
+    def _clipped(pose: np.ndarray) -> np.ndarray:
+        return np.array([np.clip(pose[0], -OBS_RANGE, OBS_RANGE), np.clip(pose[1], -OBS_RANGE, OBS_RANGE),
+                         float(wrap_angle(pose[2]))])
 
     def _info(self, fault: str | None) -> dict:
-        return {"pushes": self._pushes, "fault": fault,
-                "perceived_distance": float(pose_distance(self._perceived, self.goal)),
-                "true_distance": float(pose_distance(self.world.true_pose(), self.goal))}
+        return {"pushes": self._pushes, "fault": fault, "perceived_distance": self._distance(self._perceived),
+                "true_distance": self._distance(self.world.true_pose())}
 
 
 gymnasium.register(id="pushlab/Push-v0", entry_point="pushlab.gym:PushEnv", kwargs={"world": "mujoco"})

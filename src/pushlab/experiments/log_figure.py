@@ -216,3 +216,26 @@ def plot_demo(record: dict, shape: Polygon, path, *, title: str, views: tuple | 
     fig.suptitle(title, fontsize=11, y=1.0 - 0.1 / height)
     fig.savefig(Path(path), dpi=110, bbox_inches="tight")
     plt.close(fig)
+
+
+def draw_model_world(shape: Polygon, true: Pose, perceived: Pose, goal: Pose, push, size: tuple[int, int]) -> np.ndarray:
+    """A top view of a ModelWorld as an (H, W, 3) uint8 image of `size` (H, W pixels): the true pose
+    (filled), the perceived one, the goal and the last push (a `Push`, or None), in the log's colours."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    dpi = 80
+    fig = Figure(figsize=(size[1] / dpi, size[0] / dpi), dpi=dpi)
+    canvas = FigureCanvasAgg(fig)
+    ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
+    ax.add_patch(PolygonPatch(_outline(shape, true), closed=True, facecolor="#cfe3f7", edgecolor=TRUE_COLOUR))
+    _draw_outline(ax, shape, perceived.as_array(), PERCEIVED_COLOUR, "-", 1.2, 3, dot="black")
+    _draw_outline(ax, shape, goal.as_array(), GOAL_COLOUR, "--", 1.0, 2)
+    if push is not None:
+        _draw_push(ax, push.to_dict(), 1)
+    ax.set_xlim(-0.25, 0.45)
+    ax.set_ylim(-0.2625, 0.2625)
+    ax.set_aspect("equal")
+    ax.set_axis_off()
+    canvas.draw()
+    return np.asarray(canvas.buffer_rgba())[..., :3].copy()
