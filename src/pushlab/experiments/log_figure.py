@@ -218,7 +218,8 @@ def plot_demo(record: dict, shape: Polygon, path, *, title: str, views: tuple | 
     plt.close(fig)
 
 
-def draw_model_world(shape: Polygon, true: Pose, perceived: Pose, goal: Pose, push, size: tuple[int, int]) -> np.ndarray:
+def draw_model_world(shape: Polygon, true: Pose, perceived: Pose, goal: Pose, push,
+                     size: tuple[int, int]) -> np.ndarray:
     """A top view of a ModelWorld as an (H, W, 3) uint8 image of `size` (H, W pixels): the true pose
     (filled), the perceived one, the goal and the last push (a `Push`, or None), in the log's colours."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
