@@ -15,7 +15,7 @@ export MUJOCO_GL ?= egl
 $(STAMP): pyproject.toml constraints.txt
 	python3 -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -c constraints.txt -e '.[test,docs]'
+	$(PY) -m pip install -q -c constraints.txt -e '.[test,docs,ros,mcap]'
 	touch $(STAMP)
 
 demo: $(STAMP)
@@ -34,7 +34,7 @@ bench: $(STAMP)
 # The documentation site into site/, warnings as errors; the results pages are rendered from their stored runs first.
 docs: $(STAMP)
 	$(PY) scripts/results.py render
-	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict --quiet
+	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict
 
 # Re-run every result of the docs' results pages (tens of minutes; nice) and render the pages.
 results: $(STAMP)
