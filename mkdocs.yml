@@ -45,6 +45,7 @@ nav:
   - Home: index.md
   - Quick start: quickstart.md
   - Concepts: concepts.md
+  - Models: models.md
   - Guides:
       - Your own shape: guides/shape.md
       - Your own goal: guides/goal.md
@@ -55,7 +56,14 @@ nav:
       - The Panda arm: panda.md
       - Gymnasium environments: guides/gym.md
       - Loading results (pandas): guides/results.md
-      # Other guides land here: continuous.md, obstacles.md, reliability.md, simulators.md
+      - A ROS robot (rosbridge) and Foxglove: guides/ros.md
+  # ---- MERGE POINT (lead): the other helpers' pages. mkdocs --strict refuses a nav entry whose file is
+  # absent, so they are wired at merge; uncomment each line once its page is on the branch:
+  # - Beyond the thesis:
+  #     - Continuous control (issue 19): control.md
+  #     - Obstacles (issue 20): obstacles.md
+  #     - Limits and reliability (issue 21): limits.md
+  #     - Other simulators (issue 23): simulators.md
   - Examples: examples.md
   - Command line: commands.md
   - Results:
@@ -74,5 +82,6 @@ nav:
       - Real data: reference/realdata.md
       - Experiments: reference/experiments.md
       - Results: reference/results.md
+      - The results schema: reference/schema.md
       - Gymnasium: reference/gym.md
   - Changelog: changelog.md

@@ -214,9 +214,27 @@ def render_page(name: str) -> str:
     return "\n".join(header(record) + RENDER[name](record)).rstrip() + "\n"
 
 
+def render_schema() -> str:
+    """The results schema page, from the column tables of `pushlab.results` (so it cannot drift)."""
+    from pushlab import outputs, results
+
+    lines = ["# The results schema", "", "<!-- written by scripts/results.py from pushlab.results: do not edit -->", "",
+             f"`pushlab.results.load(PATH)` returns two pandas DataFrames with these columns, schema version "
+             f"{results.SCHEMA_VERSION} (`pushlab.results.SCHEMA_VERSION`; a column's meaning never changes within "
+             f"a version). Units: {outputs.UNITS}.", ""]
+    for title, columns in (("trials: one row per trial", results.TRIAL_COLUMNS),
+                           ("pushes: one row per push", results.PUSH_COLUMNS)):
+        lines += [f"## {title}", "", markdown_table(["column", "dtype", "unit", "meaning"],
+                                                    [[f"`{k}`", d, u or "-", m] for k, (d, u, m) in columns.items()]),
+                  ""]
+    return "\n".join(lines).rstrip() + "\n"
+
+
 def render(out_dir: Path = RESULTS) -> list[Path]:
-    """Write a page per stored run into `out_dir`; returns the pages written."""
-    written = []
+    """Write a page per stored run into `out_dir`, and the schema page; returns the pages written."""
+    schema = RESULTS.parent / "reference" / "schema.md"
+    schema.write_text(render_schema())
+    written = [schema]
     for name in RENDER:
         if (RUNS / f"{name}.json").exists():
             path = out_dir / f"{name}.md"

@@ -124,7 +124,7 @@ def _from_experiment(path: Path) -> Results:
         raise PushlabError(f"{str(path)!r} is not a readable experiment.json: {exc}") from None
     if not isinstance(data, dict) or not {"config", "pushes", "goal", "start_true"} <= set(data):
         raise PushlabError(f"{str(path)!r} is not a pushlab experiment.json (it lacks config, pushes, goal or "
-                           "start_true; files from pushlab before 0.2 carry no config)")
+                           "start_true; files written before the results schema carry no config)")
     record = {k: v for k, v in data.items() if k not in ("config", "pushlab", "units")}
     result = {"cell_hash": "demo", "trial_index": 0, "cell": data["config"], "record": record}
     meta = {"pushlab": data.get("pushlab"), "units": data.get("units")}
