@@ -23,10 +23,11 @@ from pushlab.experiments.config import (
     planning_model,
 )
 from pushlab.experiments.log_figure import plot_demo
+from pushlab.experiments.mcap_log import McapLog
 from pushlab.experiments.trial import start_pose
 from pushlab.geometry import Pose, pose_distance
 from pushlab.models.fitted import read_fitted_for
-from pushlab.outputs import UNITS, check_output_folder
+from pushlab.outputs import UNITS, check_output_file, check_output_folder
 from pushlab.params import ParamPrior
 from pushlab.planning.planner import LOOKAHEADS, Planner, PlannerConfig
 from pushlab.planning.planner import METHODS as PLANNER_METHODS
@@ -68,6 +69,8 @@ def add_arguments(p) -> None:
                    help=f"goal pose (m, m, degrees; default {GOAL_TEXT}); {WORKSPACE_TEXT}")
     p.add_argument("--pusher", default="tip", choices=("tip", "panda"), help="kinematic tip or the Panda arm")
     p.add_argument("--video", action="store_true", help="also write experiment.gif (needs MUJOCO_GL=egl)")
+    p.add_argument("--mcap", default=None, metavar="FILE",
+                   help="also write the run as MCAP with Foxglove's schemas (poses, the tip, the belief, scans)")
     p.add_argument("--method", default="sampling", choices=PLANNER_METHODS,
                    help="sampling: parameter samples from the prior (thesis 3.2.3); mean: the prior's mean; "
                         "belief: joint samples of the posterior, needs --estimator filter (default sampling)")
@@ -90,6 +93,7 @@ def run(args) -> int:
     calibration = check_calibration_offset(parse_cof_offset(args.calibration_offset or "0,0", "--calibration-offset"))
     model = planning_model(args.model, args.estimator)
     fitted = read_fitted_for(args.params, [args.shape or DEFAULT_SHAPE]) if args.params else None
+    mcap_path = check_output_file(args.mcap, "--mcap") if args.mcap else None
     out = check_output_folder(args.out)  # before the experiment, not after it
     can_render, render_note = video_available()
     video = args.video and can_render
@@ -118,8 +122,24 @@ def run(args) -> int:
           f"model {model}, method {args.method}, estimator {args.estimator}")
     print(_HEADER)
     order = world.shape.symmetry_order
-    record = run_experiment(world, planner, goal, mean_params=prior.mean(), estimator=estimator,
-                            on_push=lambda i, rec: _print_row(i, rec, goal, order), state_model=planning)
+    log = McapLog(mcap_path, world.shape, goal, height=world.config.box_size[2]) if mcap_path else None
+
+    def on_push(i: int, rec: PushRecord) -> None:
+        _print_row(i, rec, goal, order)
+        if log is not None:
+            t_ns = round(world.sim.data.time * 1e9)
+            if i == 1:
+                log.start(0, Pose(*rec.true_before), Pose(*rec.before))
+            log.push(t_ns, rec.push, Pose(*rec.true), Pose(*rec.perceived), Pose(*rec.predicted),
+                     scan=np.concatenate(world.last_scans) if world.last_scans else None,
+                     particles=estimator.poses if estimator is not None else None)
+
+    try:
+        record = run_experiment(world, planner, goal, mean_params=prior.mean(), estimator=estimator,
+                                on_push=on_push, state_model=planning)
+    finally:
+        if log is not None:
+            log.close()
     out.mkdir(parents=True, exist_ok=True)
     result = record.to_dict()
     config = {"material": args.material, "method": args.method, "cost": "distance", "model": model,
@@ -143,6 +163,8 @@ def run(args) -> int:
         b = estimator.summary()["params"]
         print("final belief: " + ", ".join(f"{k} {v:.3f}" for k, v in b.items()))
     print(f"wrote {out / 'experiment.json'} and {out / 'experiment.png'}")
+    if log is not None:
+        print(f"wrote {mcap_path} (open it in Foxglove)")
     if video:
         world.save_gif(out / "experiment.gif")
         print(f"wrote {out / 'experiment.gif'}")

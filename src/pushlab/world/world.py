@@ -118,6 +118,7 @@ class World:
         self.sim.settle(max_time=0.3)
         self._estimate = pose
         self._lost = False
+        self.last_scans: list[np.ndarray] = []  # see observe()
 
     def true_pose(self) -> Pose:
         """The box's true planar pose (world frame, m, rad)."""
@@ -129,8 +130,9 @@ class World:
             self._estimate = self.true_pose()
             return self._estimate
         m, d = self.sim.model, self.sim.data
-        fits = [self.tracker.fit(self.scanner.scan(m, d, self.rng), self._estimate)
-                for _ in range(SCANS_PER_OBSERVATION)]
+        # the observation's hit points (world frame, m), kept for logs (demo --mcap)
+        self.last_scans = [self.scanner.scan(m, d, self.rng) for _ in range(SCANS_PER_OBSERVATION)]
+        fits = [self.tracker.fit(points, self._estimate) for points in self.last_scans]
         found = [f for f in fits if f is not None]
         self._lost = not found  # no scan saw enough of the top face: out of view, not a pose to fit
         self._estimate = self.tracker.average(found, self._estimate)
