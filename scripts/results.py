@@ -58,8 +58,8 @@ SPECS = {
     "speed": ("Speed",
               "`pushlab bench`: one planning step (101 candidates x 100 parameter samples) per model on one "
               "pinned core, rollouts/s against the scalar reference and the MuJoCo world, the belief filter's "
-              "update; and the Gymnasium environments' steps/s (benchmarks/gym_steps.py).",
-              [["bench", "--threads", "2", "--json"], ["python", "benchmarks/gym_steps.py", "--json"]]),
+              "update; and the Gymnasium environments' steps/s (random actions, 10 s each).",
+              [["bench", "--threads", "2", "--gym-seconds", "10", "--json"]]),
 }
 
 
@@ -188,7 +188,7 @@ def render_evaluate(record: dict) -> list[str]:
 
 
 def render_speed(record: dict) -> list[str]:
-    bench, gym = record["steps"][0]["output"], record["steps"][1]["output"]
+    bench = record["steps"][0]["output"]
     rows = [[name, f"{bench['plan_ms'][name]:.2f}", f"{bench['plan_cpu_ms'][name]:.2f}",
              f"{bench['plan_ms_1000'][name]:.1f}", f"{bench['rollouts_per_s'][name]:,.0f}",
              f"{bench['speedup_vs_scalar'][name]:,.0f}", f"{bench['speedup_vs_mujoco'][name]:,.0f}",
@@ -202,7 +202,8 @@ def render_speed(record: dict) -> list[str]:
              "## Gymnasium environments", "",
              markdown_table(["environment", "options", "steps/s", "episodes", "steps"],
                             [[r["id"], r["options"], f"{r['steps_per_s']:.1f}", r["episodes"], r["steps"]]
-                             for r in gym["rows"]]), ""]
+                             for r in bench["gym"]]), "",
+             "A vector environment's steps count every copy, gymnasium's autoreset steps included.", ""]
     return lines
 
 
