@@ -7,7 +7,7 @@
 output with the machine it ran on (CPU, cores, load average, Python, pushlab version, git commit,
 date, wall time) in docs/results/runs/NAME.json. `render` turns those files into the Markdown pages,
 so a page can only show what a stored run printed (`make docs` renders before it builds, and
-tests/test_results_pages.py checks that the committed pages are the rendering of the committed runs).
+tests/test_docs.py checks that the committed pages are the rendering of the committed runs).
 """
 
 from __future__ import annotations
@@ -231,17 +231,16 @@ def render_schema() -> str:
     return "\n".join(lines).rstrip() + "\n"
 
 
-def render(out_dir: Path = RESULTS) -> list[Path]:
-    """Write a page per stored run into `out_dir`, and the schema page; returns the pages written."""
-    schema = RESULTS.parent / "reference" / "schema.md"
-    schema.write_text(render_schema())
-    written = [schema]
-    for name in RENDER:
-        if (RUNS / f"{name}.json").exists():
-            path = out_dir / f"{name}.md"
-            path.write_text(render_page(name))
-            written.append(path)
-    return written
+def render(docs: Path = RESULTS.parent) -> list[Path]:
+    """Write a page per stored run into `docs`/results and the schema page into `docs`/reference; returns the
+    pages written."""
+    pages = {Path("reference", "schema.md"): render_schema()}
+    pages.update({Path("results", f"{name}.md"): render_page(name) for name in RENDER
+                  if (RUNS / f"{name}.json").exists()})
+    for path, text in pages.items():
+        (docs / path).parent.mkdir(parents=True, exist_ok=True)
+        (docs / path).write_text(text)
+    return [docs / path for path in pages]
 
 
 def main() -> int:
