@@ -55,6 +55,11 @@ SPECS = {
              "`make demo`'s experiment (paper box, seed 0) drawn into docs/images/demo/experiment.png for the "
              "README and the home page.",
              [["demo", "--out", "{images}/demo"]]),
+    "tracker": ("The tracker's error per shape",
+                "The simulated laser tracker (`World.observe()`: 5 scans averaged) at random poses in the workspace, "
+                "any heading, the tracker started 1 cm / 3 deg off; headings compared modulo each outline's "
+                "rotational symmetry (a disc by position only).",
+                [["python", "benchmarks/tracker_shapes.py", "--n", "50", "--seed", "1", "--json"]]),
     "speed": ("Speed",
               "`pushlab bench`: one planning step (101 candidates x 100 parameter samples) per model on one "
               "pinned core, rollouts/s against the scalar reference and the MuJoCo world, the belief filter's "
@@ -207,7 +212,15 @@ def render_speed(record: dict) -> list[str]:
     return lines
 
 
-RENDER = {"chapter4": render_report, "turn": render_report, "real-pushes": render_evaluate, "speed": render_speed}
+def render_tracker(record: dict) -> list[str]:
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from tracker_shapes import HEADER, markdown_row
+
+    return [*HEADER, *[markdown_row(r) for r in record["steps"][0]["output"]["rows"]], ""]
+
+
+RENDER = {"tracker": render_tracker, "chapter4": render_report, "turn": render_report, "real-pushes": render_evaluate,
+          "speed": render_speed}
 
 
 def render_page(name: str) -> str:
