@@ -37,7 +37,11 @@ SPECS = {
     "chapter4": ("Chapter 4 reproduced",
                  "The thesis's campaign: sampling and mean planning x distance and safety costs x four "
                  "materials, plus the baseline, 10 trials a cell, in the MuJoCo world (laser perception, "
-                 "actuation noise, seed 0).",
+                 "actuation noise, seed 0). Spreads are standard deviations. The simulated laser tracker is unbiased "
+                 "with "
+                 "the thesis's 1-2 cm / 1-5 deg error (section 3.1), so the perceived figures carry that noise; the "
+                 "gap between the perceived and the true success is what the belief filter closes. Start poses and "
+                 "noise depend on the world only, so every method's row sees the same trials.",
                  [["campaign", "--out", "{tmp}/ch4.sqlite"], ["report", "{tmp}/ch4.sqlite", "--out", "{tmp}/ch4",
                                                               "--json"]]),
     "turn": ("Any shape, a goal that turns",
