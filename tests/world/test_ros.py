@@ -35,6 +35,7 @@ class FakeRosbridge:
         self.pushes: list[Push] = []
         self._approach = None
         self._travel = np.zeros(2)
+        self.fault = ""  # what the robot answers on done after a push ("" = finished)
         self._lock = threading.Lock()
         self.server = serve(self._handler, "127.0.0.1", 0)
         self.port = self.server.socket.getsockname()[1]
@@ -87,7 +88,7 @@ class FakeRosbridge:
             return
         else:  # the stream ended: push along the integrated travel
             self._move(Push.from_points(self._approach, self._approach + self._travel))
-        self._send(t.done, {"data": ""})
+        self._send(t.done, {"data": self.fault})
         self._publish_pose()
 
     def _move(self, push: Push):
@@ -95,10 +96,11 @@ class FakeRosbridge:
         self.world.execute(push)
 
 
-def loop_through_bridge(topics: RosTopics, seed: int):
+def loop_through_bridge(topics: RosTopics, seed: int, fault: str = ""):
     prior = ParamPrior.table_4_2(0.10)
     truth = ModelWorld.sample(BOX, prior, np.random.default_rng(seed), sigma_xy=0.003, sigma_theta=math.radians(1))
     bridge = FakeRosbridge(topics, truth)
+    bridge.fault = fault
     try:
         world = RosWorld.connect("127.0.0.1", bridge.port, BOX, topics)
         planner = Planner(BOX, prior, PlannerConfig(method="sampling", cost="distance"), rng=np.random.default_rng(1))
@@ -134,6 +136,11 @@ def test_loop_through_rosbridge_with_a_twist_stream():
         assert sent.distance == pytest.approx(rec.push["distance"], abs=1e-9)
         assert sent.direction == pytest.approx(rec.push["direction"], abs=1e-9)
     assert bridge.ops.count("publish") > 3 * len(record.pushes)
+
+
+def test_a_fault_from_the_robot_stops_the_loop():
+    record, bridge, _ = loop_through_bridge(RosTopics(timeout_s=20), seed=0, fault="unwanted contact: the wrist")
+    assert record.fault == "unwanted contact: the wrist" and len(record.pushes) == len(bridge.pushes) == 1
 
 
 def test_pose_stamped_yaw_round_trips():
