@@ -14,6 +14,7 @@ from pushlab.commands.shape_args import add_shape_arguments
 from pushlab.control.stop_and_look import PushRecord, pose_list, run_experiment
 from pushlab.errors import PushlabError
 from pushlab.estimation import FilterConfig, ParticleFilter
+from pushlab.experiments import mcap_log
 from pushlab.experiments.config import (
     DEFAULT_SHAPE,
     GOAL_TEXT,
@@ -23,7 +24,6 @@ from pushlab.experiments.config import (
     planning_model,
 )
 from pushlab.experiments.log_figure import plot_demo
-from pushlab.experiments.mcap_log import McapLog
 from pushlab.experiments.trial import start_pose
 from pushlab.geometry import Pose, pose_distance
 from pushlab.models.fitted import read_fitted_for
@@ -94,6 +94,8 @@ def run(args) -> int:
     model = planning_model(args.model, args.estimator)
     fitted = read_fitted_for(args.params, [args.shape or DEFAULT_SHAPE]) if args.params else None
     mcap_path = check_output_file(args.mcap, "--mcap") if args.mcap else None
+    if mcap_path is not None:
+        mcap_log.require()
     out = check_output_folder(args.out)  # before the experiment, not after it
     can_render, render_note = video_available()
     video = args.video and can_render
@@ -122,7 +124,7 @@ def run(args) -> int:
           f"model {model}, method {args.method}, estimator {args.estimator}")
     print(_HEADER)
     order = world.shape.symmetry_order
-    log = McapLog(mcap_path, world.shape, goal, height=world.config.box_size[2]) if mcap_path else None
+    log = mcap_log.McapLog(mcap_path, world.shape, goal, height=world.config.box_size[2]) if mcap_path else None
 
     def on_push(i: int, rec: PushRecord) -> None:
         _print_row(i, rec, goal, order)

@@ -24,10 +24,20 @@ from pathlib import Path
 
 import numpy as np
 
+from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon, Pose
 
 FRAME = "world"
 COLORS = {"true": (0.1, 0.7, 0.2, 1.0), "perceived": (0.2, 0.4, 0.9, 1.0), "goal": (0.5, 0.5, 0.5, 1.0)}
+
+
+def require() -> None:
+    """PushlabError naming the extra to install when the MCAP libraries are missing."""
+    try:
+        import foxglove_schemas_protobuf  # noqa: F401
+        import mcap_protobuf.writer  # noqa: F401
+    except ImportError as exc:
+        raise PushlabError(f"--mcap needs the mcap extra: pip install 'pushlab[mcap]' ({exc})") from None
 
 
 def _time(t_ns: int):

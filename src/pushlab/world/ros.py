@@ -83,7 +83,7 @@ class RosWorld:
     """The loop's world on a ROS robot through a rosbridge connection (a `roslibpy.Ros`, running)."""
 
     def __init__(self, client, shape: Polygon, topics: RosTopics | None = None):
-        import roslibpy
+        roslibpy = _roslibpy()
 
         self.shape, self.topics, self._client = shape, topics or RosTopics(), client
         t = self.topics
@@ -105,7 +105,7 @@ class RosWorld:
     def connect(cls, host: str, port: int, shape: Polygon, topics: RosTopics | None = None,
                 timeout_s: float = 10.0) -> RosWorld:
         """Connect to the rosbridge server at ws://host:port and wrap it; PushlabError when it does not answer."""
-        import roslibpy
+        roslibpy = _roslibpy()
 
         client = roslibpy.Ros(host=host, port=port)
         try:
@@ -187,6 +187,14 @@ class RosWorld:
             time.sleep(1.0 / t.rate_hz)
         self._twist_topic.publish(_twist(0.0, 0.0))
         return None
+
+
+def _roslibpy():
+    try:
+        import roslibpy
+    except ImportError as exc:
+        raise PushlabError(f"the ROS adapter needs the ros extra: pip install 'pushlab[ros]' ({exc})") from None
+    return roslibpy
 
 
 def _twist(vx: float, vy: float) -> dict:
