@@ -51,7 +51,9 @@ SPECS = {
                                                                  "{tmp}/turn", "--json"]]),
     "real-pushes": ("Real pushes",
                     "The models replay the MIT push dataset's pushes (every shape, 10 and 20 mm/s) with physics "
-                    "defaults on all pushes, then fitted on a seeded half and scored on the other half.",
+                    "defaults on all pushes, then fitted on a seeded half and scored on the other half. The dataset "
+                    "holds each push in two files (beside its quadratic and its poly4 baseline prediction) and "
+                    "evaluate replays both copies, so the push counts below are twice the distinct pushes.",
                     [["evaluate", "--data", MIT_PUSH, "--model", "all", "--json"],
                      ["evaluate", "--data", MIT_PUSH, "--model", "all", "--fit", "--figure",
                       "{docs}/learning_curve.png", "--json"]]),
