@@ -70,6 +70,7 @@ nav:
       - Chapter 4 reproduced: results/chapter4.md
       - Any shape, a goal that turns: results/turn.md
       - Real pushes: results/real-pushes.md
+      - The tracker's error per shape: results/tracker.md
       - Speed: results/speed.md
   - API reference:
       - Vocabulary: reference/vocabulary.md
