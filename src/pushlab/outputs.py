@@ -21,6 +21,9 @@ from pathlib import Path
 
 from pushlab.errors import PushlabError, PushlabFault
 
+# What every JSON file and stored record pushlab writes is measured in (its "units" entry).
+UNITS = "SI: m, kg, s, rad; poses [x m, y m, theta rad] in the world frame, outlines in the object frame (m)"
+
 
 def _name_max(folder: Path) -> int:
     try:

@@ -21,7 +21,7 @@ import math
 import numbers
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
-from typing import Protocol
+from typing import Protocol, runtime_checkable
 
 from pushlab.errors import PushlabError
 from pushlab.estimation import ParticleFilter
@@ -39,24 +39,45 @@ MAX_GOAL_DISTANCE = 2.0  # m from the start: beyond any table the loop's pushes 
 OBJECT_LOST = "object lost"  # the fault when perception no longer sees the object (knocked out of view)
 
 
+@runtime_checkable
 class World(Protocol):
-    """What the loop needs of a world: perceive, act, and (for evaluation only) the truth."""
+    """What the loop needs of a world: perceive, act, and (for evaluation only) the truth.
 
-    shape: Polygon
+    `pushlab.world.World` (MuJoCo) and `pushlab.world.ModelWorld` are two; a real robot with its
+    tracker is another (docs: "Your own robot and tracker"). A world may also have
+    `object_lost() -> bool`: when it says True after an observation the loop stops with the fault
+    "object lost".
+    """
 
-    def observe(self) -> Pose: ...
+    shape: Polygon  # the object's outline, object frame (m), counter-clockwise
 
-    def execute(self, push: Push) -> str | None:
-        """Run one push; a fault text (unwanted contact, no motion plan) or None."""
+    def observe(self) -> Pose:
+        """The perceived pose of the object frame in the world frame (m, m, rad)."""
         ...
 
-    def true_pose(self) -> Pose: ...
+    def execute(self, push: Push) -> str | None:
+        """Run one push (world frame, m, rad) and let the object come to rest; a one-line fault text
+        (unwanted contact, no motion plan, ...) that stops the loop, or None."""
+        ...
+
+    def true_pose(self) -> Pose:
+        """The true pose (world frame, m, m, rad), for evaluation only; a robot without ground truth may
+        return its best estimate."""
+        ...
 
 
+@runtime_checkable
 class PushPlanner(Protocol):
-    def plan(self, pose: Pose, goal: Pose, belief=None) -> Plan: ...
+    """What the loop needs of a planner (`pushlab.planning.Planner`, `BaselinePlanner`)."""
 
-    def reset(self) -> None: ...
+    def plan(self, pose: Pose, goal: Pose, belief=None) -> Plan:
+        """The next push from the estimated pose towards the goal (world frame, m, rad); `belief` is the
+        loop's estimator (a `ParticleFilter`) or None."""
+        ...
+
+    def reset(self) -> None:
+        """Forget anything kept between pushes (called when an experiment starts)."""
+        ...
 
 
 @dataclass
@@ -92,7 +113,8 @@ class ExperimentRecord:
         return asdict(self)
 
 
-def _pose_list(p: Pose) -> list:
+def pose_list(p: Pose) -> list:
+    """A pose as the records keep it: [x m, y m, theta rad] (world frame)."""
     return [float(p.x), float(p.y), float(p.theta)]
 
 
@@ -167,8 +189,8 @@ def run_experiment(world: World, planner: PushPlanner, goal: Pose = GOAL, *, mea
             estimator.predict(plan.push)
             estimator.update(perceived)
             belief = estimator.summary()
-        record = PushRecord(_pose_list(q), _pose_list(true_before), plan.push.to_dict(), _pose_list(plan.predicted),
-                            _pose_list(perceived), _pose_list(world.true_pose()), states, plan.expected_cost, fault,
+        record = PushRecord(pose_list(q), pose_list(true_before), plan.push.to_dict(), pose_list(plan.predicted),
+                            pose_list(perceived), pose_list(world.true_pose()), states, plan.expected_cost, fault,
                             belief)
         records.append(record)
         if on_push is not None:
@@ -182,8 +204,8 @@ def run_experiment(world: World, planner: PushPlanner, goal: Pose = GOAL, *, mea
         fault=fault,
         final_true_distance=float(pose_distance(final_true, goal, order)),
         final_perceived_distance=float(pose_distance(q, goal, order)),
-        start_true=_pose_list(start_true),
-        goal=_pose_list(goal),
+        start_true=pose_list(start_true),
+        goal=pose_list(goal),
         pushes=records,
         symmetry_order=order,
         termination_rule=termination_rule(tolerance, estimator),
