@@ -44,7 +44,9 @@ def steps_per_s(env, seconds: float, n_envs: int = 1) -> tuple[float, int, int]:
     shape = (n_envs, 3) if n_envs > 1 else (3,)
     env.reset(seed=0)
     for _ in range(15):
-        env.step(rng.uniform(-1, 1, shape))
+        _, _, terminated, truncated, _ = env.step(rng.uniform(-1, 1, shape))
+        if n_envs == 1 and (terminated or truncated):  # a finished episode takes no more steps
+            env.reset(seed=0)
     env.reset(seed=1)
     steps, episodes, t0 = 0, 0, time.perf_counter()
     while time.perf_counter() - t0 < seconds:
