@@ -31,6 +31,9 @@ ALL_SHAPES = ("box:0.10x0.15", "rect1", "rect2", "rect3", "tri1", "tri2", "tri3"
               "hex", "butter")
 TURN = ["--task", "turn", *[a for s in ALL_SHAPES for a in ("--shape", s)], "--methods", "sampling",
         "--costs", "distance", "--materials", "paper", "--trials", "5"]
+FILTER_ROWS = (("none", "thesis", "sampling"), ("none", "limit-surface", "sampling"), ("filter", "thesis", "sampling"),
+               ("filter", "limit-surface", "sampling"), ("filter", "thesis", "belief"),
+               ("filter", "limit-surface", "belief"))
 
 # name -> (title, what it shows, the commands; {tmp} is a scratch folder, {docs} docs/results, {images} docs/images)
 SPECS = {
@@ -61,6 +64,15 @@ SPECS = {
              "`make demo`'s experiment (paper box, seed 0) drawn into docs/images/demo/experiment.png for the "
              "README and the home page.",
              [["demo", "--out", "{images}/demo"]]),
+    "filter": ("The loop that learns",
+               "The thesis's loop against the belief filter (`--estimator filter`), with the thesis model and the "
+               "limit surface, planning on the prior's samples (`sampling`) or on the posterior's (`belief`): one "
+               "campaign a row, the MuJoCo world, tip pusher, laser perception, seed 0, 4 materials x 10 trials, "
+               "distance cost; every row sees the same 40 starts and the same noise.",
+               [step for i, (estimator, model, method) in enumerate(FILTER_ROWS) for step in (
+                   ["campaign", "--out", f"{{tmp}}/f{i}.sqlite", "--methods", method, "--estimator", estimator,
+                    "--model", model, "--costs", "distance"],
+                   ["report", f"{{tmp}}/f{i}.sqlite", "--out", f"{{tmp}}/f{i}", "--json"])]),
     "tracker": ("The tracker's error per shape",
                 "The simulated laser tracker (`World.observe()`: 5 scans averaged) at random poses in the workspace, "
                 "any heading, the tracker started 1 cm / 3 deg off; headings compared modulo each outline's "
@@ -218,6 +230,17 @@ def render_speed(record: dict) -> list[str]:
     return lines
 
 
+def render_filter(record: dict) -> list[str]:
+    rows = []
+    for (estimator, model, method), step in zip(FILTER_ROWS, record["steps"][1::2], strict=True):
+        ov = step["output"]["overall"]
+        rows.append([estimator, model, method, f"{100 * ov['success_003_true']:.1f} %",
+                     f"{100 * ov['success_003_perceived']:.1f} %", f"{ov['mean_length']:.2f}",
+                     f"{ov['abs_err_x_cm']:.2f} / {ov['abs_err_y_cm']:.2f} / {ov['abs_err_theta_deg']:.1f}"])
+    return [markdown_table(["estimator", "model", "method", "truly within 0.03", "perceived (believed) within 0.03",
+                            "pushes", "push error x cm / y cm / theta deg (perceived)"], rows), ""]
+
+
 def render_tracker(record: dict) -> list[str]:
     sys.path.insert(0, str(ROOT / "benchmarks"))
     from tracker_shapes import HEADER, markdown_row
@@ -225,7 +248,8 @@ def render_tracker(record: dict) -> list[str]:
     return [*HEADER, *[markdown_row(r) for r in record["steps"][0]["output"]["rows"]], ""]
 
 
-RENDER = {"tracker": render_tracker, "chapter4": render_report, "turn": render_report, "real-pushes": render_evaluate,
+RENDER = {"filter": render_filter, "tracker": render_tracker,
+          "chapter4": render_report, "turn": render_report, "real-pushes": render_evaluate,
           "speed": render_speed}
 
 
