@@ -60,8 +60,7 @@ def world_panel(ax) -> None:
     turn = Pose(*TASKS["turn"])
     outline(ax, turn, fill=False, color="tab:olive", lw=1.2, ls=":")
     ax.annotate(f"--task turn goal\n({turn.x:.2f}, {turn.y:.2f}, {math.degrees(turn.theta):.0f} deg)",
-                (turn.x - 0.17, turn.y + 0.06), color="tab:olive",
-                fontsize=9)
+                (turn.x + 0.08, turn.y + 0.05), color="tab:olive", fontsize=9)
     axes_at(ax, Pose(0.0, 0.0, 0.0), 0.08, " world", "k")
     ax.set(xlim=(-0.55, 0.4), ylim=(-0.26, 0.26), aspect="equal", xlabel="x (m)", ylabel="y (m)",
            title="World frame (table top, z = 0; m, rad)")
