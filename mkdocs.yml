@@ -59,10 +59,10 @@ nav:
       - A ROS robot (rosbridge) and Foxglove: guides/ros.md
   # ---- MERGE POINT (lead): the other helpers' pages. mkdocs --strict refuses a nav entry whose file is
   # absent, so they are wired at merge; uncomment each line once its page is on the branch:
-  # - Beyond the thesis:
+  - Beyond the thesis:
   #     - Continuous control (issue 19): control.md
   #     - Obstacles (issue 20): obstacles.md
-  #     - Limits and reliability (issue 21): limits.md
+      - Limits and reliability: limits.md
   #     - Other simulators (issue 23): simulators.md
   - Examples: examples.md
   - Command line: commands.md

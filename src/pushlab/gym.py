@@ -43,12 +43,13 @@ from collections.abc import Sequence
 import gymnasium
 import numpy as np
 
-from pushlab.control.stop_and_look import GOAL, GOAL_TOLERANCE, MAX_PUSHES, OBJECT_LOST
+from pushlab.control.stop_and_look import GOAL, GOAL_TOLERANCE, MAX_PUSHES, OBJECT_LOST, check_tolerance
 from pushlab.errors import PushlabError
-from pushlab.experiments.config import DEFAULT_SHAPE, Cell, check_goal
+from pushlab.experiments.config import DEFAULT_SHAPE, MATERIALS, WORLDS, Cell, check_goal
 from pushlab.experiments.trial import start_pose
 from pushlab.experiments.worlds import make_world
 from pushlab.geometry import Polygon, Pose, pose_distance, wrap_angle
+from pushlab.limits import MAX_EPISODE_PUSHES, check_count
 from pushlab.planning.planner import EdgePush
 from pushlab.push import DEFAULT_TIP_RADIUS, Push
 from pushlab.shapes import parse_shape
@@ -73,10 +74,14 @@ class PushEnv(gymnasium.Env):
     def __init__(self, world: str = "model", material: str = "paper", max_pushes: int = MAX_PUSHES,
                  tolerance: float = GOAL_TOLERANCE, shape=DEFAULT_SHAPE, goal=None, render_mode: str | None = None,
                  shapes_file=None):
+        for what, value, allowed in (("material", material, MATERIALS), ("world", world, WORLDS)):
+            if value not in allowed:
+                raise PushlabError(f"unknown {what} {value!r}: allowed {', '.join(allowed)}")
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise PushlabError(f"render_mode {render_mode!r}: allowed None or 'rgb_array'")
         self.world_kind, self.material, self.shapes_file = world, material, shapes_file
-        self.max_pushes, self.tolerance = int(max_pushes), float(tolerance)
+        self.max_pushes = check_count(max_pushes, "max_pushes", 1, MAX_EPISODE_PUSHES)
+        self.tolerance = check_tolerance(tolerance)
         self.render_mode = render_mode
         self.shapes = self._shapes(shape)
         self.goal_option = goal if isinstance(goal, str) and goal == "random" else self._goal(goal)
@@ -89,6 +94,7 @@ class PushEnv(gymnasium.Env):
         self._perceived: Pose | None = None
         self._last_push: Push | None = None
         self._pushes = 0
+        self._ended = self._closed = False
 
     def _shapes(self, shape) -> list[Polygon]:
         """The shape option as a list of outlines (one drawn per episode)."""
@@ -107,7 +113,10 @@ class PushEnv(gymnasium.Env):
         return pose
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        if self._closed:
+            raise gymnasium.error.ClosedEnvironmentError("the environment is closed: make a new one")
         super().reset(seed=seed)
+        self._ended = False
         options = options or {}
         rng = self.np_random
         shapes = self._shapes(options["shape"]) if "shape" in options else self.shapes
@@ -129,8 +138,12 @@ class PushEnv(gymnasium.Env):
         return self._observation(), self._info(None)
 
     def step(self, action):
+        if self._closed:
+            raise gymnasium.error.ClosedEnvironmentError("step() after close(): make a new environment")
         if self.world is None:
             raise gymnasium.error.ResetNeeded("call reset() before step()")
+        if self._ended:
+            raise gymnasium.error.ResetNeeded("the episode has ended (terminated or truncated): call reset()")
         push = self.edge_push(action).to_world(self.shape, self._perceived, DEFAULT_TIP_RADIUS)
         before = self._distance(self._perceived)
         fault = self.world.execute(push)
@@ -143,11 +156,15 @@ class PushEnv(gymnasium.Env):
         after = self._distance(self._perceived)
         terminated = fault is not None or after < self.tolerance
         truncated = not terminated and self._pushes >= self.max_pushes
+        self._ended = terminated or truncated
         return self._observation(), before - after, terminated, truncated, self._info(fault)
 
     def edge_push(self, action) -> EdgePush:
         """The push an action names, in the object frame (see the module docstring)."""
-        a = np.clip(np.asarray(action, float).reshape(3), -1.0, 1.0)
+        a = np.asarray(action)
+        if a.dtype.kind not in "iuf" or a.size != 3 or not np.all(np.isfinite(a)):
+            raise ValueError(f"action must be 3 finite real numbers in [-1, 1], got {action!r}")
+        a = np.clip(a.astype(float).reshape(3), -1.0, 1.0)
         around = 0.5 * (a[0] + 1.0) * len(self.shape)
         edge = min(int(around), len(self.shape) - 1)
         low, high = DISTANCE_RANGE
@@ -159,6 +176,10 @@ class PushEnv(gymnasium.Env):
         low, high = DISTANCE_RANGE
         return np.clip(np.array([2.0 * (push.edge + push.place) / len(self.shape) - 1.0, push.angle / MAX_ANGLE,
                                  2.0 * (push.distance - low) / (high - low) - 1.0]), -1.0, 1.0)
+
+    def close(self):
+        self._closed, self.world = True, None
+        super().close()
 
     @property
     def perceived(self) -> Pose:

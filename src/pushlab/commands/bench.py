@@ -10,6 +10,9 @@ import time
 
 import numpy as np
 
+from pushlab.errors import PushlabError
+from pushlab.limits import MAX_MUJOCO_PUSHES, MAX_REPEATS, MAX_THREADS, check_count
+
 # The environments measured: (id, label, options). An L-shaped outline with a goal that turns it.
 GYM_TURN = {"shape": "polygon:-0.05,-0.06,0.05,-0.06,0.05,-0.01,0,-0.01,0,0.06,-0.05,0.06",
             "goal": (0.10, 0.10, math.pi / 2)}
@@ -24,9 +27,12 @@ HELP = ("Measure planning speed (101 candidates x 100 samples, one core) per mod
 
 def add_arguments(parser) -> None:
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
-    parser.add_argument("--mujoco-pushes", type=int, default=5, help="pushes simulated in MuJoCo (default 5)")
-    parser.add_argument("--repeats", type=int, default=15, help="repeats per planning measurement (median)")
-    parser.add_argument("--threads", default="1", help="threads for the 101 x 1000 planning step (default 1)")
+    parser.add_argument("--mujoco-pushes", type=int, default=5,
+                        help=f"pushes simulated in MuJoCo, 1 to {MAX_MUJOCO_PUSHES} (default 5)")
+    parser.add_argument("--repeats", type=int, default=15,
+                        help=f"repeats per planning measurement (median), 1 to {MAX_REPEATS}")
+    parser.add_argument("--threads", default="1",
+                        help=f"threads for the 101 x 1000 planning step, 1 to {MAX_THREADS} (default 1)")
     parser.add_argument("--gym-seconds", type=float, default=3.0,
                         help="wall time per Gymnasium environment measured (default 3; 0 skips them)")
 
@@ -79,12 +85,11 @@ def gym_table(rows: list[dict]) -> str:
 
 
 def run(args) -> int:
-    from pushlab.errors import PushlabError
     from pushlab.experiments.bench import run_all, table
     from pushlab.models.threads import parse_threads
 
-    if args.mujoco_pushes < 1 or args.repeats < 1:
-        raise PushlabError("--mujoco-pushes and --repeats must be at least 1")
+    check_count(args.mujoco_pushes, "--mujoco-pushes", 1, MAX_MUJOCO_PUSHES)
+    check_count(args.repeats, "--repeats", 1, MAX_REPEATS)
     if not (math.isfinite(args.gym_seconds) and 0 <= args.gym_seconds <= 600):
         raise PushlabError(f"--gym-seconds must be a number of seconds in [0, 600], got {args.gym_seconds}")
     threads = parse_threads(args.threads)

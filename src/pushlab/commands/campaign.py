@@ -12,7 +12,7 @@ from pathlib import Path
 
 from pushlab.commands.loop_args import add_loop_arguments
 from pushlab.commands.shape_args import add_shape_arguments
-from pushlab.errors import PushlabError
+from pushlab.errors import PushlabError, PushlabFault
 from pushlab.experiments.config import (
     COSTS,
     DEFAULT_METHODS,
@@ -30,11 +30,13 @@ from pushlab.experiments.config import (
     planning_model,
     resolve_shape,
 )
-from pushlab.experiments.runner import run_campaign
-from pushlab.experiments.store import ResultStore
+from pushlab.experiments.runner import check_dask_scheduler, run_campaign
+from pushlab.experiments.store import ResultStore, StoreFault
 from pushlab.experiments.worlds import check_cells_buildable
+from pushlab.limits import MAX_EPISODE_PUSHES, MAX_SAMPLES, MAX_THREADS, MAX_TRIALS, MAX_WORKERS
 from pushlab.models.fitted import read_fitted_for
 from pushlab.models.threads import parse_threads
+from pushlab.outputs import check_output_file
 from pushlab.planning.planner import LOOKAHEADS
 
 HELP = "Run the thesis Chapter 4 campaign (methods x costs x materials, plus the baseline) into SQLite."
@@ -42,11 +44,14 @@ HELP = "Run the thesis Chapter 4 campaign (methods x costs x materials, plus the
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", required=True, help="result store (SQLite); refused if it exists, unless --resume")
-    parser.add_argument("--trials", default="10", help="trials per cell (default 10)")
-    parser.add_argument("--workers", default=None, help="local worker processes (default: the number of cores)")
+    parser.add_argument("--trials", default="10", help=f"trials per cell, 1 to {MAX_TRIALS:,} (default 10)")
+    parser.add_argument("--workers", default=None,
+                        help=f"local worker processes, 1 to {MAX_WORKERS} (default: the number of cores)")
     parser.add_argument("--dask", default=None, metavar="ADDRESS",
-                        help="run on this Dask scheduler instead (default: local processes)")
-    parser.add_argument("--threads", default="1", help="threads per worker for the planner's rollouts (default 1)")
+                        help="run on this Dask scheduler (tcp://HOST:PORT) instead (default: local processes); an "
+                             "address where no scheduler answers Dask's handshake within 5 s is refused")
+    parser.add_argument("--threads", default="1",
+                        help=f"threads per worker for the planner's rollouts, 1 to {MAX_THREADS} (default 1)")
     parser.add_argument("--resume", action="store_true", help="continue an existing store, skipping finished trials")
     parser.add_argument("--seed", default="0", help="campaign seed (default 0)")
     parser.add_argument("--materials", default=",".join(MATERIALS), help=f"subset of {','.join(MATERIALS)}")
@@ -77,8 +82,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-progress", action="store_true", help=argparse.SUPPRESS)
 
 
-# Upper bounds: a campaign's trial list, each planning batch and the worker pool are sized by these.
-MAX_TRIALS, MAX_SAMPLES, MAX_PUSHES, MAX_WORKERS = 10_000, 10_000, 1_000, 256
 
 
 def _int(text: str, what: str, low: int, high: int | None = None) -> int:
@@ -109,7 +112,7 @@ def config_from_args(args) -> CampaignConfig:
         world=args.world,
         perception=args.perception,
         samples=_int(args.samples, "--samples", 1, MAX_SAMPLES),
-        max_pushes=_int(args.max_pushes, "--max-pushes", 1, MAX_PUSHES),
+        max_pushes=_int(args.max_pushes, "--max-pushes", 1, MAX_EPISODE_PUSHES),
         calibration_offsets=calibration,
         model=planning_model(args.model, args.estimator),
         estimator=args.estimator,
@@ -130,13 +133,29 @@ def _goal(args) -> tuple[float, float, float]:
 
 
 
+def resume_command(argv: list[str], out: Path) -> str:
+    """The command that continues the campaign typed as `argv` from the store at `out`."""
+    given, i = [], 0
+    while i < len(argv):
+        token = argv[i]
+        if token == "--out" and i + 1 < len(argv):
+            given += ["--out", str(out)]
+            i += 2
+            continue
+        given.append(f"--out={out}" if token.startswith("--out=") else token)
+        i += 1
+    return shlex.join(["pushlab", *given] + ([] if "--resume" in given else ["--resume"]))
+
+
 def run(args) -> int:
     config = config_from_args(args)
     workers = _int(args.workers, "--workers", 1, MAX_WORKERS) if args.workers is not None else (os.cpu_count() or 1)
     threads = parse_threads(args.threads)
     argv = getattr(args, "argv", sys.argv[1:])
     check_cells_buildable(config.cells())  # a world that cannot be built is refused before the store
-    out = Path(args.out)
+    if args.dask is not None:
+        check_dask_scheduler(args.dask)  # so is an address where no Dask scheduler answers
+    out = check_output_file(args.out)  # a name too long, a folder, a device: refused before anything is made
     fresh = not out.exists()
     store = ResultStore.create(out, resume=args.resume)
     try:
@@ -147,10 +166,16 @@ def run(args) -> int:
         wall = time.perf_counter() - t0
     except KeyboardInterrupt:
         stored = len(store.done_keys())
-        resume = shlex.join(["pushlab", *argv] + ([] if "--resume" in argv else ["--resume"]))
         print(f"pushlab campaign: interrupted; {stored} of {len(config.trials_list())} trials are stored in "
-              f"{str(out)!r}. Continue with: {resume}", file=sys.stderr)
+              f"{str(out)!r}. Continue with: {resume_command(argv, out)}", file=sys.stderr)
         return 130
+    except StoreFault as fault:
+        hint = f"; continue with: {resume_command(argv, fault.kept)}" if fault.kept is not None else \
+            "; run the campaign again"
+        raise PushlabFault(f"{fault} ({len(config.trials_list())} in the campaign){hint}") from None
+    except PushlabFault as fault:  # the cluster stopped the run: the store is fine
+        raise PushlabFault(f"{fault}; {len(store.done_keys())} of {len(config.trials_list())} trials are stored in "
+                           f"{str(out)!r}; continue with: {resume_command(argv, out)}") from None
     except PushlabError:
         if fresh and not store.done_keys():  # a refused run leaves no store behind
             store.close()
