@@ -42,20 +42,23 @@ def steps_per_s(env, seconds: float, n_envs: int = 1) -> tuple[float, int, int]:
     15-step warm-up (compiled kernels, the first world); resets count in the time, as in training."""
     rng = np.random.default_rng(0)
     shape = (n_envs, 3) if n_envs > 1 else (3,)
+
+    def step() -> int:
+        """One step of every copy, a single environment reset when its episode ended; episodes ended."""
+        _, _, terminated, truncated, _ = env.step(rng.uniform(-1, 1, shape))
+        done = int(np.sum(np.logical_or(terminated, truncated)))
+        if n_envs == 1 and done:
+            env.reset(seed=int(rng.integers(2**31)))
+        return done  # a vector environment resets its copies by itself
+
     env.reset(seed=0)
     for _ in range(15):
-        env.step(rng.uniform(-1, 1, shape))
+        step()
     env.reset(seed=1)
     steps, episodes, t0 = 0, 0, time.perf_counter()
     while time.perf_counter() - t0 < seconds:
-        _, _, terminated, truncated, _ = env.step(rng.uniform(-1, 1, shape))
+        episodes += step()
         steps += n_envs
-        done = np.logical_or(terminated, truncated)
-        if n_envs == 1 and done:
-            episodes += 1
-            env.reset(seed=int(rng.integers(2**31)))
-        elif n_envs > 1:
-            episodes += int(np.sum(done))  # a vector environment resets its copies by itself
     return steps / (time.perf_counter() - t0), episodes, steps
 
 
