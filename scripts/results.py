@@ -159,13 +159,16 @@ def header(record: dict) -> list[str]:
     return lines
 
 
-def render_report(record: dict) -> list[str]:
+def render_report(record: dict, keys=None) -> list[str]:
+    """The report's overall figures and its tables (those of `keys`, default all)."""
     from pushlab.experiments.report import fmt
 
     report = record["steps"][-1]["output"]
     ov = report["overall"]
     lines = ["## Overall", "", markdown_table(["figure", "value"], [[k, fmt(v, k)] for k, v in ov.items()]), ""]
     for key, t in report["tables"].items():
+        if keys is not None and key not in keys:
+            continue
         lines += [f"## {key}: {t['title']}" if key.startswith("4.") else f"## {t['title']}", "",
                   markdown_table(t["columns"], [[fmt(v, c) for v, c in zip(row, t["columns"], strict=True)]
                                                     for row in t["rows"]]), ""]
@@ -248,8 +251,9 @@ def render_tracker(record: dict) -> list[str]:
     return [*HEADER, *[markdown_row(r) for r in record["steps"][0]["output"]["rows"]], ""]
 
 
-RENDER = {"filter": render_filter, "tracker": render_tracker,
-          "chapter4": render_report, "turn": render_report, "real-pushes": render_evaluate,
+TURN_TABLES = ("4.3", "4.7", "4.11", "shape", "terminations")  # the turn task's page: no per-method tables
+RENDER = {"filter": render_filter, "tracker": render_tracker, "chapter4": render_report,
+          "turn": lambda record: render_report(record, TURN_TABLES), "real-pushes": render_evaluate,
           "speed": render_speed}
 
 
