@@ -69,6 +69,7 @@ nav:
   - Results:
       - Chapter 4 reproduced: results/chapter4.md
       - Any shape, a goal that turns: results/turn.md
+      - The loop that learns: results/filter.md
       - Real pushes: results/real-pushes.md
       - The tracker's error per shape: results/tracker.md
       - Speed: results/speed.md
