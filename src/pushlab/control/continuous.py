@@ -1,0 +1,166 @@
+"""The continuous loop: push without stopping, a control step every period from the latest sensor frame.
+
+Each period (`MPCConfig.period`, 20 ms by default, 50 Hz): poll the sensor (`pushlab.perception.stream_sensors`);
+bring its latest frame forward to now through the pusher-slider model with the inputs applied since its capture
+(the frame is one camera frame old); read the contact place s and the gap from the tip's known position
+against that pose; ask the controller for an input; send its tip velocity to the world for one period. A tip
+that has lost the edge (gap > 0) is sent back towards it along the edge's normal at `GAP_GAIN` times the gap
+per second, on top of the controller's velocity.
+
+Controllers: `MPC` (`pushlab.control.mpc`) or `OpenLoop`, which plays the reference's own tip velocity and never
+looks. The loop starts with the tip put down `START_GAP` behind the perceived edge at the reference's contact
+place, and records every step (`TrackRecord`). A shove (`Shove`) is applied by the world at its time.
+A goal path ends when the reference has ended and the perceived pose is within `GOAL_REACHED` (pose distance
+of 4.3.2) of the goal, or `GOAL_EXTRA_S` after the reference's end.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from pushlab.control.mpc import MPC, Step
+from pushlab.control.pusher_slider import PusherSlider
+from pushlab.control.references import Reference
+from pushlab.geometry import Pose, angle_difference, pose_distance
+
+GAP_GAIN = 5.0  # 1/s
+START_GAP = 0.002  # m between the tip's surface and the perceived edge at the start
+CONTACT_TOL = 0.001  # m: a tip further than this from the true outline has lost contact
+GOAL_REACHED = 0.005  # pose distance (m) at which a goal path stops once its reference has ended
+GOAL_EXTRA_S = 3.0  # s allowed after a goal reference's end
+
+
+class OpenLoop:
+    """The reference's tip velocity at the reference's own state: feed-forward, no feedback."""
+
+    def __init__(self, slider: PusherSlider, reference: Reference):
+        self.slider, self.reference = slider, reference
+
+    def step(self, now: float, z: np.ndarray) -> Step:
+        z_ref, u_ref = self.reference.states([now])
+        return Step(u_ref[0], self.slider.tip_velocity(z_ref[0], u_ref[0]), "open-loop", {}, 0.0)
+
+
+@dataclass(frozen=True)
+class Shove:
+    """A disturbance: at `time` s the world moves the object by (dx, dy) m and turns it by dtheta rad."""
+
+    time: float
+    dx: float
+    dy: float
+    dtheta: float
+
+
+@dataclass
+class TrackRecord:
+    """The time series of one run (world frame; m, rad, s): time, reference pose, tip position, true and perceived
+    pose, perceived contact place s, the mode family applied and the solve time (s) of each step; `contact`
+    whether the tip truly touched the object."""
+
+    time: list = field(default_factory=list)
+    reference: list = field(default_factory=list)
+    tip: list = field(default_factory=list)
+    true: list = field(default_factory=list)
+    perceived: list = field(default_factory=list)
+    place: list = field(default_factory=list)
+    mode: list = field(default_factory=list)
+    solve_s: list = field(default_factory=list)
+    contact: list = field(default_factory=list)
+    shove_time: float | None = None
+    goal_time: float | None = None
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        return {k: np.asarray(getattr(self, k), float) for k in ("time", "reference", "tip", "true", "perceived",
+                                                                    "solve_s")}
+
+
+def _predict_forward(slider: PusherSlider, pose: Pose, history: list, stamp: float) -> Pose:
+    """`pose` seen at `stamp` carried to now through the model with the (time, tip, u, period) applied since."""
+    z = None
+    for t, tip, u, period in history:
+        if t + period <= stamp + 1e-9:
+            continue
+        if z is None:
+            s, _ = slider.place_of(pose, tip)
+            z = np.array([pose.x, pose.y, pose.theta, s])
+        dt = min(period, t + period - stamp)
+        z = z + dt * slider.dynamics(z, u)
+    return pose if z is None else Pose(float(z[0]), float(z[1]), float(z[2]))
+
+
+def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, controller, period: float,
+                 duration: float | None = None, shove: Shove | None = None) -> TrackRecord:
+    """Run the loop (module docstring) for `duration` s (default the reference's, plus GOAL_EXTRA_S for a goal
+    path) from the world's current state; the reference's time 0 is the loop's start."""
+    record = TrackRecord()
+    z_ref, _ = reference.states([0.0])
+    start_tip = slider.tip_position(z_ref[0]) - START_GAP * Pose(0, 0, float(z_ref[0, 2])).rotation() @ slider.n
+    world.place_tip(start_tip)
+    t0 = world.time
+    total = duration if duration is not None else reference.duration + (GOAL_EXTRA_S if reference.goal else 0.0)
+    history: list = []
+    shoved = False
+    steps = int(round(total / period))
+    for k in range(steps):
+        now = k * period
+        if shove is not None and not shoved and now >= shove.time:
+            world.shove(shove.dx, shove.dy, shove.dtheta)
+            record.shove_time, shoved = now, True
+        seen = sensor.poll(world)
+        tip = world.tip_position()
+        pose = (reference.pose_at(0.0) if seen is None
+                else _predict_forward(slider, seen.pose, history, seen.stamp - t0))
+        s, gap = slider.place_of(pose, tip)
+        z = np.array([pose.x, pose.y, pose.theta, s])
+        step = controller.step(now, z)
+        velocity = step.tip_velocity + (GAP_GAIN * max(gap, 0.0)) * (pose.rotation() @ slider.n)
+        truth = world.true_pose()
+        touching = float(world.shape.signed_distance(truth.to_object(tip)[None])[0]) - slider.tip_radius
+        record.time.append(now), record.reference.append(reference.pose_at(now).as_array().tolist())
+        record.tip.append(tip.tolist()), record.true.append(truth.as_array().tolist())
+        record.perceived.append(pose.as_array().tolist()), record.place.append(s)
+        record.mode.append(step.mode), record.solve_s.append(step.solve_s)
+        record.contact.append(bool(touching <= CONTACT_TOL))
+        if (reference.goal is not None and now >= reference.duration
+                and float(pose_distance(pose, reference.goal, world.shape.symmetry_order)) < GOAL_REACHED):
+            record.goal_time = now
+            break
+        world.command(velocity, period)
+        history.append((now, tip, step.u, period))
+        del history[:-50]  # a second of history is more than any latency
+    return record
+
+
+def summary(record: TrackRecord, reference: Reference, symmetry_order: int = 1, skip: float = 1.0) -> dict:
+    """The run's figures against the true pose after the first `skip` s: position error to the reference at the same
+    time (mean, max; mm), heading error (mean, deg), the longest stretch without contact (s), the solve time
+    (median, p99; ms) and, for a goal path, whether the final true pose is within 0.03 of the goal, its distance
+    (m) and the time to the goal (s, None when not reached)."""
+    a = record.arrays()
+    t = a["time"]
+    keep = t >= skip
+    err = a["true"][keep, :2] - a["reference"][keep, :2]
+    pos = np.hypot(err[:, 0], err[:, 1]) * 1000.0
+    head = np.degrees(np.abs(angle_difference(a["true"][keep, 2] - a["reference"][keep, 2], symmetry_order)))
+    lost, longest = 0.0, 0.0
+    period = float(t[1] - t[0]) if len(t) > 1 else 0.0
+    for c in record.contact:
+        lost = 0.0 if c else lost + period
+        longest = max(longest, lost)
+    solve = a["solve_s"] * 1000.0
+    out = {"pos_err_mean_mm": float(pos.mean()) if len(pos) else None,
+           "pos_err_max_mm": float(pos.max()) if len(pos) else None,
+           "heading_err_mean_deg": float(head.mean()) if len(head) else None,
+           "contact_lost_max_s": longest,
+           "solve_ms_median": float(np.median(solve)) if len(solve) else None,
+           "solve_ms_p99": float(np.percentile(solve, 99)) if len(solve) else None,
+           "duration_s": float(t[-1] + period) if len(t) else 0.0}
+    if reference.goal is not None:
+        final = float(pose_distance(np.asarray(record.true[-1]), reference.goal, symmetry_order))
+        out.update(reached=final < 0.03, final_true_distance=final,
+                   final_position_error=float(np.hypot(*(np.asarray(record.true[-1][:2]) - [reference.goal.x,
+                                                                                           reference.goal.y]))),
+                   time_to_goal_s=record.goal_time)
+    return out

@@ -1,0 +1,231 @@
+"""Mode-scheduled model-predictive control of the pusher-slider (Hogan and Rodriguez 2016), solved with OSQP.
+
+Each control step linearises the pusher-slider (`pushlab.control.pusher_slider`) about the reference at the
+horizon's N steps of h seconds (Euler: z_{k+1} = z_k + h f(z_k, u_k)), and solves one quadratic programme per
+mode family -- stick throughout; slide left for the first `mode_steps` steps, then stick; slide right, then
+stick -- over the deviations from the reference (dz_1..dz_N, du_0..du_{N-1}):
+
+    minimise  sum_k dz_k' Q dz_k (Q_N at the end) + du_k' R du_k
+    subject to  the linearised dynamics (with the reference's own one-step residual), and for every step
+                pushing only (0 <= f_n <= F_MAX), the mode's friction constraint (sticking: |f_t| <= mu f_n and
+                s_dot = 0; sliding: f_t = +-mu f_n with s_dot of that sign, |s_dot| <= S_DOT_MAX), the tip's
+                speed (each object-frame component within V_MAX / sqrt 2, so |v| <= V_MAX) and the contact
+                kept on the edge (s within the edge less `edge_margin` at each end).
+
+The solvable family with the lowest cost gives the input applied now: its first u, sent as a tip velocity.
+The three problems keep one sparsity pattern, so each is set up once and only updated (values, bounds) and
+warm-started every step. Units are SI (m, rad, s; inputs m/s as in the pusher-slider's docstring).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import osqp
+import scipy.sparse as sp
+
+from pushlab.control.pusher_slider import INPUT_SIZE, MODES, SLIDE_LEFT, SLIDE_RIGHT, STATE_SIZE, PusherSlider
+from pushlab.control.references import Reference
+from pushlab.geometry import angle_difference
+
+V_MAX = 0.2  # m/s, the tip's speed limit (the world's too)
+F_MAX = 0.2  # m/s, the largest normal input (the COF's speed it would give)
+S_DOT_MAX = 0.1  # m/s, the fastest slide along the edge
+INF = np.inf
+STATE_SCALE = (1e-3, 1e-3, 1e-2, 1e-3)  # m, m, rad, m: the solver's unit of each state deviation
+INPUT_SCALE = (1e-2, 1e-2, 1e-2)  # m/s: of each input deviation
+_ROWS_PER_STEP = 6  # f_n, f_t - mu f_n, f_t + mu f_n, s_dot, tip velocity along n and t
+
+
+@dataclass(frozen=True)
+class MPCConfig:
+    """Horizon steps, step h (s, the control period), the first steps in the family's mode, weights (SI) on
+    the state deviation (x, y, theta, s), the input deviation (f_n, f_t, s_dot) and the terminal factor."""
+
+    horizon: int = 20
+    period: float = 0.02
+    mode_steps: int = 5
+    q: tuple[float, float, float, float] = (3.0e4, 3.0e4, 300.0, 100.0)
+    r: tuple[float, float, float] = (1.0, 1.0, 10.0)
+    terminal: float = 10.0
+    edge_margin: float = 0.1  # fraction of the edge kept clear at each end
+
+    def __post_init__(self):
+        if not (2 <= self.horizon <= 200 and 1 <= self.mode_steps <= self.horizon and 0 < self.period <= 0.2):
+            raise ValueError(f"bad MPC configuration {self}")
+
+
+@dataclass
+class Step:
+    """One control step's result: the input u (3,), the tip's world velocity (m/s), the family applied (one of
+    `MODES`, or None when no problem was solvable), each family's cost (inf when unsolved) and the solve time
+    of all three (s, wall clock)."""
+
+    u: np.ndarray
+    tip_velocity: np.ndarray
+    mode: str | None
+    costs: dict[str, float] = field(default_factory=dict)
+    solve_s: float = 0.0
+
+
+class MPC:
+    """The controller for one pushed edge (`slider`) tracking `reference`; see the module docstring."""
+
+    def __init__(self, slider: PusherSlider, reference: Reference, config: MPCConfig | None = None):
+        self.slider, self.reference = slider, reference
+        self.config = config or MPCConfig()
+        n = self.config.horizon
+        self._nz, self._nu = STATE_SIZE * n, INPUT_SIZE * n
+        lo, hi = slider.s_range
+        margin = self.config.edge_margin * (hi - lo)
+        self._s_bounds = (lo + margin, hi - margin)
+        self._pattern()
+        q = np.asarray(self.config.q, float)
+        diag = np.concatenate([np.tile(q, n - 1), q * self.config.terminal, np.tile(self.config.r, n)])
+        # The solver works on scaled deviations (mm, 10 mrad, cm/s of order one): better conditioned, fewer iterations.
+        self._scale = np.concatenate([np.tile(STATE_SCALE, n), np.tile(INPUT_SCALE, n)])
+        self._p = sp.diags(2.0 * diag * self._scale**2).tocsc()
+        self._solvers: dict[str, osqp.OSQP] = {}
+        self._last: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # each family's last primal and dual solution
+        # Per-step blocks of the variables and the constraints, for shifting a solution one step on.
+        self._x_blocks = ((0, STATE_SIZE), (self._nz, INPUT_SIZE))
+        self._y_blocks = ((0, STATE_SIZE), (STATE_SIZE * n, _ROWS_PER_STEP), ((STATE_SIZE + _ROWS_PER_STEP) * n, 1))
+
+    def _pattern(self) -> None:
+        """The constraint matrix's fixed pattern: (rows, cols) of every entry, in the order `_values` fills."""
+        n, nz = self.config.horizon, self._nz
+        rows, cols = [], []
+        for k in range(n):
+            r0 = STATE_SIZE * k
+            for i in range(STATE_SIZE):  # dz_{k+1}
+                rows.append(r0 + i), cols.append(STATE_SIZE * k + i)
+            if k > 0:  # -Ad_k dz_k
+                for i in range(STATE_SIZE):
+                    for j in range(STATE_SIZE):
+                        rows.append(r0 + i), cols.append(STATE_SIZE * (k - 1) + j)
+            for i in range(STATE_SIZE):  # -Bd_k du_k
+                for j in range(INPUT_SIZE):
+                    rows.append(r0 + i), cols.append(nz + INPUT_SIZE * k + j)
+        base = STATE_SIZE * n
+        for k in range(n):
+            for i in range(_ROWS_PER_STEP):
+                for j in range(INPUT_SIZE):
+                    rows.append(base + _ROWS_PER_STEP * k + i), cols.append(nz + INPUT_SIZE * k + j)
+        base += _ROWS_PER_STEP * n
+        for k in range(n):  # s of dz_{k+1}
+            rows.append(base + k), cols.append(STATE_SIZE * k + 3)
+        self._rows, self._cols = np.array(rows), np.array(cols)
+        self._m = base + n
+        probe = sp.csc_matrix((np.arange(1, len(rows) + 1, dtype=float), (self._rows, self._cols)),
+                              shape=(self._m, nz + self._nu))
+        self._order = probe.data.astype(int) - 1  # CSC position -> entry index
+        self._csc_shape = probe
+
+    def _linearise(self, z_ref: np.ndarray, u_ref: np.ndarray):
+        """Ad (N, 4, 4), Bd (N, 4, 3), residual d (N, 4), tip maps G (N, 2, 3) along the reference."""
+        h, n = self.config.period, self.config.horizon
+        ad, bd, d, g = (np.empty((n, STATE_SIZE, STATE_SIZE)), np.empty((n, STATE_SIZE, INPUT_SIZE)),
+                        np.empty((n, STATE_SIZE)), np.empty((n, 2, INPUT_SIZE)))
+        for k in range(n):
+            a, b = self.slider.jacobians(z_ref[k], u_ref[k])
+            ad[k], bd[k] = np.eye(STATE_SIZE) + h * a, h * b
+            d[k] = z_ref[k] + h * self.slider.dynamics(z_ref[k], u_ref[k]) - z_ref[k + 1]
+            g[k] = self.slider.tip_velocity_map(z_ref[k])
+        return ad, bd, d, g
+
+    def _values(self, ad, bd, g) -> np.ndarray:
+        mu = self.slider.mu
+        vals = []
+        for k in range(self.config.horizon):
+            vals.extend([1.0] * STATE_SIZE)
+            if k > 0:
+                vals.extend((-ad[k]).ravel())
+            vals.extend((-bd[k]).ravel())
+        friction = np.array([[1.0, 0.0, 0.0], [-mu, 1.0, 0.0], [mu, 1.0, 0.0], [0.0, 0.0, 1.0]])
+        for k in range(self.config.horizon):
+            vals.extend(np.vstack([friction, g[k]]).ravel())
+        vals.extend([1.0] * self.config.horizon)
+        return (np.asarray(vals, float) * self._scale[self._cols])[self._order]
+
+    def _bounds(self, family: str, dz0, ad, d, z_ref, u_ref, g) -> tuple[np.ndarray, np.ndarray]:
+        n, mu = self.config.horizon, self.slider.mu
+        eq = d.copy()
+        eq[0] += ad[0] @ dz0
+        lows, highs = [eq.ravel()], [eq.ravel()]
+        lo_u, hi_u = np.empty((n, _ROWS_PER_STEP)), np.empty((n, _ROWS_PER_STEP))
+        vmax = V_MAX / math.sqrt(2.0)
+        for k in range(n):
+            fn, ft, sd = u_ref[k]
+            mode = family if k < self.config.mode_steps else "stick"
+            lo_u[k, 0], hi_u[k, 0] = -fn, F_MAX - fn
+            minus, plus = ft - mu * fn, ft + mu * fn  # the reference's f_t -+ mu f_n
+            lo_u[k, 1], hi_u[k, 1] = (-minus, -minus) if mode == SLIDE_LEFT else (-INF, -minus if mode != SLIDE_RIGHT
+                                                                                   else INF)
+            lo_u[k, 2], hi_u[k, 2] = (-plus, -plus) if mode == SLIDE_RIGHT else (-plus if mode != SLIDE_LEFT
+                                                                                 else -INF, INF)
+            if mode == SLIDE_LEFT:
+                lo_u[k, 3], hi_u[k, 3] = -sd, S_DOT_MAX - sd
+            elif mode == SLIDE_RIGHT:
+                lo_u[k, 3], hi_u[k, 3] = -S_DOT_MAX - sd, -sd
+            else:
+                lo_u[k, 3] = hi_u[k, 3] = -sd
+            tip = g[k] @ u_ref[k]
+            lo_u[k, 4:], hi_u[k, 4:] = -vmax - tip, vmax - tip
+        lows.append(lo_u.ravel()), highs.append(hi_u.ravel())
+        s_next = z_ref[1:, 3]
+        lows.append(self._s_bounds[0] - s_next), highs.append(self._s_bounds[1] - s_next)
+        return np.concatenate(lows), np.concatenate(highs)
+
+    def _shifted(self, v: np.ndarray, blocks) -> np.ndarray:
+        """A solution one step on: each per-step block moved one step earlier, its last step repeated."""
+        out = v.copy()
+        n = self.config.horizon
+        for start, size in blocks:
+            part = v[start:start + size * n].reshape(n, size)
+            out[start:start + size * n] = np.vstack([part[1:], part[-1:]]).ravel()
+        return out
+
+    def deviation(self, z: np.ndarray, z_ref: np.ndarray) -> np.ndarray:
+        """z - z_ref with the heading difference wrapped to [-pi, pi]."""
+        dz = np.asarray(z, float) - z_ref
+        dz[2] = float(angle_difference(dz[2]))
+        return dz
+
+    def step(self, now: float, z: np.ndarray) -> Step:
+        """The input to apply at time `now` (s from the reference's start) from the estimated state z (4,)."""
+        t0 = time.perf_counter()
+        n, h = self.config.horizon, self.config.period
+        z_ref, u_ref = self.reference.states(now + h * np.arange(n + 1))
+        ad, bd, d, g = self._linearise(z_ref, u_ref[:n])
+        values = self._values(ad, bd, g)
+        dz0 = self.deviation(z, z_ref[0])
+        costs, best, best_u = {}, None, None
+        for family in MODES:
+            lo, hi = self._bounds(family, dz0, ad, d, z_ref, u_ref[:n], g)
+            solver = self._solvers.get(family)
+            if solver is None:
+                a = self._csc_shape.copy()
+                a.data = values
+                solver = osqp.OSQP()
+                solver.setup(self._p, np.zeros(self._nz + self._nu), a, lo, hi, verbose=False, warm_starting=True,
+                             polishing=False, eps_abs=1e-3, eps_rel=1e-3, max_iter=4000, check_termination=10)
+                self._solvers[family] = solver
+            else:
+                solver.update(Ax=values, l=lo, u=hi)
+                if family in self._last:
+                    solver.warm_start(x=self._shifted(self._last[family][0], self._x_blocks),
+                                      y=self._shifted(self._last[family][1], self._y_blocks))
+            result = solver.solve()
+            ok = result.info.status_val in (osqp.SolverStatus.OSQP_SOLVED, osqp.SolverStatus.OSQP_SOLVED_INACCURATE)
+            costs[family] = float(result.info.obj_val) if ok else INF
+            if ok:
+                self._last[family] = (result.x.copy(), result.y.copy())
+            if ok and (best is None or costs[family] < costs[best]):
+                best, best_u = family, u_ref[0] + (result.x * self._scale)[self._nz:self._nz + INPUT_SIZE]
+        if best is None:  # nothing solvable: stand still rather than guess
+            best_u = np.zeros(INPUT_SIZE)
+        v = self.slider.tip_velocity(z, best_u)
+        return Step(best_u, v, best, costs, time.perf_counter() - t0)

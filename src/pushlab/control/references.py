@@ -1,0 +1,189 @@
+"""Reference paths for continuous pushing: `line:L`, `circle:R`, `eight:R` and `goal:X,Y,DEG`, at a speed.
+
+A path is the centre of friction's (COF's) path in the world, pushed along the edge's inward normal with a
+sticking contact: the object's heading is the path's heading minus the edge normal's angle
+(`PusherSlider.heading_offset`), and a path of curvature kappa needs the contact at s = -c^2 kappa (the
+pusher-slider's omega = -s f_n / c^2 with f_n the speed). Every path is a curvature profile kappa(sigma) over
+arc length sigma (m), integrated in steps of `STEP`; where the curvature jumps (the eight's crossing, a Dubins
+path's joints) it is smoothed by a moving average over `RAMP` of arc length, so the contact slides along the
+edge at a finite rate there. The path starts at the object's start pose.
+
+- line:L -- straight ahead for L m; circle:R -- one lap turning left; eight:R -- a left lap then a right lap of
+  radius R (two lobes), the curvature's sign change smoothed at the crossing;
+- goal:X,Y,DEG -- the shortest curvature-bounded (Dubins, OMPL's `DubinsStateSpace`) path of the COF to the
+  pose (X m, Y m, DEG degrees, world frame), its turning radius the least the edge allows
+  (c^2 / the largest usable s), then smoothed; the smoothing's small end error is spread linearly along the
+  path so it still ends exactly at the goal.
+
+Past the path's end the reference stands still at its end (zero input).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from pushlab.control.pusher_slider import PusherSlider
+from pushlab.errors import PushlabError
+from pushlab.geometry import Pose
+
+STEP = 0.0005  # m of arc length between reference samples
+RAMP = 0.04  # m of arc length over which a curvature jump is smoothed
+EDGE_MARGIN = 0.2  # the fraction of the edge kept clear at each end for the reference contact
+MAX_LENGTH = 5.0  # m, the longest path accepted
+PATH_KINDS = ("line", "circle", "eight", "goal")
+
+
+@dataclass(frozen=True)
+class Reference:
+    """A sampled reference: arc length sigma (M,) m, the COF's world position cof (M, 2), heading phi (M,) rad,
+    curvature kappa (M,) 1/m, contact place s (M,) m and its slope ds/dsigma (M,); speed m/s; `goal` the pose
+    to reach (world) for a goal path, else None."""
+
+    text: str
+    slider: PusherSlider
+    speed: float
+    sigma: np.ndarray
+    cof: np.ndarray
+    phi: np.ndarray
+    kappa: np.ndarray
+    s: np.ndarray
+    s_slope: np.ndarray
+    goal: Pose | None = None
+
+    @property
+    def length(self) -> float:
+        return float(self.sigma[-1])
+
+    @property
+    def duration(self) -> float:
+        """Time (s) to run the path at the speed."""
+        return self.length / self.speed
+
+    def states(self, times) -> tuple[np.ndarray, np.ndarray]:
+        """Reference states (K, 4) and inputs (K, 3) at times (K,) s from the path's start."""
+        times = np.atleast_1d(np.asarray(times, float))
+        sig = np.clip(self.speed * times, 0.0, self.length)
+        moving = (times * self.speed < self.length)
+        cof = np.stack([np.interp(sig, self.sigma, self.cof[:, k]) for k in range(2)], axis=1)
+        phi = np.interp(sig, self.sigma, self.phi)
+        s = np.interp(sig, self.sigma, self.s)
+        theta = phi - self.slider.heading_offset
+        c, si = np.cos(theta), np.sin(theta)
+        cx, cy = self.slider.cof
+        origin = cof - np.stack([c * cx - si * cy, si * cx + c * cy], axis=1)
+        z = np.column_stack([origin, theta, s])
+        v = np.where(moving, self.speed, 0.0)
+        u = np.column_stack([v, np.zeros_like(v), v * np.interp(sig, self.sigma, self.s_slope)])
+        return z, u
+
+    def pose_at(self, time: float) -> Pose:
+        z, _ = self.states([time])
+        return Pose(float(z[0, 0]), float(z[0, 1]), float(z[0, 2]))
+
+
+def parse_path(text: str) -> tuple[str, tuple[float, ...]]:
+    """`line:L`, `circle:R`, `eight:R` (m) or `goal:X,Y,DEG` -> (kind, numbers); PushlabError otherwise."""
+    kind, _, rest = str(text).partition(":")
+    want = 3 if kind == "goal" else 1
+    try:
+        values = tuple(float(v) for v in rest.split(","))
+    except ValueError:
+        values = ()
+    if kind not in PATH_KINDS or len(values) != want or not all(math.isfinite(v) for v in values):
+        raise PushlabError(f"--path {text!r}: allowed line:L, circle:R, eight:R (m) or goal:X,Y,DEG")
+    if kind != "goal" and not 0.0 < values[0] <= 1.0:
+        raise PushlabError(f"--path {text!r}: the length or radius must be in (0, 1] m")
+    return kind, values
+
+
+def usable_place(slider: PusherSlider) -> tuple[float, float]:
+    """The contact places (m) the reference may use: the edge less EDGE_MARGIN of its length at each end."""
+    lo, hi = slider.s_range
+    margin = EDGE_MARGIN * (hi - lo)
+    return lo + margin, hi - margin
+
+
+def min_radius(slider: PusherSlider) -> float:
+    """The least turning radius (m) a sticking push of this edge can follow, both ways: c^2 / max usable |s|."""
+    lo, hi = usable_place(slider)
+    reach = min(-lo, hi)
+    if reach <= 0:
+        raise PushlabError(f"edge {slider.edge} cannot turn the object both ways: its centre of friction's foot "
+                           "is too near an end")
+    return slider.c**2 / reach
+
+
+def _smooth(kappa: np.ndarray) -> np.ndarray:
+    width = max(1, int(round(RAMP / STEP)))
+    padded = np.concatenate([np.full(width, kappa[0]), kappa, np.full(width, kappa[-1])])
+    return np.convolve(padded, np.ones(width) / width, mode="same")[width:-width]
+
+
+def _profile(kind: str, values, slider: PusherSlider, start: tuple[np.ndarray, float]):
+    """The raw curvature profile (M,) for a path kind, and for a goal path (goal pose, its COF position, the
+    path's heading there, the path's length in m)."""
+    if kind == "line":
+        return np.zeros(int(round(values[0] / STEP)) + 1), None
+    if kind in ("circle", "eight"):
+        radius = values[0]
+        if radius < min_radius(slider):
+            raise PushlabError(f"radius {radius} m is below the {min_radius(slider):.3f} m this edge can follow")
+        lap = int(round(2 * math.pi * radius / STEP))
+        kappa = np.full(lap + 1, 1.0 / radius)
+        return (kappa if kind == "circle" else np.concatenate([kappa, -kappa])), None
+    return _dubins(values, slider, start)
+
+
+def _dubins(values, slider: PusherSlider, start: tuple[np.ndarray, float]):
+    from ompl import base as ob
+
+    goal = Pose(values[0], values[1], math.radians(values[2]))
+    goal_cof = goal.to_world(slider.cof)
+    goal_phi = goal.theta + slider.heading_offset
+    space = ob.DubinsStateSpace(min_radius(slider))
+    a, b, mid = space.allocState(), space.allocState(), space.allocState()
+    (ax, ay), aphi = start
+    a.setX(float(ax)), a.setY(float(ay)), a.setYaw(float(aphi))
+    b.setX(float(goal_cof[0])), b.setY(float(goal_cof[1])), b.setYaw(float(goal_phi))
+    length = space.distance(a, b)
+    if length > MAX_LENGTH:
+        raise PushlabError(f"the path to the goal is {length:.2f} m long; at most {MAX_LENGTH} m")
+    n = max(2, int(round(length / STEP)) + 1)
+    yaw = np.empty(n)
+    for i, frac in enumerate(np.linspace(0.0, 1.0, n)):
+        space.interpolate(a, b, float(frac), mid)
+        yaw[i] = mid.getYaw()
+    kappa = np.gradient(np.unwrap(yaw), length / (n - 1)) if length > 0 else np.zeros(n)
+    # A Dubins path's curvature is 0 or +-1/r: snap the differencing's noise at the joints to those values.
+    r = min_radius(slider)
+    kappa = np.where(np.abs(kappa) < 0.5 / r, 0.0, np.sign(kappa) / r)
+    return kappa, (goal, goal_cof, goal_phi, length)
+
+
+def make_reference(text: str, slider: PusherSlider, start: Pose, speed: float) -> Reference:
+    """The reference of path `text` (see the module docstring) for the object starting at `start` (world),
+    pushed on `slider`'s edge at `speed` (m/s, in (0, 0.2])."""
+    if not (math.isfinite(speed) and 0.0 < speed <= 0.2):
+        raise PushlabError(f"--speed must be in (0, 0.2] m/s, got {speed}")
+    kind, values = parse_path(text)
+    cof0 = start.to_world(slider.cof)
+    phi0 = start.theta + slider.heading_offset
+    raw, goal = _profile(kind, values, slider, (cof0, phi0))
+    kappa = _smooth(raw)
+    length = (len(kappa) - 1) * STEP if goal is None else goal[3]
+    sigma = np.linspace(0.0, length, len(kappa))
+    phi = phi0 + np.concatenate([[0.0], np.cumsum(0.5 * (kappa[1:] + kappa[:-1]) * np.diff(sigma))])
+    heading = np.stack([np.cos(phi), np.sin(phi)], axis=1)
+    steps = 0.5 * (heading[1:] + heading[:-1]) * np.diff(sigma)[:, None]
+    cof = cof0 + np.concatenate([[[0.0, 0.0]], np.cumsum(steps, axis=0)])
+    if goal is not None:
+        goal_cof = goal[1]
+        cof = cof + (sigma / max(sigma[-1], STEP))[:, None] * (goal_cof - cof[-1])
+    lo, hi = usable_place(slider)
+    s = np.clip(-slider.c**2 * kappa, lo, hi)
+    s_slope = np.gradient(s, sigma) if len(s) > 1 else np.zeros(1)
+    return Reference(text, slider, float(speed), sigma, cof, phi, kappa, s, s_slope,
+                     None if goal is None else goal[0])
