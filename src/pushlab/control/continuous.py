@@ -16,12 +16,13 @@ of 4.3.2) of the goal, or `GOAL_EXTRA_S` after the reference's end.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from pushlab.control.mpc import MPC, Step
 from pushlab.control.pusher_slider import PusherSlider
+from pushlab.control.ratio_estimator import RatioEstimator
 from pushlab.control.references import Reference
 from pushlab.geometry import Pose, angle_difference, pose_distance
 
@@ -30,6 +31,7 @@ START_GAP = 0.002  # m between the tip's surface and the perceived edge at the s
 CONTACT_TOL = 0.001  # m: a tip further than this from the true outline has lost contact
 GOAL_REACHED = 0.005  # pose distance (m) at which a goal path stops once its reference has ended
 GOAL_EXTRA_S = 3.0  # s allowed after a goal reference's end
+RETARGET = 0.01  # the controller takes a new torque ratio when it differs by more than this fraction
 
 
 class OpenLoop:
@@ -57,7 +59,7 @@ class Shove:
 class TrackRecord:
     """The time series of one run (world frame; m, rad, s): time, reference pose, tip position, true and perceived
     pose, perceived contact place s, the mode family applied and the solve time (s) of each step; `contact`
-    whether the tip truly touched the object."""
+    whether the tip truly touched the object; `ratio` the torque ratio c (m) the controller used."""
 
     time: list = field(default_factory=list)
     reference: list = field(default_factory=list)
@@ -68,6 +70,7 @@ class TrackRecord:
     mode: list = field(default_factory=list)
     solve_s: list = field(default_factory=list)
     contact: list = field(default_factory=list)
+    ratio: list = field(default_factory=list)
     shove_time: float | None = None
     goal_time: float | None = None
 
@@ -90,10 +93,22 @@ def _predict_forward(slider: PusherSlider, pose: Pose, history: list, stamp: flo
     return pose if z is None else Pose(float(z[0]), float(z[1]), float(z[2]))
 
 
+def _tip_at(history: list, when: float, now_tip: np.ndarray) -> np.ndarray:
+    """The tip's position at loop time `when` from the (time, tip, u, period) history (the latest before it)."""
+    best = now_tip
+    for t, tip, _, _ in history:
+        if t <= when + 1e-9:
+            best = tip
+    return best
+
+
 def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, controller, period: float,
-                 duration: float | None = None, shove: Shove | None = None) -> TrackRecord:
+                 duration: float | None = None, shove: Shove | None = None,
+                 estimator: RatioEstimator | None = None) -> TrackRecord:
     """Run the loop (module docstring) for `duration` s (default the reference's, plus GOAL_EXTRA_S for a goal
-    path) from the world's current state; the reference's time 0 is the loop's start."""
+    path) from the world's current state; the reference's time 0 is the loop's start. With an `estimator`
+    (`RatioEstimator`, for the MPC) every new frame updates the torque ratio c, and the controller and the
+    loop's model follow it (`record.ratio`)."""
     record = TrackRecord()
     z_ref, _ = reference.states([0.0])
     start_tip = slider.tip_position(z_ref[0]) - START_GAP * Pose(0, 0, float(z_ref[0, 2])).rotation() @ slider.n
@@ -110,6 +125,14 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
             record.shove_time, shoved = now, True
         seen = sensor.poll(world)
         tip = world.tip_position()
+        if estimator is not None and seen is not None:
+            when = seen.stamp - t0
+            place, gap = slider.place_of(seen.pose, _tip_at(history, when, tip))
+            if estimator.observe(when, seen.pose, place, gap <= CONTACT_TOL) and \
+                    abs(estimator.c - slider.c) > RETARGET * slider.c:
+                slider = replace(slider, c=estimator.c)
+                controller.retarget(slider)
+        record.ratio.append(slider.c)
         pose = (reference.pose_at(0.0) if seen is None
                 else _predict_forward(slider, seen.pose, history, seen.stamp - t0))
         s, gap = slider.place_of(pose, tip)

@@ -27,7 +27,15 @@ import numpy as np
 import osqp
 import scipy.sparse as sp
 
-from pushlab.control.pusher_slider import INPUT_SIZE, MODES, SLIDE_LEFT, SLIDE_RIGHT, STATE_SIZE, PusherSlider
+from pushlab.control.pusher_slider import (
+    INPUT_SIZE,
+    MODES,
+    SLIDE_LEFT,
+    SLIDE_RIGHT,
+    STATE_SIZE,
+    STICK,
+    PusherSlider,
+)
 from pushlab.control.references import Reference
 from pushlab.geometry import angle_difference
 
@@ -94,6 +102,10 @@ class MPC:
         self._x_blocks = ((0, STATE_SIZE), (self._nz, INPUT_SIZE))
         self._y_blocks = ((0, STATE_SIZE), (STATE_SIZE * n, _ROWS_PER_STEP), ((STATE_SIZE + _ROWS_PER_STEP) * n, 1))
 
+    def retarget(self, slider: PusherSlider) -> None:
+        """Use `slider` (the same edge, another torque ratio c) and the reference's places for it from now on."""
+        self.slider, self.reference = slider, self.reference.for_slider(slider)
+
     def _pattern(self) -> None:
         """The constraint matrix's fixed pattern: (rows, cols) of every entry, in the order `_values` fills."""
         n, nz = self.config.horizon, self._nz
@@ -159,7 +171,7 @@ class MPC:
         vmax = V_MAX / math.sqrt(2.0)
         for k in range(n):
             fn, ft, sd = u_ref[k]
-            mode = family if k < self.config.mode_steps else "stick"
+            mode = family if k < self.config.mode_steps else STICK
             lo_u[k, 0], hi_u[k, 0] = -fn, F_MAX - fn
             minus, plus = ft - mu * fn, ft + mu * fn  # the reference's f_t -+ mu f_n
             lo_u[k, 1], hi_u[k, 1] = (-minus, -minus) if mode == SLIDE_LEFT else (-INF, -minus if mode != SLIDE_RIGHT

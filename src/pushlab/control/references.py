@@ -21,7 +21,7 @@ Past the path's end the reference stands still at its end (zero input).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -30,7 +30,7 @@ from pushlab.errors import PushlabError
 from pushlab.geometry import Pose
 
 STEP = 0.0005  # m of arc length between reference samples
-RAMP = 0.04  # m of arc length over which a curvature jump is smoothed
+RAMP = 0.08  # m of arc length over which a curvature jump is smoothed
 EDGE_MARGIN = 0.2  # the fraction of the edge kept clear at each end for the reference contact
 MAX_LENGTH = 5.0  # m, the longest path accepted
 PATH_KINDS = ("line", "circle", "eight", "goal")
@@ -78,6 +78,11 @@ class Reference:
         v = np.where(moving, self.speed, 0.0)
         u = np.column_stack([v, np.zeros_like(v), v * np.interp(sig, self.sigma, self.s_slope)])
         return z, u
+
+    def for_slider(self, slider: PusherSlider) -> Reference:
+        """The same path for a slider with another torque ratio c: the contact places follow s = -c^2 kappa."""
+        s, s_slope = _places(slider, self.sigma, self.kappa)
+        return replace(self, slider=slider, s=s, s_slope=s_slope)
 
     def pose_at(self, time: float) -> Pose:
         z, _ = self.states([time])
@@ -163,6 +168,13 @@ def _dubins(values, slider: PusherSlider, start: tuple[np.ndarray, float]):
     return kappa, (goal, goal_cof, goal_phi, length)
 
 
+def _places(slider: PusherSlider, sigma: np.ndarray, kappa: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The contact places s = -c^2 kappa (m, within the usable edge) along the path and ds/dsigma."""
+    lo, hi = usable_place(slider)
+    s = np.clip(-slider.c**2 * kappa, lo, hi)
+    return s, (np.gradient(s, sigma) if len(s) > 1 else np.zeros(1))
+
+
 def make_reference(text: str, slider: PusherSlider, start: Pose, speed: float) -> Reference:
     """The reference of path `text` (see the module docstring) for the object starting at `start` (world),
     pushed on `slider`'s edge at `speed` (m/s, in (0, 0.2])."""
@@ -182,8 +194,6 @@ def make_reference(text: str, slider: PusherSlider, start: Pose, speed: float) -
     if goal is not None:
         goal_cof = goal[1]
         cof = cof + (sigma / max(sigma[-1], STEP))[:, None] * (goal_cof - cof[-1])
-    lo, hi = usable_place(slider)
-    s = np.clip(-slider.c**2 * kappa, lo, hi)
-    s_slope = np.gradient(s, sigma) if len(s) > 1 else np.zeros(1)
+    s, s_slope = _places(slider, sigma, kappa)
     return Reference(text, slider, float(speed), sigma, cof, phi, kappa, s, s_slope,
                      None if goal is None else goal[0])
