@@ -20,7 +20,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from pushlab.control.mpc import MPC, Step
+from pushlab.control.mpc import Step
 from pushlab.control.pusher_slider import PusherSlider
 from pushlab.control.ratio_estimator import RatioEstimator
 from pushlab.control.references import Reference

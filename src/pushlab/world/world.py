@@ -63,7 +63,9 @@ class World:
     areal density times the outline's area, see `pushlab.world.scene`);
     the push number is drawn over each video frame;
     goal_marker: a pose (world frame) to draw the box's outline at, flat on the table, with
-    lights for the camera (inert: `pushlab.world.video`).
+    lights for the camera (inert: `pushlab.world.video`);
+    decorate: a function of (spec, config) run on the scene before it compiles, for inert additions (the
+    overhead camera and its tag: `pushlab.world.tag_marker.add_camera_and_tag`).
     """
 
     def __init__(self, material: str = "paper", seed: int = 0, start_pose: Pose = ORIGIN,
@@ -71,7 +73,7 @@ class World:
                  box_size=DEFAULT_BOX_SIZE, support: str | None = None, cof_offset=(0.0, 0.0),
                  pusher: str | Pusher = "tip", video: bool = False, range_noise: float = DEFAULT_RANGE_NOISE,
                  grid_n: int = 6, calibration_offset=(0.0, 0.0), shape: Polygon | None = None,
-                 mass: float | None = None, goal_marker: Pose | None = None):
+                 mass: float | None = None, goal_marker: Pose | None = None, decorate=None):
         if perception not in PERCEPTIONS:
             raise PushlabError(f"unknown perception {perception!r}: allowed {', '.join(PERCEPTIONS)}")
         self.config = SceneConfig.make(material, box_size, support, grid_n, cof_offset, shape, mass)
@@ -92,6 +94,8 @@ class World:
         self.pusher.attach(self.spec, self.config)
         if goal_marker is not None:
             add_markers(self.spec, self.shape, goal_marker)
+        if decorate is not None:
+            decorate(self.spec, self.config)
         model, data = compile_scene(self.spec)
         self.sim = Sim(model, data)
         self.pusher.bind(self.sim)
