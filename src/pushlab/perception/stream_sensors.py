@@ -7,6 +7,7 @@ hardware would give: `world.time` and, by the truth-based sensors, `world.true_p
 `world.sim`, the laser casts rays in it).
 
 - `PerfectSensor`: the true pose at every poll, no latency.
+- `LaserSensor`: the laser scanner and tracker, one sweep (1 s) a frame.
 - `MocapSensor`: the true pose plus Gaussian noise (mean and sd per axis, m, m, rad), at the camera's rate and
   latency; its default noise is the camera's, measured (`CAMERA_NOISE`, benchmarks/camera_error.py), so a
   campaign can run the camera's error without rendering.
@@ -93,3 +94,18 @@ class MocapSensor(RateSensor):
 
     def capture(self, world) -> Pose:
         return Pose.from_array(world.true_pose().as_array() + self.mean + self.sd * self.rng.normal(size=3))
+
+
+class LaserSensor(RateSensor):
+    """The tilting laser (`pushlab.perception.scanner`) and the top-face tracker, one sweep a second: each fit is
+    released when the next sweep starts (a second late). `start` is the tracker's first guess (world)."""
+
+    def __init__(self, scanner, tracker, rng: np.random.Generator, start: Pose):
+        super().__init__(rate=1.0, latency_frames=1)
+        self.scanner, self.tracker, self.rng, self._last = scanner, tracker, rng, start
+
+    def capture(self, world) -> Pose | None:
+        fit = self.tracker.fit(self.scanner.scan(world.sim.model, world.sim.data, self.rng), self._last)
+        if fit is not None:
+            self._last = fit
+        return fit

@@ -1,0 +1,173 @@
+"""One continuous-pushing run, assembled from its configuration: world, sensor, edge, reference, controller.
+
+The world is the MuJoCo world of the material (its truth as in the campaign: the material's friction and mass,
+the support's pressure) with a velocity-stream tip, or (`world="model"`) the limit-surface model world with the
+campaign's ModelWorld truth (`pushlab.experiments.worlds.world_truth`). The controller knows only the prior's
+mean (`ParamPrior.for_shape`): the centre of friction at the area centroid, mu_p 0.6, c from uniform pressure;
+the MPC runs with the online torque-ratio estimator (`pushlab.control.ratio_estimator`) unless `estimate` is
+off. The start pose is the origin, or for a goal path the thesis's start distribution (4.1.1) from the seed.
+The edge pushed is the one whose reference is shortest among the edges facing the centre of friction that can
+follow the path (for line, circle and eight: the edge whose inward normal is the object's +x when there is one).
+
+Perception: `perfect` (the truth, no latency), `mocap` (the truth plus the camera's measured noise, 30 Hz, one
+frame late), `camera` (the overhead camera rendered and its tag detected, 30 Hz, one frame late) or `laser`
+(one sweep a second, its fit released a second later).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from pushlab.control.continuous import OpenLoop, Shove, TrackRecord, run_tracking, summary
+from pushlab.control.mpc import MPC, MPCConfig
+from pushlab.control.pusher_slider import PusherSlider
+from pushlab.control.ratio_estimator import RatioEstimator
+from pushlab.control.references import Reference, make_reference, min_radius, parse_path
+from pushlab.errors import PushlabError
+from pushlab.geometry import Polygon, Pose
+from pushlab.params import ParamPrior, PhysicalParams
+
+PERCEPTIONS = ("laser", "camera", "mocap", "perfect")
+CONTROLLERS = ("mpc", "open-loop")
+
+
+@dataclass(frozen=True)
+class TrackConfig:
+    """A run: path text, speed (m/s), shape text, material, perception, controller, seed, world ("mujoco" or
+    "model"), estimate (the torque-ratio estimator on), shove (time s, dx m, dy m, dtheta rad) or None."""
+
+    path: str
+    speed: float = 0.05
+    shape: str = "box:0.10x0.15"
+    material: str = "paper"
+    perception: str = "mocap"
+    controller: str = "mpc"
+    seed: int = 0
+    world: str = "mujoco"
+    estimate: bool = True
+    shove: tuple[float, float, float, float] | None = None
+
+    def check(self) -> None:
+        """Refuse (PushlabError, naming the value) a bad configuration before any work."""
+        parse_path(self.path)
+        if self.perception not in PERCEPTIONS:
+            raise PushlabError(f"--perception {self.perception!r}: allowed {', '.join(PERCEPTIONS)}")
+        if self.controller not in CONTROLLERS:
+            raise PushlabError(f"--controller {self.controller!r}: allowed {', '.join(CONTROLLERS)}")
+        if self.world not in ("mujoco", "model"):
+            raise PushlabError(f"world {self.world!r}: allowed mujoco, model")
+        if self.world == "model" and self.perception in ("camera", "laser"):
+            raise PushlabError(f"--perception {self.perception} needs the MuJoCo world")
+        if not (isinstance(self.seed, int) and self.seed >= 0):
+            raise PushlabError(f"--seed must be an integer >= 0, got {self.seed}")
+        if not (math.isfinite(self.speed) and 0.0 < self.speed <= 0.2):
+            raise PushlabError(f"--speed must be in (0, 0.2] m/s, got {self.speed}")
+
+
+def choose_edge(shape: Polygon, mean: PhysicalParams, path: str, start: Pose,
+                speed: float) -> tuple[PusherSlider, Reference]:
+    """The pushed edge and its reference (module docstring)."""
+    kind, values = parse_path(path)
+    options = []
+    for edge in range(len(shape)):
+        try:
+            slider = PusherSlider.for_edge(shape, edge, mean)
+            if kind in ("circle", "eight") and values[0] < min_radius(slider):
+                continue
+            ref = make_reference(path, slider, start, speed)
+        except PushlabError:
+            continue
+        along_x = float(slider.n @ [1.0, 0.0])
+        options.append(((ref.length if kind == "goal" else -along_x, -slider.s_range[1] + slider.s_range[0]),
+                        slider, ref))
+    if not options:
+        raise PushlabError(f"no edge of this outline can follow {path!r}")
+    _, slider, ref = min(options, key=lambda o: o[0])
+    return slider, ref
+
+
+def _start(config: TrackConfig) -> Pose:
+    if parse_path(config.path)[0] != "goal":
+        return Pose(0.0, 0.0, 0.0)
+    rng = np.random.default_rng(np.random.SeedSequence([config.seed, 4011]))  # 4.1.1: x +-1 cm, y +-2 cm
+    return Pose(float(rng.uniform(-0.01, 0.01)), float(rng.uniform(-0.02, 0.02)), 0.0)
+
+
+def _world_and_sensor(config: TrackConfig, shape: Polygon, start: Pose, rng: np.random.Generator):
+    from pushlab.perception.stream_sensors import MocapSensor, PerfectSensor
+
+    if config.world == "model":
+        from pushlab.experiments.config import Cell
+        from pushlab.experiments.worlds import world_truth
+        from pushlab.world.stream import ContinuousModelWorld
+
+        t = world_truth(Cell(material=config.material, method="mean", cost="distance", shape=config.shape,
+                             outline=tuple(map(tuple, shape.vertices)), world="model"))
+        truth = PhysicalParams(t["mu_s"], t["mu_p"], t["tau"], t["mass"], t["cof_x"], t["cof_y"])
+        world = ContinuousModelWorld(shape, start, truth)
+    else:
+        from pushlab.world import World
+        from pushlab.world.stream import ContinuousWorld, StreamTip
+        from pushlab.world.tag_marker import add_camera_and_tag
+
+        world = ContinuousWorld(World(material=config.material, seed=config.seed, start_pose=start,
+                                      perception="perfect", actuation_noise=False, pusher=StreamTip(), shape=shape,
+                                      decorate=add_camera_and_tag if config.perception == "camera" else None))
+    if config.perception == "perfect":
+        return world, PerfectSensor()
+    if config.perception == "mocap":
+        return world, MocapSensor(rng)
+    if config.perception == "camera":
+        from pushlab.perception.camera import CameraSensor, OverheadCamera
+        from pushlab.world.tag_marker import tag_top
+
+        return world, CameraSensor(OverheadCamera(world.sim.model, shape, tag_top(world.world.config)))
+    from pushlab.perception.stream_sensors import LaserSensor
+
+    inner = world.world
+    return world, LaserSensor(inner.scanner, inner.tracker, rng, start)
+
+
+def run(config: TrackConfig, mpc_config: MPCConfig | None = None) -> tuple[TrackRecord, dict, Reference]:
+    """Run `config`; returns the record, its summary (`pushlab.control.continuous.summary`) and the reference."""
+    from pushlab.shapes import parse_shape
+
+    config.check()
+    shape = parse_shape(config.shape)
+    mean = ParamPrior.for_shape(shape).mean()
+    start = _start(config)
+    rng = np.random.default_rng(np.random.SeedSequence([config.seed, 19]))
+    world, sensor = _world_and_sensor(config, shape, start, rng)
+    slider, reference = choose_edge(shape, mean, config.path, start, config.speed)
+    mpc_config = mpc_config or MPCConfig()
+    if config.controller == "mpc":
+        controller, estimator = MPC(slider, reference, mpc_config), (RatioEstimator(slider) if config.estimate
+                                                                     else None)
+    else:
+        controller, estimator = OpenLoop(slider, reference), None
+    shove = None if config.shove is None else Shove(*config.shove)
+    record = run_tracking(world, sensor, slider, reference, controller, mpc_config.period, shove=shove,
+                          estimator=estimator)
+    out = summary(record, reference, shape.symmetry_order)
+    out.update(config=asdict(config), edge=slider.edge, shove_recovery_s=shove_recovery(record, shove))
+    return record, out, reference
+
+
+def shove_recovery(record: TrackRecord, shove: Shove | None, within: float = 0.005) -> float | None:
+    """Seconds from the shove until the true position is back within `within` m of the reference and stays there
+    for the rest of the run (None without a shove or if it never gets back)."""
+    if shove is None or record.shove_time is None:
+        return None
+    a = record.arrays()
+    after = a["time"] >= record.shove_time
+    err = np.hypot(*(a["true"][after, :2] - a["reference"][after, :2]).T)
+    outside = np.nonzero(err > within)[0]
+    if len(outside) == 0:
+        return 0.0
+    last = outside[-1]
+    if last == len(err) - 1:
+        return None
+    return float(a["time"][after][last + 1] - record.shove_time)
