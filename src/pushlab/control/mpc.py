@@ -8,7 +8,7 @@ stick -- over the deviations from the reference (dz_1..dz_N, du_0..du_{N-1}):
     minimise  sum_k dz_k' Q dz_k (Q_N at the end) + du_k' R du_k
     subject to  the linearised dynamics (with the reference's own one-step residual), and for every step
                 pushing only (0 <= f_n <= F_MAX), the mode's friction constraint (sticking: |f_t| <= mu f_n and
-                s_dot = 0; sliding: f_t = +-mu f_n with s_dot of that sign, |s_dot| <= S_DOT_MAX), the tip's
+                v_s = 0; sliding: f_t = +-mu f_n with the slip v_s of that sign, |v_s| <= SLIP_MAX), the tip's
                 speed (each object-frame component within V_MAX / sqrt 2, so |v| <= V_MAX) and the contact
                 kept on the edge (s within the edge less `edge_margin` at each end).
 
@@ -41,17 +41,17 @@ from pushlab.geometry import angle_difference
 
 V_MAX = 0.2  # m/s, the tip's speed limit (the world's too)
 F_MAX = 0.2  # m/s, the largest normal input (the COF's speed it would give)
-S_DOT_MAX = 0.1  # m/s, the fastest slide along the edge
+SLIP_MAX = 0.1  # m/s, the fastest slip along the edge
 INF = np.inf
 STATE_SCALE = (1e-3, 1e-3, 1e-2, 1e-3)  # m, m, rad, m: the solver's unit of each state deviation
 INPUT_SCALE = (1e-2, 1e-2, 1e-2)  # m/s: of each input deviation
-_ROWS_PER_STEP = 6  # f_n, f_t - mu f_n, f_t + mu f_n, s_dot, tip velocity along n and t
+_ROWS_PER_STEP = 6  # f_n, f_t - mu f_n, f_t + mu f_n, v_s, tip velocity along n and t
 
 
 @dataclass(frozen=True)
 class MPCConfig:
     """Horizon steps, step h (s, the control period), the first steps in the family's mode, weights (SI) on
-    the state deviation (x, y, theta, s), the input deviation (f_n, f_t, s_dot) and the terminal factor."""
+    the state deviation (x, y, theta, s), the input deviation (f_n, f_t, v_s) and the terminal factor."""
 
     horizon: int = 20
     period: float = 0.02
@@ -170,7 +170,7 @@ class MPC:
         lo_u, hi_u = np.empty((n, _ROWS_PER_STEP)), np.empty((n, _ROWS_PER_STEP))
         vmax = V_MAX / math.sqrt(2.0)
         for k in range(n):
-            fn, ft, sd = u_ref[k]
+            fn, ft, slip = u_ref[k]
             mode = family if k < self.config.mode_steps else STICK
             lo_u[k, 0], hi_u[k, 0] = -fn, F_MAX - fn
             minus, plus = ft - mu * fn, ft + mu * fn  # the reference's f_t -+ mu f_n
@@ -179,11 +179,11 @@ class MPC:
             lo_u[k, 2], hi_u[k, 2] = (-plus, -plus) if mode == SLIDE_RIGHT else (-plus if mode != SLIDE_LEFT
                                                                                  else -INF, INF)
             if mode == SLIDE_LEFT:
-                lo_u[k, 3], hi_u[k, 3] = -sd, S_DOT_MAX - sd
+                lo_u[k, 3], hi_u[k, 3] = -slip, SLIP_MAX - slip
             elif mode == SLIDE_RIGHT:
-                lo_u[k, 3], hi_u[k, 3] = -S_DOT_MAX - sd, -sd
+                lo_u[k, 3], hi_u[k, 3] = -SLIP_MAX - slip, -slip
             else:
-                lo_u[k, 3] = hi_u[k, 3] = -sd
+                lo_u[k, 3] = hi_u[k, 3] = -slip
             tip = g[k] @ u_ref[k]
             lo_u[k, 4:], hi_u[k, 4:] = -vmax - tip, vmax - tip
         lows.append(lo_u.ravel()), highs.append(hi_u.ravel())

@@ -9,14 +9,17 @@ friction (COF) on the edge's line, so the contact point is r = -d n + s t from t
 distance to the edge's line).
 
 - State z = (x, y, theta, s): the object frame's pose in the world (m, m, rad) and the contact place (m).
-- Input u = (f_n, f_t, s_dot): the contact force along n and t, scaled so that the COF's velocity in the object
-  frame equals (f_n n + f_t t) (m/s; mu_s and the mass drop out quasi-statically), and the contact's sliding
-  rate along the edge (m/s). The pusher tip's velocity follows from (z, u) (`tip_velocity`): that is what the
-  world is sent. Pushing only: f_n >= 0; sticking: |f_t| <= mu f_n and s_dot = 0; sliding left (the tip
-  moves along +t relative to the object): f_t = mu f_n, s_dot >= 0; sliding right: f_t = -mu f_n, s_dot <= 0.
+- Input u = (f_n, f_t, v_s): the contact force along n and t, scaled so that the COF's velocity in the object
+  frame equals (f_n n + f_t t) (m/s; mu_s and the mass drop out quasi-statically), and the slip: the tip's
+  surface's velocity along t relative to the object's contact point (m/s). The pusher tip's velocity follows
+  from (z, u) (`tip_velocity`): that is what the world is sent. Pushing only: f_n >= 0; sticking:
+  |f_t| <= mu f_n and v_s = 0; sliding left (the tip slides along +t on the object): f_t = mu f_n, v_s >= 0;
+  sliding right: f_t = -mu f_n, v_s <= 0.
 
 Dynamics: omega = (r x f) / c^2 = -(d f_t + s f_n) / c^2; the origin's velocity in the object frame is
-v_o = f - omega perp(cof); (x, y)' = R(theta) v_o, theta' = omega, s' = s_dot.
+v_o = f - omega perp(cof); (x, y)' = R(theta) v_o, theta' = omega, s' = v_s + tip_radius * omega. The last
+term is the disc tip rolling on the edge: a tip that translates while its contact sticks still moves its
+contact along the edge by its radius per radian the object turns (a point pusher has none).
 """
 
 from __future__ import annotations
@@ -118,7 +121,7 @@ class PusherSlider:
         w = self.omega(z, u)
         v_o = u[0] * self.n + u[1] * self.t - w * _perp(self.cof)
         xy = _rotation(z[2]) @ v_o
-        return np.array([xy[0], xy[1], w, u[2]])
+        return np.array([xy[0], xy[1], w, u[2] + self.tip_radius * w])
 
     def jacobians(self, z, u) -> tuple[np.ndarray, np.ndarray]:
         """df/dz (4, 4) and df/du (4, 3) at (z, u), in closed form."""
@@ -134,19 +137,20 @@ class PusherSlider:
         dw_ds = -u[0] / c2
         a[:2, 3] = rot @ (-pc * dw_ds)
         a[2, 3] = dw_ds
+        a[3, 3] = self.tip_radius * dw_ds
         b = np.zeros((STATE_SIZE, INPUT_SIZE))
         dw_dfn, dw_dft = -z[3] / c2, -self.d / c2
         b[:2, 0] = rot @ (self.n - pc * dw_dfn)
         b[:2, 1] = rot @ (self.t - pc * dw_dft)
         b[2, 0], b[2, 1] = dw_dfn, dw_dft
-        b[3, 2] = 1.0
+        b[3, 0], b[3, 1], b[3, 2] = self.tip_radius * dw_dfn, self.tip_radius * dw_dft, 1.0
         return a, b
 
     def tip_velocity_map(self, z) -> np.ndarray:
-        """G (2, 3) with the tip's velocity in the object frame = G u at state z (m/s): the contact point's
-        velocity as a point of the object plus the sliding along t."""
+        """G (2, 3) with the tip's velocity in the object frame = G u at state z (m/s): the velocity of the object's
+        contact point plus the slip along t (the disc translates, so its centre moves as its contact point)."""
         s = float(z[3])
-        arm = _perp(self.tip_local(s) - self.cof)  # a point's velocity per unit turn about the COF
+        arm = _perp(self.contact_point(s) - self.cof)  # a point's velocity per unit turn about the COF
         dw = np.array([-s, -self.d, 0.0]) / self.c**2  # omega = dw . u
         g = np.zeros((2, INPUT_SIZE))
         g[:, 0], g[:, 1], g[:, 2] = self.n, self.t, self.t

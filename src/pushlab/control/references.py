@@ -76,7 +76,10 @@ class Reference:
         origin = cof - np.stack([c * cx - si * cy, si * cx + c * cy], axis=1)
         z = np.column_stack([origin, theta, s])
         v = np.where(moving, self.speed, 0.0)
-        u = np.column_stack([v, np.zeros_like(v), v * np.interp(sig, self.sigma, self.s_slope)])
+        # The slip that moves the contact as the path needs, less the tip's rolling (radius x turn rate).
+        kappa = np.interp(sig, self.sigma, self.kappa)
+        slip = v * (np.interp(sig, self.sigma, self.s_slope) - self.slider.tip_radius * kappa)
+        u = np.column_stack([v, np.zeros_like(v), slip])
         return z, u
 
     def for_slider(self, slider: PusherSlider) -> Reference:
