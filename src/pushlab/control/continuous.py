@@ -93,13 +93,13 @@ def _predict_forward(slider: PusherSlider, pose: Pose, history: list, stamp: flo
     return pose if z is None else Pose(float(z[0]), float(z[1]), float(z[2]))
 
 
-def _tip_at(history: list, when: float, now_tip: np.ndarray) -> np.ndarray:
-    """The tip's position at loop time `when` from the (time, tip, u, period) history (the latest before it)."""
-    best = now_tip
-    for t, tip, _, _ in history:
-        if t <= when + 1e-9:
-            best = tip
-    return best
+def _tip_at(history: list, when: float, now: float, now_tip: np.ndarray) -> np.ndarray:
+    """The tip's position at loop time `when` (<= now), interpolated linearly between the (time, tip, u, period)
+    history's positions and `now_tip` at `now` (the tip moves 1 mm in 20 ms at 0.05 m/s: the latest earlier
+    position alone would open a false gap)."""
+    times = [t for t, _, _, _ in history] + [now]
+    tips = np.array([tip for _, tip, _, _ in history] + [now_tip], float)
+    return np.array([np.interp(when, times, tips[:, k]) for k in range(2)])
 
 
 def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, controller, period: float,
@@ -127,10 +127,11 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
         tip = world.tip_position()
         if estimator is not None and seen is not None:
             when = seen.stamp - t0
-            place, gap = slider.place_of(seen.pose, _tip_at(history, when, tip))
+            place, gap = slider.place_of(seen.pose, _tip_at(history, when, now, tip))
             if estimator.observe(when, seen.pose, place, gap <= CONTACT_TOL) and \
                     abs(estimator.c - slider.c) > RETARGET * slider.c:
                 slider = replace(slider, c=estimator.c)
+                reference = reference.for_slider(slider)  # the same path; its heading has the new lean
                 controller.retarget(slider)
         record.ratio.append(slider.c)
         pose = (reference.pose_at(0.0) if seen is None

@@ -12,7 +12,8 @@ stick -- over the deviations from the reference (dz_1..dz_N, du_0..du_{N-1}):
                 speed (each object-frame component within V_MAX / sqrt 2, so |v| <= V_MAX) and the contact
                 kept on the edge (s within the edge less `edge_margin` at each end).
 
-The solvable family with the lowest cost gives the input applied now: its first u, sent as a tip velocity.
+The solvable family with the lowest cost gives the input applied now: its first u, sent as a tip velocity (when
+none is solvable, the reference's own input).
 The three problems keep one sparsity pattern, so each is set up once and only updated (values, bounds) and
 warm-started every step. Units are SI (m, rad, s; inputs m/s as in the pusher-slider's docstring).
 """
@@ -59,7 +60,7 @@ class MPCConfig:
     q: tuple[float, float, float, float] = (3.0e4, 3.0e4, 300.0, 100.0)
     r: tuple[float, float, float] = (1.0, 1.0, 10.0)
     terminal: float = 10.0
-    edge_margin: float = 0.1  # fraction of the edge kept clear at each end
+    edge_margin: float = 0.05  # fraction of the edge kept clear at each end
 
     def __post_init__(self):
         if not (2 <= self.horizon <= 200 and 1 <= self.mode_steps <= self.horizon and 0 < self.period <= 0.2):
@@ -187,8 +188,11 @@ class MPC:
             tip = g[k] @ u_ref[k]
             lo_u[k, 4:], hi_u[k, 4:] = -vmax - tip, vmax - tip
         lows.append(lo_u.ravel()), highs.append(hi_u.ravel())
+        # The contact kept on the edge; a contact already beyond the bound may stay where it is (else no problem
+        # would be solvable) while it is brought back.
+        s_now = z_ref[0, 3] + dz0[3]
         s_next = z_ref[1:, 3]
-        lows.append(self._s_bounds[0] - s_next), highs.append(self._s_bounds[1] - s_next)
+        lows.append(min(self._s_bounds[0], s_now) - s_next), highs.append(max(self._s_bounds[1], s_now) - s_next)
         return np.concatenate(lows), np.concatenate(highs)
 
     def _shifted(self, v: np.ndarray, blocks) -> np.ndarray:
@@ -237,7 +241,7 @@ class MPC:
                 self._last[family] = (result.x.copy(), result.y.copy())
             if ok and (best is None or costs[family] < costs[best]):
                 best, best_u = family, u_ref[0] + (result.x * self._scale)[self._nz:self._nz + INPUT_SIZE]
-        if best is None:  # nothing solvable: stand still rather than guess
-            best_u = np.zeros(INPUT_SIZE)
+        if best is None:  # nothing solvable: the reference's own input
+            best_u = u_ref[0]
         v = self.slider.tip_velocity(z, best_u)
         return Step(best_u, v, best, costs, time.perf_counter() - t0)

@@ -1,10 +1,14 @@
 """Reference paths for continuous pushing: `line:L`, `circle:R`, `eight:R` and `goal:X,Y,DEG`, at a speed.
 
-A path is the centre of friction's (COF's) path in the world, pushed along the edge's inward normal with a
-sticking contact: the object's heading is the path's heading minus the edge normal's angle
-(`PusherSlider.heading_offset`), and a path of curvature kappa needs the contact at s = -c^2 kappa (the
-pusher-slider's omega = -s f_n / c^2 with f_n the speed). Every path is a curvature profile kappa(sigma) over
-arc length sigma (m), integrated in steps of `STEP`; where the curvature jumps (the eight's crossing, a Dubins
+A path is the centre of friction's (COF's) path in the world, pushed with a sticking contact: a path of
+curvature kappa at speed v turns the object at omega = v kappa, which the pusher-slider's
+omega = -(d f_t + s f_n) / c^2 gives with the contact at s = -c^2 kappa and the push along the edge's inward
+normal (f_t = 0) while that place is on the usable edge. Where it is not (a torque ratio c too large for the
+edge: corner feet), the contact stays at the usable end and the push leans by the angle beta from the normal
+towards the turn, d sin(beta) + s cos(beta) = -c^2 kappa (f_n = v cos beta, f_t = v sin beta); the object's
+heading is the path's heading minus the edge normal's angle (`PusherSlider.heading_offset`) minus beta, the
+lean kept within `CONE_SHARE` of the friction cone. Every path is a curvature profile kappa(sigma) over arc
+length sigma (m), integrated in steps of `STEP`; where the curvature jumps (the eight's crossing, a Dubins
 path's joints) it is smoothed by a moving average over `RAMP` of arc length, so the contact slides along the
 edge at a finite rate there. The path starts at the object's start pose.
 
@@ -31,7 +35,8 @@ from pushlab.geometry import Pose
 
 STEP = 0.0005  # m of arc length between reference samples
 RAMP = 0.08  # m of arc length over which a curvature jump is smoothed
-EDGE_MARGIN = 0.2  # the fraction of the edge kept clear at each end for the reference contact
+EDGE_MARGIN = 0.1  # the fraction of the edge kept clear at each end for the reference contact
+CONE_SHARE = 0.8  # the push's lean stays within this share of the friction cone (tan beta <= 0.8 mu)
 MAX_LENGTH = 5.0  # m, the longest path accepted
 PATH_KINDS = ("line", "circle", "eight", "goal")
 
@@ -39,8 +44,8 @@ PATH_KINDS = ("line", "circle", "eight", "goal")
 @dataclass(frozen=True)
 class Reference:
     """A sampled reference: arc length sigma (M,) m, the COF's world position cof (M, 2), heading phi (M,) rad,
-    curvature kappa (M,) 1/m, contact place s (M,) m and its slope ds/dsigma (M,); speed m/s; `goal` the pose
-    to reach (world) for a goal path, else None."""
+    curvature kappa (M,) 1/m, contact place s (M,) m and its slope ds/dsigma (M,), the push's lean beta (M,)
+    rad from the edge's normal; speed m/s; `goal` the pose to reach (world) for a goal path, else None."""
 
     text: str
     slider: PusherSlider
@@ -51,6 +56,7 @@ class Reference:
     kappa: np.ndarray
     s: np.ndarray
     s_slope: np.ndarray
+    beta: np.ndarray
     goal: Pose | None = None
 
     @property
@@ -70,7 +76,8 @@ class Reference:
         cof = np.stack([np.interp(sig, self.sigma, self.cof[:, k]) for k in range(2)], axis=1)
         phi = np.interp(sig, self.sigma, self.phi)
         s = np.interp(sig, self.sigma, self.s)
-        theta = phi - self.slider.heading_offset
+        beta = np.interp(sig, self.sigma, self.beta)
+        theta = phi - self.slider.heading_offset - beta
         c, si = np.cos(theta), np.sin(theta)
         cx, cy = self.slider.cof
         origin = cof - np.stack([c * cx - si * cy, si * cx + c * cy], axis=1)
@@ -79,13 +86,13 @@ class Reference:
         # The slip that moves the contact as the path needs, less the tip's rolling (radius x turn rate).
         kappa = np.interp(sig, self.sigma, self.kappa)
         slip = v * (np.interp(sig, self.sigma, self.s_slope) - self.slider.tip_radius * kappa)
-        u = np.column_stack([v, np.zeros_like(v), slip])
+        u = np.column_stack([v * np.cos(beta), v * np.sin(beta), slip])
         return z, u
 
     def for_slider(self, slider: PusherSlider) -> Reference:
         """The same path for a slider with another torque ratio c: the contact places follow s = -c^2 kappa."""
-        s, s_slope = _places(slider, self.sigma, self.kappa)
-        return replace(self, slider=slider, s=s, s_slope=s_slope)
+        s, s_slope, beta = _places(slider, self.sigma, self.kappa)
+        return replace(self, slider=slider, s=s, s_slope=s_slope, beta=beta)
 
     def pose_at(self, time: float) -> Pose:
         z, _ = self.states([time])
@@ -171,11 +178,19 @@ def _dubins(values, slider: PusherSlider, start: tuple[np.ndarray, float]):
     return kappa, (goal, goal_cof, goal_phi, length)
 
 
-def _places(slider: PusherSlider, sigma: np.ndarray, kappa: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The contact places s = -c^2 kappa (m, within the usable edge) along the path and ds/dsigma."""
+def _places(slider: PusherSlider, sigma: np.ndarray,
+            kappa: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The contact places s = -c^2 kappa (m, within the usable edge) along the path, ds/dsigma and the push's
+    lean beta (rad): 0 where s alone gives the turn, else from d sin(beta) + s cos(beta) = -c^2 kappa (a turn
+    beyond that is left to the controller: the lean within `CONE_SHARE` of the friction cone)."""
     lo, hi = usable_place(slider)
-    s = np.clip(-slider.c**2 * kappa, lo, hi)
-    return s, (np.gradient(s, sigma) if len(s) > 1 else np.zeros(1))
+    want = -slider.c**2 * kappa
+    s = np.clip(want, lo, hi)
+    reach = np.hypot(slider.d, s)
+    beta = np.arcsin(np.clip(want / reach, -0.999, 0.999)) - np.arctan2(s, slider.d)
+    cap = math.atan(CONE_SHARE * slider.mu)
+    beta = np.where(s == want, 0.0, np.clip(beta, -cap, cap))
+    return s, (np.gradient(s, sigma) if len(s) > 1 else np.zeros(1)), beta
 
 
 def make_reference(text: str, slider: PusherSlider, start: Pose, speed: float) -> Reference:
@@ -197,6 +212,6 @@ def make_reference(text: str, slider: PusherSlider, start: Pose, speed: float) -
     if goal is not None:
         goal_cof = goal[1]
         cof = cof + (sigma / max(sigma[-1], STEP))[:, None] * (goal_cof - cof[-1])
-    s, s_slope = _places(slider, sigma, kappa)
-    return Reference(text, slider, float(speed), sigma, cof, phi, kappa, s, s_slope,
+    s, s_slope, beta = _places(slider, sigma, kappa)
+    return Reference(text, slider, float(speed), sigma, cof, phi, kappa, s, s_slope, beta,
                      None if goal is None else goal[0])
