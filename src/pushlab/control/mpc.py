@@ -71,13 +71,14 @@ class MPCConfig:
 class Step:
     """One control step's result: the input u (3,), the tip's world velocity (m/s), the family applied (one of
     `MODES`, or None when no problem was solvable), each family's cost (inf when unsolved) and the solve time
-    of all three (s, wall clock)."""
+    of all three (s, wall clock); `inputs` each solved family's first input u (3,)."""
 
     u: np.ndarray
     tip_velocity: np.ndarray
     mode: str | None
     costs: dict[str, float] = field(default_factory=dict)
     solve_s: float = 0.0
+    inputs: dict[str, np.ndarray] = field(default_factory=dict)
 
 
 class MPC:
@@ -218,7 +219,7 @@ class MPC:
         ad, bd, d, g = self._linearise(z_ref, u_ref[:n])
         values = self._values(ad, bd, g)
         dz0 = self.deviation(z, z_ref[0])
-        costs, best, best_u = {}, None, None
+        costs, inputs, best = {}, {}, None
         for family in MODES:
             lo, hi = self._bounds(family, dz0, ad, d, z_ref, u_ref[:n], g)
             solver = self._solvers.get(family)
@@ -234,14 +235,14 @@ class MPC:
                 if family in self._last:
                     solver.warm_start(x=self._shifted(self._last[family][0], self._x_blocks),
                                       y=self._shifted(self._last[family][1], self._y_blocks))
-            result = solver.solve()
+            result = solver.solve(raise_error=False)
             ok = result.info.status_val in (osqp.SolverStatus.OSQP_SOLVED, osqp.SolverStatus.OSQP_SOLVED_INACCURATE)
             costs[family] = float(result.info.obj_val) if ok else INF
             if ok:
                 self._last[family] = (result.x.copy(), result.y.copy())
-            if ok and (best is None or costs[family] < costs[best]):
-                best, best_u = family, u_ref[0] + (result.x * self._scale)[self._nz:self._nz + INPUT_SIZE]
-        if best is None:  # nothing solvable: the reference's own input
-            best_u = u_ref[0]
+                inputs[family] = u_ref[0] + (result.x * self._scale)[self._nz:self._nz + INPUT_SIZE]
+                if best is None or costs[family] < costs[best]:
+                    best = family
+        best_u = u_ref[0] if best is None else inputs[best]  # nothing solvable: the reference's own input
         v = self.slider.tip_velocity(z, best_u)
-        return Step(best_u, v, best, costs, time.perf_counter() - t0)
+        return Step(best_u, v, best, costs, time.perf_counter() - t0, inputs)

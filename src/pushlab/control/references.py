@@ -34,7 +34,7 @@ from pushlab.errors import PushlabError
 from pushlab.geometry import Pose
 
 STEP = 0.0005  # m of arc length between reference samples
-RAMP = 0.08  # m of arc length over which a curvature jump is smoothed
+RAMP = 0.15  # m of arc length over which a curvature jump is smoothed
 EDGE_MARGIN = 0.1  # the fraction of the edge kept clear at each end for the reference contact
 CONE_SHARE = 0.8  # the push's lean stays within this share of the friction cone (tan beta <= 0.8 mu)
 MAX_LENGTH = 5.0  # m, the longest path accepted

@@ -1,13 +1,13 @@
 """The overhead camera: a frame rendered by MuJoCo from the scene's `overhead` camera, the tag found in it
 (`pushlab.perception.tag`), and the object's pose from the tag's corners and the camera's calibration.
 
-Geometry (world frame, m): the camera (its position, orientation and vertical field of view read from the
-compiled model, as a calibrated camera's extrinsics and intrinsics) looks straight down. Each detected corner's
-pixel is turned into a ray through the pinhole (focal length (H / 2) / tan(fovy / 2) px, principal point the
-image centre, OpenCV's pixel coordinates at the pixels' centres; MuJoCo cameras look along their -z with y up) and met with the plane of the tag, the object's top
-face (its known height). The tag's centre is the mean of the four points; its heading the mean direction of its
-four edges (two along its x, two along its y turned by -90 deg). The tag sits unrotated at the outline's area
-centroid, so the object's pose follows.
+Geometry (world frame, m): the camera (its position, orientation and vertical field of view read from the compiled
+model, as a calibrated camera's extrinsics and intrinsics) looks straight down. Each detected corner's pixel is
+turned into a ray through the pinhole (focal length (H / 2) / tan(fovy / 2) px, principal point the image centre,
+OpenCV's pixel coordinates at the pixels' centres; MuJoCo cameras look along their -z with y up) and met with the
+plane of the tag, the object's top face (its known height). The tag's centre is the mean of the four points; its
+heading the mean direction of its four edges (two along its x, two along its y turned by -90 deg). The tag sits
+unrotated at the outline's area centroid, so the object's pose follows.
 """
 
 from __future__ import annotations

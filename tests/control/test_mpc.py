@@ -1,0 +1,57 @@
+"""The mode-scheduled MPC: each family's first input obeys its mode's constraints; edge bounds stay solvable."""
+
+import numpy as np
+import pytest
+
+from pushlab.control.mpc import MPC, SLIP_MAX, V_MAX, MPCConfig
+from pushlab.control.pusher_slider import MODES, SLIDE_LEFT, SLIDE_RIGHT, STICK, PusherSlider
+from pushlab.control.references import make_reference
+from pushlab.geometry import Polygon, Pose
+from pushlab.params import ParamPrior
+
+BOX = Polygon.box(0.10, 0.15)
+SLIDER = PusherSlider.for_edge(BOX, 3, ParamPrior.for_shape(BOX).mean())
+TOL = 1e-3  # m/s: OSQP's absolute tolerance on the constraint rows (eps_abs)
+
+
+def _mpc():
+    ref = make_reference("circle:0.10", SLIDER, Pose(0, 0, 0), 0.05)
+    return MPC(SLIDER, ref, MPCConfig(horizon=10)), ref
+
+
+@pytest.mark.parametrize("deviation", [(0.0, 0.0, 0.0, 0.0), (0.002, -0.003, 0.05, 0.004),
+                                       (-0.004, 0.002, -0.08, -0.006)])
+def test_each_familys_first_input_obeys_its_mode(deviation):
+    mpc, ref = _mpc()
+    z_ref, _ = ref.states([1.0])
+    step = mpc.step(1.0, z_ref[0] + np.array(deviation))
+    assert set(step.inputs) == set(MODES), step.costs
+    mu = SLIDER.mu
+    for family, (fn, ft, slip) in step.inputs.items():
+        assert fn >= -TOL
+        if family == STICK:
+            assert abs(ft) <= mu * fn + TOL and abs(slip) <= TOL
+        elif family == SLIDE_LEFT:
+            assert abs(ft - mu * fn) <= TOL and -TOL <= slip <= SLIP_MAX + TOL
+        else:
+            assert family == SLIDE_RIGHT and abs(ft + mu * fn) <= TOL and -SLIP_MAX - TOL <= slip <= TOL
+        assert np.hypot(*SLIDER.tip_velocity(z_ref[0], step.inputs[family])) <= V_MAX + TOL
+    assert step.mode == min(step.costs, key=step.costs.get)
+    np.testing.assert_allclose(step.u, step.inputs[step.mode])
+
+
+def test_a_state_on_the_reference_gets_about_the_references_input():
+    mpc, ref = _mpc()
+    z_ref, u_ref = ref.states([2.0])
+    step = mpc.step(2.0, z_ref[0])
+    np.testing.assert_allclose(step.u, u_ref[0], atol=5e-3)
+
+
+def test_a_contact_past_the_edge_bound_is_still_solvable_and_is_brought_back():
+    mpc, ref = _mpc()
+    z_ref, _ = ref.states([1.0])
+    z = z_ref[0].copy()
+    z[3] = SLIDER.s_range[1] - 0.001  # beyond the bound's margin, near the edge's end
+    step = mpc.step(1.0, z)
+    assert step.mode is not None
+    assert step.u[2] + SLIDER.tip_radius * SLIDER.omega(z, step.u) < 0  # s' < 0: back towards the middle

@@ -1,0 +1,60 @@
+"""The pusher-slider model: closed-form Jacobians against finite differences, and analytic motions."""
+
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from pushlab.control.pusher_slider import PusherSlider
+from pushlab.geometry import Polygon
+from pushlab.params import ParamPrior
+
+BOX = Polygon.box(0.10, 0.15)
+SLIDER = PusherSlider.for_edge(BOX, 3, ParamPrior.for_shape(BOX).mean())
+
+finite = st.floats(-1.0, 1.0)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.tuples(finite, finite, st.floats(-math.pi, math.pi), st.floats(-0.06, 0.06)),
+       st.tuples(st.floats(0.0, 0.1), st.floats(-0.05, 0.05), st.floats(-0.05, 0.05)))
+def test_jacobians_match_central_differences(z, u):
+    z, u = np.array(z), np.array(u)
+    a, b = SLIDER.jacobians(z, u)
+    h = 1e-6
+    fd_a = np.column_stack([(SLIDER.dynamics(z + h * e, u) - SLIDER.dynamics(z - h * e, u)) / (2 * h)
+                            for e in np.eye(4)])
+    fd_b = np.column_stack([(SLIDER.dynamics(z, u + h * e) - SLIDER.dynamics(z, u - h * e)) / (2 * h)
+                            for e in np.eye(3)])
+    np.testing.assert_allclose(a, fd_a, atol=1e-6)
+    np.testing.assert_allclose(b, fd_b, atol=1e-6)
+
+
+def test_a_push_through_the_centre_of_friction_goes_straight_without_turning():
+    z = np.array([0.0, 0.0, 0.3, 0.0])  # contact at the COF's foot
+    dz = SLIDER.dynamics(z, np.array([0.05, 0.0, 0.0]))
+    assert dz[2] == 0.0 and dz[3] == 0.0
+    heading = 0.3 + SLIDER.heading_offset
+    np.testing.assert_allclose(dz[:2], 0.05 * np.array([math.cos(heading), math.sin(heading)]), atol=1e-12)
+
+
+@given(st.floats(-0.06, -0.005))
+def test_an_off_centre_sticking_push_turns_at_minus_s_fn_over_c2_and_rolls_the_tip(s):
+    z = np.array([0.0, 0.0, 0.0, s])
+    dz = SLIDER.dynamics(z, np.array([0.05, 0.0, 0.0]))
+    assert math.isclose(dz[2], -s * 0.05 / SLIDER.c**2, rel_tol=1e-12) and dz[2] > 0
+    assert math.isclose(dz[3], SLIDER.tip_radius * dz[2], rel_tol=1e-12)  # the disc rolls along the edge
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.floats(-0.06, 0.06), st.floats(0.0, 0.1), st.floats(-0.05, 0.05))
+def test_a_sticking_tip_moves_with_the_objects_contact_point(s, fn, ft):
+    """With no slip the tip's velocity is the velocity of the object's material point at the contact."""
+    z = np.array([0.01, -0.02, 0.4, s])
+    u = np.array([fn, ft, 0.0])
+    dz = SLIDER.dynamics(z, u)
+    rot = np.array([[math.cos(0.4), -math.sin(0.4)], [math.sin(0.4), math.cos(0.4)]])
+    point = rot @ SLIDER.contact_point(s)
+    expected = dz[:2] + dz[2] * np.array([-point[1], point[0]])
+    np.testing.assert_allclose(SLIDER.tip_velocity(z, u), expected, atol=1e-12)
