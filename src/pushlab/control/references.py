@@ -15,9 +15,9 @@ edge at a finite rate there. The path starts at the object's start pose.
 - line:L -- straight ahead for L m; circle:R -- one lap turning left; eight:R -- a left lap then a right lap of
   radius R (two lobes), the curvature's sign change smoothed at the crossing;
 - goal:X,Y,DEG -- the shortest curvature-bounded (Dubins, OMPL's `DubinsStateSpace`) path of the COF to the
-  pose (X m, Y m, DEG degrees, world frame), its turning radius the least the edge allows
-  (c^2 / the largest usable s), then smoothed; the smoothing's small end error is spread linearly along the
-  path so it still ends exactly at the goal.
+  pose (X m, Y m, DEG degrees, world frame), its turning radius `GOAL_RADIUS` or the least the edge allows
+  (c^2 / the largest usable s) when larger, then smoothed over `GOAL_RAMP`; the smoothing's small end error is
+  spread linearly along the path so it still ends exactly at the goal.
 
 Past the path's end the reference stands still at its end (zero input).
 """
@@ -37,6 +37,8 @@ STEP = 0.0005  # m of arc length between reference samples
 RAMP = 0.15  # m of arc length over which a curvature jump is smoothed
 EDGE_MARGIN = 0.1  # the fraction of the edge kept clear at each end for the reference contact
 CONE_SHARE = 0.8  # the push's lean stays within this share of the friction cone (tan beta <= 0.8 mu)
+GOAL_RADIUS = 0.08  # m, the least turning radius of a goal path (or the edge's own least, when larger)
+GOAL_RAMP = 0.04  # m: a goal path's joints are smoothed over this (its arcs are short)
 MAX_LENGTH = 5.0  # m, the longest path accepted
 PATH_KINDS = ("line", "circle", "eight", "goal")
 
@@ -131,8 +133,8 @@ def min_radius(slider: PusherSlider) -> float:
     return slider.c**2 / reach
 
 
-def _smooth(kappa: np.ndarray) -> np.ndarray:
-    width = max(1, int(round(RAMP / STEP)))
+def _smooth(kappa: np.ndarray, ramp: float) -> np.ndarray:
+    width = max(1, int(round(ramp / STEP)))
     padded = np.concatenate([np.full(width, kappa[0]), kappa, np.full(width, kappa[-1])])
     return np.convolve(padded, np.ones(width) / width, mode="same")[width:-width]
 
@@ -158,7 +160,8 @@ def _dubins(values, slider: PusherSlider, start: tuple[np.ndarray, float]):
     goal = Pose(values[0], values[1], math.radians(values[2]))
     goal_cof = goal.to_world(slider.cof)
     goal_phi = goal.theta + slider.heading_offset
-    space = ob.DubinsStateSpace(min_radius(slider))
+    r = max(min_radius(slider), GOAL_RADIUS)
+    space = ob.DubinsStateSpace(r)
     a, b, mid = space.allocState(), space.allocState(), space.allocState()
     (ax, ay), aphi = start
     a.setX(float(ax)), a.setY(float(ay)), a.setYaw(float(aphi))
@@ -173,7 +176,6 @@ def _dubins(values, slider: PusherSlider, start: tuple[np.ndarray, float]):
         yaw[i] = mid.getYaw()
     kappa = np.gradient(np.unwrap(yaw), length / (n - 1)) if length > 0 else np.zeros(n)
     # A Dubins path's curvature is 0 or +-1/r: snap the differencing's noise at the joints to those values.
-    r = min_radius(slider)
     kappa = np.where(np.abs(kappa) < 0.5 / r, 0.0, np.sign(kappa) / r)
     return kappa, (goal, goal_cof, goal_phi, length)
 
@@ -202,7 +204,7 @@ def make_reference(text: str, slider: PusherSlider, start: Pose, speed: float) -
     cof0 = start.to_world(slider.cof)
     phi0 = start.theta + slider.heading_offset
     raw, goal = _profile(kind, values, slider, (cof0, phi0))
-    kappa = _smooth(raw)
+    kappa = _smooth(raw, RAMP if goal is None else GOAL_RAMP)
     length = (len(kappa) - 1) * STEP if goal is None else goal[3]
     sigma = np.linspace(0.0, length, len(kappa))
     phi = phi0 + np.concatenate([[0.0], np.cumsum(0.5 * (kappa[1:] + kappa[:-1]) * np.diff(sigma))])
