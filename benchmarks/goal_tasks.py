@@ -1,0 +1,122 @@
+"""Chapter 4's task and the turn task pushed continuously (`pushlab track --path goal:...`) against the belief
+stop-and-look loop on the same starts, in simulated time.
+
+Tasks: thesis -- goal (0.20 m, 0, 0) on the 0.10 x 0.15 box; turn -- goal (0.10 m, 0.10 m, 90 deg) on the box,
+tri1 and butter. Starts from 4.1.1 (x +-1 cm, y +-2 cm, theta 0) drawn from the seed as `pushlab track` does;
+each start is run by the continuous MPC (mocap perception, the camera's measured noise at 30 Hz) and, for the
+seeds below --stop-and-look, by the belief loop of the campaign (`--method belief --estimator filter`, the limit-surface
+model, the laser and tracker, 4 cm pushes) from the same start. Simulated time: the continuous run's time to the
+goal (its run time when not reached); the stop-and-look loop's MuJoCo time (pushes, approaches, settling) plus
+one second for each laser sweep (five a look), which the world does not step.
+
+Prints per (task, shape, material) the share of trials truly within 0.03 (pose distance of 4.3.2) and within
+0.01 m in position, and the mean simulated time of each loop with their ratio.
+
+    MUJOCO_GL=egl python benchmarks/goal_tasks.py --seeds 5 [--materials paper,...] [--stop-and-look N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+import numpy as np
+
+from pushlab.control.references import parse_path
+from pushlab.experiments.tracking import TrackConfig, _start, run
+from pushlab.world.materials import MATERIALS
+from pushlab.world.world import SCANS_PER_OBSERVATION
+
+TASKS = {"thesis": ("goal:0.20,0,0", ("box:0.10x0.15",)),
+         "turn": ("goal:0.10,0.10,90", ("box:0.10x0.15", "tri1", "butter"))}
+SWEEP_S = 1.0  # s of simulated time one laser sweep takes
+
+
+def stop_and_look(config: TrackConfig) -> dict:
+    """The belief loop from `config`'s start: reached (truly within 0.03), final position error (m) and
+    simulated time (s, module docstring)."""
+    from pushlab.control.stop_and_look import GOAL_TOLERANCE, run_experiment
+    from pushlab.experiments.config import Cell
+    from pushlab.experiments.trial import make_estimator, make_planner
+    from pushlab.experiments.worlds import make_world
+    from pushlab.geometry import Pose, pose_distance
+    from pushlab.params import ParamPrior
+    from pushlab.planning.prior import planning_prior_and_model
+    from pushlab.shapes import parse_shape
+
+    shape = parse_shape(config.shape)
+    _, numbers = parse_path(config.path)
+    cell = Cell(material=config.material, method="belief", cost="distance", estimator="filter",
+                model="limit-surface", shape=config.shape, outline=tuple(map(tuple, shape.vertices)),
+                goal=(numbers[0], numbers[1], float(np.radians(numbers[2]))))
+    start = _start(config)
+    seq = np.random.SeedSequence([config.seed, 4012])
+    planner_seq, world_seq, filter_seq = seq.spawn(3)
+    world, shape = make_world(cell, start, int(world_seq.generate_state(1)[0]))
+    looks = [0]
+    observe = world.observe
+
+    def counted():
+        looks[0] += 1
+        return observe()
+
+    world.observe = counted
+    prior, model = planning_prior_and_model(ParamPrior.for_shape(shape), cell.model, {})
+    planner = make_planner(cell, shape, prior, model, np.random.default_rng(planner_seq))
+    estimator = make_estimator(cell, shape, prior, model, np.random.default_rng(filter_seq))
+    record = run_experiment(world, planner, Pose(*cell.goal), mean_params=prior.mean(), max_pushes=cell.max_pushes,
+                            tolerance=GOAL_TOLERANCE, estimator=estimator, state_model=model)
+    true = world.true_pose()
+    return {"reached": bool(pose_distance(true, Pose(*cell.goal), shape.symmetry_order) < 0.03),
+            "final_position_error": float(np.hypot(true.x - cell.goal[0], true.y - cell.goal[1])),
+            "sim_s": float(world.sim.time) + looks[0] * SCANS_PER_OBSERVATION * SWEEP_S,
+            "pushes": len(record.pushes)}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, default=5)
+    ap.add_argument("--materials", default=",".join(MATERIALS))
+    ap.add_argument("--tasks", default="thesis,turn")
+    ap.add_argument("--stop-and-look", type=int, default=0, metavar="N",
+                    help="also run the belief loop on the same starts for seeds below N")
+    args = ap.parse_args()
+    rows = []
+    for task in args.tasks.split(","):
+        path, shapes = TASKS[task]
+        for shape in shapes:
+            for material in args.materials.split(","):
+                for seed in range(args.seeds):
+                    config = TrackConfig(path=path, shape=shape, material=material, perception="mocap", seed=seed)
+                    t0 = time.perf_counter()
+                    _, summary, _ = run(config)
+                    row = {"task": task, "shape": shape, "material": material, "seed": seed,
+                           "reached": summary["reached"], "final_position_error": summary["final_position_error"],
+                           "sim_s": summary["time_to_goal_s"] or summary["duration_s"]}
+                    if seed < args.stop_and_look:
+                        row["stop_and_look"] = stop_and_look(config)
+                    row["wall_s"] = time.perf_counter() - t0
+                    rows.append(row)
+                    print(json.dumps(row), flush=True)
+    print("\n| task | shape | material | trials | within 0.03 | within 0.01 m | continuous s | stop-and-look s "
+          "(within 0.03; its trials) | ratio on its starts |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    groups: dict[tuple, list] = {}
+    for r in rows:
+        groups.setdefault((r["task"], r["shape"], r["material"]), []).append(r)
+    for (task, shape, material), rs in groups.items():
+        cont = np.mean([r["sim_s"] for r in rs])
+        sal = [r["stop_and_look"] for r in rs if "stop_and_look" in r]
+        sal_text, ratio = "-", "-"
+        if sal:
+            s = np.mean([x["sim_s"] for x in sal])
+            sal_text = f"{s:.1f} ({100 * np.mean([x['reached'] for x in sal]):.0f} %; {len(sal)})"
+            ratio = f"{np.mean([r['sim_s'] for r in rs if 'stop_and_look' in r]) / s:.2f}"
+        print(f"| {task} | {shape} | {material} | {len(rs)} | {100 * np.mean([r['reached'] for r in rs]):.0f} % | "
+              f"{100 * np.mean([r['final_position_error'] < 0.01 for r in rs]):.0f} % | {cont:.2f} | {sal_text} | "
+              f"{ratio} |")
+
+
+if __name__ == "__main__":
+    main()
