@@ -121,10 +121,13 @@ class ContinuousWorld:
 
 class ContinuousModelWorld:
     """A world whose truth is the limit-surface model with true `params` (scalars), for tests and quick runs:
-    `shape` at `start` (world), the tip of `tip_radius` m parked far away until `place_tip`."""
+    `shape` at `start` (world), the tip of `tip_radius` m parked far away until `place_tip`, one push of the
+    model every `step` s (the limits applied at each)."""
 
-    def __init__(self, shape: Polygon, start: Pose, params: PhysicalParams, tip_radius: float = DEFAULT_TIP_RADIUS):
+    def __init__(self, shape: Polygon, start: Pose, params: PhysicalParams, tip_radius: float = DEFAULT_TIP_RADIUS,
+                 step: float = MODEL_STEP):
         self.shape, self.params, self.radius = shape, params.as_arrays(1), float(tip_radius)
+        self.step = float(step)
         self.model = LimitSurfaceModel()
         self._pose, self._tip, self.velocity = start, np.array([-10.0, -10.0]), np.zeros(2)
         self.time = 0.0
@@ -139,16 +142,16 @@ class ContinuousModelWorld:
         return self._pose
 
     def command(self, velocity, duration: float) -> None:
-        for _ in range(max(1, int(round(duration / MODEL_STEP)))):
-            self.velocity = limited(self.velocity, velocity, MODEL_STEP)
-            distance = float(np.hypot(*self.velocity)) * MODEL_STEP
+        for _ in range(max(1, int(round(duration / self.step)))):
+            self.velocity = limited(self.velocity, velocity, self.step)
+            distance = float(np.hypot(*self.velocity)) * self.step
             if distance > 0:
                 out = self.model.rollout(self.shape, self._pose.as_array()[None], self._tip[None],
                                          np.array([math.atan2(self.velocity[1], self.velocity[0])]),
                                          np.array([distance]), self.params, self.radius)
                 self._pose = Pose.from_array(out.poses[0])
-            self._tip = self._tip + self.velocity * MODEL_STEP
-            self.time += MODEL_STEP
+            self._tip = self._tip + self.velocity * self.step
+            self.time += self.step
 
     def shove(self, dx: float, dy: float, dtheta: float) -> None:
         moved = Pose(self._pose.x + dx, self._pose.y + dy, self._pose.theta + dtheta)

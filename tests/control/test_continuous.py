@@ -1,0 +1,66 @@
+"""The continuous loop closed on the limit-surface model world; the references' lean and consistency."""
+
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from pushlab.control.continuous import OpenLoop, run_tracking, summary
+from pushlab.control.mpc import MPC, MPCConfig
+from pushlab.control.pusher_slider import PusherSlider
+from pushlab.control.references import make_reference, usable_place
+from pushlab.geometry import Polygon, Pose
+from pushlab.params import ParamPrior, PhysicalParams
+from pushlab.perception.stream_sensors import PerfectSensor
+from pushlab.world.stream import ContinuousModelWorld
+
+BOX = Polygon.box(0.10, 0.15)
+MEAN = ParamPrior.for_shape(BOX).mean()
+SLIDER = PusherSlider.for_edge(BOX, 3, MEAN)
+TRUTH = PhysicalParams(0.22, 0.32, 0.549, 0.5, 0.0, 0.0)  # paper-like friction; the controller assumes mu_p 0.6
+
+
+def _run(controller_kind):
+    ref = make_reference("circle:0.10", SLIDER, Pose(0, 0, 0), 0.05)
+    world = ContinuousModelWorld(BOX, Pose(0.0, 0.003, math.radians(2.0)), TRUTH, step=0.01)  # 3 mm, 2 deg off
+    controller = MPC(SLIDER, ref, MPCConfig(horizon=10)) if controller_kind == "mpc" else OpenLoop(SLIDER, ref)
+    record = run_tracking(world, PerfectSensor(), SLIDER, ref, controller, 0.02, duration=1.0)
+    return record, summary(record, ref, skip=0.8)
+
+
+def test_the_mpc_closes_the_loop_on_the_model_world_where_open_loop_drifts():
+    record, mpc = _run("mpc")
+    _, open_loop = _run("open-loop")
+    assert mpc["pos_err_max_mm"] < 2.0 and mpc["contact_lost_max_s"] <= 0.1, mpc
+    assert open_loop["pos_err_mean_mm"] > 4.0, open_loop
+    assert all(m is not None for m in record.mode)
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.floats(0.04, 0.09))
+def test_a_reference_beyond_the_edge_leans_the_push_to_give_the_turn(c):
+    """d sin(beta) + s cos(beta) = -c^2 kappa where the contact alone cannot turn the object, within the cone."""
+    from dataclasses import replace
+
+    slider = replace(SLIDER, c=c)  # as the loop retargets to an estimated torque ratio
+    ref = make_reference("circle:0.10", SLIDER, Pose(0, 0, 0), 0.05).for_slider(slider)
+    z, u = ref.states([3.0])
+    lo, hi = usable_place(slider)
+    want = -c**2 / 0.10
+    if lo <= want <= hi:
+        assert u[0, 1] == 0.0 and math.isclose(z[0, 3], want)
+    else:
+        beta = math.atan2(u[0, 1], u[0, 0])
+        assert math.isclose(z[0, 3], lo) and abs(math.tan(beta)) <= 0.8 * slider.mu + 1e-12
+        turn = slider.d * math.sin(beta) + z[0, 3] * math.cos(beta)
+        capped = math.isclose(abs(math.tan(beta)), 0.8 * slider.mu)
+        assert abs(turn) <= abs(want) + 1e-12 and (capped or math.isclose(turn, want, rel_tol=1e-9))
+
+
+def test_the_reference_is_a_solution_of_the_model_along_a_circle():
+    ref = make_reference("circle:0.10", SLIDER, Pose(0, 0, 0), 0.05)
+    times = np.arange(0.0, 5.0, 0.01)
+    z, u = ref.states(times)
+    rates = np.array([SLIDER.dynamics(zk, uk) for zk, uk in zip(z[:-1], u[:-1], strict=True)])
+    np.testing.assert_allclose(np.diff(z, axis=0), 0.01 * rates, atol=2e-5)
