@@ -7,7 +7,8 @@ mocap model of the camera's measured error for seeds 1-4. Parts:
 - circle: `circle:0.10` at 0.05 m/s, one lap, on the 0.10 x 0.15 box and a 0.09 m square, the MPC and the
   open-loop controller (open loop never looks, so its perception is irrelevant: it runs with mocap);
 - eight: `eight:0.10` at 0.05 m/s on the box, the MPC;
-- shove: the circle on the box with a shove of 2 cm (along world x) and 10 degrees at half a lap.
+- shove: the circle on the box with a shove of 2 cm across the path (world +y, outwards) and 10 degrees at
+  half a lap; the time back within 5 mm (for good) must be at most 3 s.
 
 Each run is one JSON line in --out (appended; a run already there is not run again), then the tables are
 printed from that file: per (part, shape, controller, material) the mean over seeds of the mean position error,
@@ -34,7 +35,7 @@ from pushlab.world.materials import MATERIALS
 
 BOX, SQUARE = "box:0.10x0.15", "polygon:-0.045,-0.045,0.045,-0.045,0.045,0.045,-0.045,0.045"
 LAP = 2 * math.pi * 0.10 / 0.05  # s, one lap of circle:0.10 at 0.05 m/s
-SHOVE = (LAP / 2, 0.02, 0.0, math.radians(10.0))
+SHOVE = (LAP / 2, 0.0, 0.02, math.radians(10.0))  # at half a lap the path runs along -x: 2 cm sideways (outwards)
 BOUNDS = {"circle": (3.0, 10.0), "eight": (5.0, 15.0), "shove": (None, None)}  # mean, max position error (mm)
 
 
