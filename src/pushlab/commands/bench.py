@@ -6,8 +6,8 @@ import json
 import sys
 
 HELP = ("Measure planning speed (101 candidates x 100 samples, one core) per model, rollouts/s of the models, "
-        "the scalar reference and the MuJoCo world, scaling with samples and candidates, and 101 x 1000 on "
-        "--threads threads.")
+        "the scalar reference and the MuJoCo world, scaling with samples and candidates, one MPC step, and "
+        "101 x 1000 on --threads threads.")
 
 
 def add_arguments(parser) -> None:

@@ -182,6 +182,32 @@ def mujoco_rollouts_per_s(batch, n: int = 5) -> tuple[float | None, str]:
     return rate, f"World(paper, tip pusher, perfect perception, no actuation noise), {n} pushes"
 
 
+def mpc_step_ms(steps: int = 300, seed: int = 0) -> dict:
+    """One continuous control step (`pushlab.control.mpc.MPC.step`: linearise, three QPs) tracking circle:0.10 at
+    0.05 m/s on the box, from the reference's state plus N(0, 2 mm; 2 deg; 2 mm) deviations, `steps` steps one
+    period apart after 10 warm-up steps: wall-clock median and p99 (ms) and the control period (ms)."""
+    from pushlab.control.mpc import MPC
+    from pushlab.control.pusher_slider import PusherSlider
+    from pushlab.control.references import make_reference
+
+    shape = Polygon.box(*BOX)
+    slider = PusherSlider.for_edge(shape, 3, ParamPrior.for_shape(shape).mean())
+    ref = make_reference("circle:0.10", slider, POSE, 0.05)
+    mpc = MPC(slider, ref)
+    rng = np.random.default_rng(seed)
+    times = []
+    for k in range(steps + 10):
+        now = k * mpc.config.period
+        z, _ = ref.states([now])
+        z = z[0] + rng.normal(0.0, (0.002, 0.002, np.radians(2.0), 0.002))
+        t0 = time.perf_counter()
+        mpc.step(now, z)
+        if k >= 10:
+            times.append(1000 * (time.perf_counter() - t0))
+    return {"median": float(np.median(times)), "p99": float(np.percentile(times, 99)),
+            "period": 1000 * mpc.config.period}
+
+
 def run_all(progress=None, mujoco_pushes: int = 5, reference_pushes: int = 300, repeats: int = 15,
             threads: int = 1) -> dict:
     """Every figure of the benchmark, as the `pushlab bench --json` object; `plan_ms_1000` on `threads`
@@ -236,6 +262,8 @@ def run_all(progress=None, mujoco_pushes: int = 5, reference_pushes: int = 300, 
         scaling["candidates"][name] = {str(k * k + 1): plan_ms(name, 7, num_locations=k, num_angles=k)
                                        for k in (5, 10, 20) if base * (k * k + 1) / 101 < 3000}
     out["scaling"] = scaling
+    say("continuous control: one MPC step (three QPs)")
+    out["mpc_ms"] = mpc_step_ms()
     unpin()
     set_threads(threads)
     out["threads"] = threads
@@ -281,6 +309,10 @@ def table(res: dict) -> str:
             lines.append(f"plan vs {label}, {name}: {cells}")
     for name, ms in res.get("filter_ms", {}).items():
         lines.append(f"belief filter, one update of 1000 particles, {name}: {ms:.1f} ms")
+    if "mpc_ms" in res:
+        m = res["mpc_ms"]
+        lines.append(f"continuous control, one MPC step (three QPs): median {m['median']:.1f} ms, "
+                     f"p99 {m['p99']:.1f} ms of a {m['period']:.0f} ms period")
     for k, v in res.get("notes", {}).items():
         lines.append(f"note ({k}): {v}")
     return "\n".join(lines)
