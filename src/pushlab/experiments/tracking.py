@@ -51,7 +51,8 @@ class TrackConfig:
     shove: tuple[float, float, float, float] | None = None
 
     def check(self) -> None:
-        """Refuse (PushlabError, naming the value) a bad configuration before any work."""
+        """Refuse (PushlabError, naming the value) a bad configuration before any work: a path no edge of the
+        shape can follow included."""
         parse_path(self.path)
         if self.perception not in PERCEPTIONS:
             raise PushlabError(f"--perception {self.perception!r}: allowed {', '.join(PERCEPTIONS)}")
@@ -65,6 +66,10 @@ class TrackConfig:
             raise PushlabError(f"--seed must be an integer >= 0, got {self.seed}")
         if not (math.isfinite(self.speed) and 0.0 < self.speed <= 0.2):
             raise PushlabError(f"--speed must be in (0, 0.2] m/s, got {self.speed}")
+        from pushlab.shapes import parse_shape
+
+        shape = parse_shape(self.shape)
+        choose_edge(shape, ParamPrior.for_shape(shape).mean(), self.path, _start(self), self.speed)
 
 
 def choose_edge(shape: Polygon, mean: PhysicalParams, path: str, start: Pose,

@@ -1,0 +1,24 @@
+"""`pushlab track`: bad input is one line, exit code 2, nothing written."""
+
+import pytest
+
+from pushlab.cli import main
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["--path", "spiral:0.1"], "allowed line:L, circle:R, eight:R (m) or goal:X,Y,DEG"),
+    (["--path", "circle:2"], "must be in (0, 1] m"),
+    (["--path", "circle:0.02"], "no edge of this outline can follow 'circle:0.02'"),
+    (["--speed", "0.5"], "--speed must be in (0, 0.2]"),
+    (["--shove", "1,0.5,0,10"], "|DX|, |DY| <= 0.1 m"),
+    (["--seed", "-1"], "--seed must be an integer >= 0"),
+])
+def test_bad_input_is_one_line_exit_2_and_nothing_written(tmp_path, capsys, argv, needle):
+    out = tmp_path / "out"
+    base = {"--path": "circle:0.10", "--out": str(out)}
+    for flag, value in zip(argv[::2], argv[1::2], strict=True):
+        base[flag] = value
+    assert main(["track"] + [f"{k}={v}" for k, v in base.items()]) == 2
+    err = capsys.readouterr().err
+    assert needle in err and len(err.strip().splitlines()) == 1, err
+    assert not out.exists()
