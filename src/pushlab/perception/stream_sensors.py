@@ -24,8 +24,10 @@ import numpy as np
 from pushlab.geometry import Pose
 
 CAMERA_RATE = 30.0  # Hz of simulated time
-# The camera's measured error of one frame (benchmarks/camera_error.py, box:0.10x0.15, 100 poses, seed 0):
-# mean and sd of (x, y, theta) in m, m, rad.
+# The camera's error of one frame, mean and sd of (x, y, theta) in m, m, rad: benchmarks/camera_error.py measures
+# (box:0.10x0.15, 30 poses, seed 0) means within 0.05 mm and 0.04 deg, sd 0.25 mm, 0.22 mm and 0.23 deg; the model
+# rounds the sd up (x2 in position) to cover the other shapes (the triangles' heading sd is 1.2 deg: give their
+# runs `noise` of their own row).
 CAMERA_NOISE = ((0.0, 0.0, 0.0), (0.0005, 0.0005, math.radians(0.3)))
 
 
