@@ -185,7 +185,8 @@ def mujoco_rollouts_per_s(batch, n: int = 5) -> tuple[float | None, str]:
 def mpc_step_ms(steps: int = 300, seed: int = 0) -> dict:
     """One continuous control step (`pushlab.control.mpc.MPC.step`: linearise, three QPs) tracking circle:0.10 at
     0.05 m/s on the box, from the reference's state plus N(0, 2 mm; 2 deg; 2 mm) deviations, `steps` steps one
-    period apart after 10 warm-up steps: wall-clock median and p99 (ms) and the control period (ms)."""
+    period apart after 10 warm-up steps: wall-clock median and p99 (ms), the same in this thread's CPU time (what
+    the step costs when other processes share the core) and the control period (ms)."""
     from pushlab.control.mpc import MPC
     from pushlab.control.pusher_slider import PusherSlider
     from pushlab.control.references import make_reference
@@ -195,16 +196,17 @@ def mpc_step_ms(steps: int = 300, seed: int = 0) -> dict:
     ref = make_reference("circle:0.10", slider, POSE, 0.05)
     mpc = MPC(slider, ref)
     rng = np.random.default_rng(seed)
-    times = []
+    times, cpu = [], []
     for k in range(steps + 10):
         now = k * mpc.config.period
         z, _ = ref.states([now])
         z = z[0] + rng.normal(0.0, (0.002, 0.002, np.radians(2.0), 0.002))
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         mpc.step(now, z)
         if k >= 10:
-            times.append(1000 * (time.perf_counter() - t0))
+            times.append(1000 * (time.perf_counter() - t0)), cpu.append(1000 * (time.thread_time() - c0))
     return {"median": float(np.median(times)), "p99": float(np.percentile(times, 99)),
+            "cpu_median": float(np.median(cpu)), "cpu_p99": float(np.percentile(cpu, 99)),
             "period": 1000 * mpc.config.period}
 
 
@@ -312,7 +314,8 @@ def table(res: dict) -> str:
     if "mpc_ms" in res:
         m = res["mpc_ms"]
         lines.append(f"continuous control, one MPC step (three QPs): median {m['median']:.1f} ms, "
-                     f"p99 {m['p99']:.1f} ms of a {m['period']:.0f} ms period")
+                     f"p99 {m['p99']:.1f} ms (cpu {m['cpu_median']:.1f} / {m['cpu_p99']:.1f} ms) of a "
+                     f"{m['period']:.0f} ms period")
     for k, v in res.get("notes", {}).items():
         lines.append(f"note ({k}): {v}")
     return "\n".join(lines)
