@@ -13,6 +13,7 @@ Prints per (task, shape, material) the share of trials truly within 0.03 (pose d
 0.01 m in position, and the mean simulated time of each loop with their ratio.
 
     MUJOCO_GL=egl python benchmarks/goal_tasks.py --seeds 5 [--materials paper,...] [--stop-and-look N]
+        [--out goal_tasks.jsonl]
 """
 
 from __future__ import annotations
@@ -20,10 +21,12 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from pathlib import Path
 
 import numpy as np
 
 from pushlab.control.references import parse_path
+from pushlab.errors import PushlabError
 from pushlab.experiments.tracking import TrackConfig, _start, run
 from pushlab.world.materials import MATERIALS
 from pushlab.world.world import SCANS_PER_OBSERVATION
@@ -81,23 +84,35 @@ def main() -> None:
     ap.add_argument("--tasks", default="thesis,turn")
     ap.add_argument("--stop-and-look", type=int, default=0, metavar="N",
                     help="also run the belief loop on the same starts for seeds below N")
+    ap.add_argument("--out", type=Path, default=Path("goal_tasks.jsonl"),
+                    help="one JSON line a trial, appended; a trial already there is not run again")
     args = ap.parse_args()
-    rows = []
+    rows = [json.loads(line) for line in args.out.read_text().splitlines()] if args.out.exists() else []
+    done = {(r["task"], r["shape"], r["material"], r["seed"]) for r in rows}
     for task in args.tasks.split(","):
         path, shapes = TASKS[task]
         for shape in shapes:
             for material in args.materials.split(","):
                 for seed in range(args.seeds):
+                    if (task, shape, material, seed) in done:
+                        continue
                     config = TrackConfig(path=path, shape=shape, material=material, perception="mocap", seed=seed)
                     t0 = time.perf_counter()
-                    _, summary, _ = run(config)
-                    row = {"task": task, "shape": shape, "material": material, "seed": seed,
-                           "reached": summary["reached"], "final_position_error": summary["final_position_error"],
-                           "sim_s": summary["time_to_goal_s"] or summary["duration_s"]}
-                    if seed < args.stop_and_look:
-                        row["stop_and_look"] = stop_and_look(config)
+                    row = {"task": task, "shape": shape, "material": material, "seed": seed}
+                    try:
+                        _, summary, _ = run(config)
+                    except PushlabError as exc:  # an outline without an edge the pusher-slider can steer
+                        row.update(refused=str(exc), reached=False, final_position_error=float("inf"),
+                                   sim_s=float("nan"))
+                    else:
+                        row.update(reached=summary["reached"], final_position_error=summary["final_position_error"],
+                                   sim_s=summary["time_to_goal_s"] or summary["duration_s"])
+                        if seed < args.stop_and_look:
+                            row["stop_and_look"] = stop_and_look(config)
                     row["wall_s"] = time.perf_counter() - t0
                     rows.append(row)
+                    with args.out.open("a") as f:
+                        f.write(json.dumps(row) + "\n")
                     print(json.dumps(row), flush=True)
     print("\n| task | shape | material | trials | within 0.03 | within 0.01 m | continuous s | stop-and-look s "
           "(within 0.03; its trials) | ratio on its starts |")
@@ -106,6 +121,9 @@ def main() -> None:
     for r in rows:
         groups.setdefault((r["task"], r["shape"], r["material"]), []).append(r)
     for (task, shape, material), rs in groups.items():
+        if all("refused" in r for r in rs):
+            print(f"| {task} | {shape} | {material} | {len(rs)} | refused: {rs[0]['refused']} |||||")
+            continue
         cont = np.mean([r["sim_s"] for r in rs])
         sal = [r["stop_and_look"] for r in rs if "stop_and_look" in r]
         sal_text, ratio = "-", "-"
