@@ -16,7 +16,7 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "pushlab"
 
 FLOORS = [
     {"__init__", "errors", "outputs"},
-    {"geometry", "params", "push", "shapes"},
+    {"geometry", "params", "push", "shapes", "obstacles"},
     {"models"},
     {"perception"},
     {"world"},

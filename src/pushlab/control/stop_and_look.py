@@ -2,7 +2,10 @@
 
 Termination (4.1.2): machine termination when the perceived distance to the
 goal is below `tolerance` (0.03); a stop after `max_pushes` (15); manual
-termination when the world reports a fault (unwanted contact, no motion plan).
+termination when the world reports a fault (unwanted contact, no motion plan), and "no plan" when the
+planner finds no acceptable push (`pushlab.planning.planner.NoPlan`; among obstacles, none within its
+time limit). A world with obstacles reports every contact with one (`obstacle_contacts()`); the record
+counts them (`obstacle_contacts`) and keeps each (`contacts`: time, bodies, peak force).
 Distances to the goal compare headings modulo the object's rotational symmetry
 (`Polygon.symmetry_order`, recorded as `ExperimentRecord.symmetry_order`).
 
@@ -17,6 +20,7 @@ P(pose distance to the goal < tolerance) >= the filter's `stop_probability`
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from typing import Protocol
@@ -25,7 +29,7 @@ from pushlab.estimation import ParticleFilter
 from pushlab.geometry import Polygon, Pose, pose_distance
 from pushlab.models import PushModel, get_model, predict
 from pushlab.params import PhysicalParams
-from pushlab.planning.planner import Plan
+from pushlab.planning.planner import NoPlan, Plan
 from pushlab.push import DEFAULT_TIP_RADIUS, Push
 
 GOAL = Pose(0.20, 0.0, 0.0)  # 4.1.2: 20 cm along x, no rotation
@@ -68,6 +72,8 @@ class PushRecord:
     expected_cost: float
     fault: str | None = None
     belief: dict | None = None  # the posterior after the push (ParticleFilter.summary), None without a filter
+    plan_s: float = 0.0  # s the planner took for this push
+    path: list | None = None  # the planned object poses from `before` on, when the planner plans ahead
 
 
 @dataclass
@@ -82,6 +88,8 @@ class ExperimentRecord:
     symmetry_order: int = 1  # the object's n-fold rotational symmetry: goal distances compare angles modulo it
     termination_rule: str = ""
     estimator: str = "none"
+    obstacle_contacts: int = 0  # contact events of the object or the pusher with an obstacle
+    contacts: list = field(default_factory=list)  # each: obstacle, body, start_time, end_time (s), peak_force (N)
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -129,7 +137,13 @@ def run_experiment(world: World, planner: PushPlanner, goal: Pose = GOAL, *, mea
     order = world.shape.symmetry_order
     while not _arrived(q, goal, tolerance, estimator, order) and len(records) < max_pushes:
         true_before = world.true_pose()
-        plan = planner.plan(q, goal, estimator)
+        t_plan = time.perf_counter()
+        try:
+            plan = planner.plan(q, goal, estimator)
+        except NoPlan as exc:
+            fault = f"no plan: {exc}"
+            break
+        t_plan = time.perf_counter() - t_plan
         _, states = predict(state_model, world.shape, q, plan.push, mean_params, tip_radius)
         fault = world.execute(plan.push)
         perceived = world.observe() if fault is None else q
@@ -142,7 +156,7 @@ def run_experiment(world: World, planner: PushPlanner, goal: Pose = GOAL, *, mea
             belief = estimator.summary()
         record = PushRecord(_pose_list(q), _pose_list(true_before), plan.push.to_dict(), _pose_list(plan.predicted),
                             _pose_list(perceived), _pose_list(world.true_pose()), states, plan.expected_cost, fault,
-                            belief)
+                            belief, t_plan, plan.path)
         records.append(record)
         if on_push is not None:
             on_push(len(records), record)
@@ -150,6 +164,7 @@ def run_experiment(world: World, planner: PushPlanner, goal: Pose = GOAL, *, mea
             break
         q = perceived if estimator is None else estimator.mean_pose()
     final_true = world.true_pose()
+    contacts = getattr(world, "obstacle_contacts", list)()  # worlds with obstacles record every contact
     return ExperimentRecord(
         reached=fault is None and _arrived(q, goal, tolerance, estimator, order),
         fault=fault,
@@ -161,4 +176,6 @@ def run_experiment(world: World, planner: PushPlanner, goal: Pose = GOAL, *, mea
         symmetry_order=order,
         termination_rule=termination_rule(tolerance, estimator),
         estimator="none" if estimator is None else "filter",
+        obstacle_contacts=len(contacts),
+        contacts=contacts,
     )

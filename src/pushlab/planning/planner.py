@@ -69,6 +69,10 @@ REACH_SLACK = 0.002  # m: a candidate's tip may first touch this much before its
 REACH_MARGIN = 0.005  # m: the run-up clears the object by this much beyond the tip radius
 
 
+class NoPlan(Exception):
+    """No acceptable push was found (a fault of the run, not bad input): the loop stops and says so."""
+
+
 @dataclass(frozen=True)
 class EdgePush:
     """A push in the object frame: edge index, place along it (0..1), angle to the inward normal (rad), m."""
@@ -142,6 +146,7 @@ class Plan:
     predicted: Pose
     candidates: int = 0
     costs: np.ndarray = field(default=None, repr=False)
+    path: list | None = None  # the planned object poses ([x, y, theta] lists, world) when planned ahead
 
 
 def far_edge(shape: Polygon, pose: Pose, goal: Pose) -> int:
@@ -164,10 +169,14 @@ class Planner:
 
     def __init__(self, shape: Polygon, prior: ParamPrior, config: PlannerConfig | None = None,
                  rng: np.random.Generator | None = None, model: PushModel | None = None,
-                 candidate_filter: Callable[[Pose, Push], bool] | None = None):
+                 candidate_filter: Callable[[Pose, Push], bool] | None = None,
+                 outcome_filter: Callable[[Pose, list, BeliefSamples, np.ndarray], np.ndarray] | None = None):
         """`candidate_filter(pose, push)` may reject candidates (for example arm motions that would touch
-        the box elsewhere, 5.1.3); the last best push is always kept as a fallback. A densely sampled
-        outline is planned on its simplification (module docstring)."""
+        the box elsewhere, 5.1.3); the last best push is always kept as a fallback. `outcome_filter(pose,
+        candidates, samples, finals)` (finals (C, S, 3), each sample's predicted pose) may reject candidates
+        by their outcome, a bool (C,) (obstacles: `pushlab.planning.obstacle_planner`); when it rejects every
+        one, `plan` raises `NoPlan`. A densely sampled outline is planned on its simplification (module
+        docstring)."""
         self.shape = shape.simplified(PLAN_OUTLINE_TOLERANCE) if len(shape) > PLAN_MAX_VERTICES else shape
         self.prior = prior
         self.config = config or PlannerConfig()
@@ -175,6 +184,7 @@ class Planner:
         self.model = model or get_model(self.config.model)
         self.cost = get_cost(self.config.cost)
         self.candidate_filter = candidate_filter
+        self.outcome_filter = outcome_filter
         self.last_best: EdgePush | None = None
         self.turning: bool | None = None  # the "auto" edge rule's decision for this experiment
         self._edge_pushes: dict[int, list[EdgePush]] = {}  # each edge's far-edge candidates, made once
@@ -293,6 +303,10 @@ class Planner:
         out = self.model.rollout(*self.rollout_batch(pose, cands, samples))
         finals = out.poses.reshape(n_c, n_s, 3)
         costs = self.cost(finals, goal.as_array(), self.shape.symmetry_order).mean(axis=1)
+        if self.outcome_filter is not None:
+            costs = np.where(self.outcome_filter(pose, cands, samples, finals), costs, np.inf)
+            if not np.isfinite(costs).any():
+                raise NoPlan("every candidate push's outcome was rejected")
         best = int(np.argmin(costs))
         if self.looks_ahead():
             best = self._best_of_two(goal, costs, finals, samples, self.edge_rule(pose, goal))

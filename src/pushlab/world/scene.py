@@ -257,3 +257,30 @@ def compile_scene(spec: mujoco.MjSpec) -> tuple[mujoco.MjModel, mujoco.MjData]:
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     return model, data
+
+
+OBSTACLE_RGBA = (0.35, 0.45, 0.6, 1.0)
+OBSTACLE_FRICTION = 0.3  # wood on wood, roughly: how an object slides along a wall it leans on
+
+
+def add_obstacles(spec: mujoco.MjSpec, layout) -> list[str]:
+    """Fixed geoms for a `pushlab.obstacles.Layout` on the table (before `compile_scene`); their names.
+
+    They stand on the table (z from 0 to their height), in geom group 0 so the laser sees them, and with
+    PUSH_BITS so the object and every pusher geom (tip, any Panda link) collide with them."""
+    names = []
+    for i, ob in enumerate(layout.obstacles):
+        h = ob.height / 2
+        if ob.kind == "box":
+            geom = spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=[ob.size[0] / 2, ob.size[1] / 2, h],
+                                           quat=[np.cos(ob.angle / 2), 0, 0, np.sin(ob.angle / 2)])
+        else:
+            geom = spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[ob.size[0], h, 0])
+        geom.name = f"obstacle{i}"
+        geom.pos = [ob.centre[0], ob.centre[1], h]
+        geom.rgba = list(OBSTACLE_RGBA)
+        geom.contype, geom.conaffinity = PUSH_BITS, PUSH_BITS
+        geom.friction = [OBSTACLE_FRICTION, 0.005, 0.0001]
+        geom.condim = 3
+        names.append(geom.name)
+    return names

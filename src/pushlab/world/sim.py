@@ -29,6 +29,7 @@ class Sim:
         # The outline's geoms (one box, or one prism per convex piece): those a pusher touches, not the supports.
         self.box_hulls = {g for g in self.box_geoms if model.geom_contype[g] & PUSH_BITS}
         self.frame_hook: Callable[[Sim], None] | None = None
+        self.after_step: list[Callable[[Sim], None]] = []  # called after every step (the obstacle contact monitor)
         self.frame_every = 20  # steps between video frames (25 fps at 2 ms)
         self.steps = 0
 
@@ -46,6 +47,8 @@ class Sim:
             before()
         mujoco.mj_step(self.model, self.data)
         self.steps += 1
+        for hook in self.after_step:
+            hook(self)
         if self.frame_hook is not None and self.steps % self.frame_every == 0:
             self.frame_hook(self)
 

@@ -18,11 +18,14 @@ import numpy as np
 
 from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon, Pose, angle_difference
+from pushlab.obstacles import Layout
+from pushlab.perception.obstacle_beams import drop_obstacle_beams
 from pushlab.perception.scanner import DEFAULT_RANGE_NOISE, LaserScanner
 from pushlab.perception.tracker import TopFaceTracker
 from pushlab.push import DEFAULT_TIP_RADIUS, DIRECTION_NOISE, START_NOISE, Push, check_calibration_offset
 from pushlab.world.pusher import Pusher, TipPusher
-from pushlab.world.scene import DEFAULT_BOX_SIZE, SceneConfig, build_scene, compile_scene
+from pushlab.world.obstacle_contacts import ObstacleContactMonitor
+from pushlab.world.scene import DEFAULT_BOX_SIZE, SceneConfig, add_obstacles, build_scene, compile_scene
 from pushlab.world.sim import Sim
 from pushlab.world.video import add_markers, render_top, with_caption
 
@@ -63,7 +66,10 @@ class World:
     areal density times the outline's area, see `pushlab.world.scene`);
     the push number is drawn over each video frame;
     goal_marker: a pose (world frame) to draw the box's outline at, flat on the table, with
-    lights for the camera (inert: `pushlab.world.video`).
+    lights for the camera (inert: `pushlab.world.video`);
+    obstacles: a `pushlab.obstacles.Layout` of fixed obstacles on the table: the laser sees them, the
+    tracker drops the beams that may have hit one (`pushlab.perception.obstacle_beams`), and every contact
+    of the object or the pusher with one is recorded (`obstacle_contacts`).
     """
 
     def __init__(self, material: str = "paper", seed: int = 0, start_pose: Pose = ORIGIN,
@@ -71,7 +77,7 @@ class World:
                  box_size=DEFAULT_BOX_SIZE, support: str | None = None, cof_offset=(0.0, 0.0),
                  pusher: str | Pusher = "tip", video: bool = False, range_noise: float = DEFAULT_RANGE_NOISE,
                  grid_n: int = 6, calibration_offset=(0.0, 0.0), shape: Polygon | None = None,
-                 mass: float | None = None, goal_marker: Pose | None = None):
+                 mass: float | None = None, goal_marker: Pose | None = None, obstacles: Layout | None = None):
         if perception not in PERCEPTIONS:
             raise PushlabError(f"unknown perception {perception!r}: allowed {', '.join(PERCEPTIONS)}")
         self.config = SceneConfig.make(material, box_size, support, grid_n, cof_offset, shape, mass)
@@ -89,11 +95,16 @@ class World:
         self.perception, self.actuation_noise = perception, bool(actuation_noise)
         self.shape = self.config.footprint
         self.spec = build_scene(self.config)
+        self.obstacles = obstacles if obstacles is not None else Layout()
+        obstacle_names = add_obstacles(self.spec, self.obstacles)
         self.pusher.attach(self.spec, self.config)
         if goal_marker is not None:
             add_markers(self.spec, self.shape, goal_marker)
         model, data = compile_scene(self.spec)
         self.sim = Sim(model, data)
+        self.contact_monitor = ObstacleContactMonitor(model, obstacle_names)
+        if obstacle_names:
+            self.sim.after_step.append(self.contact_monitor)
         self.pusher.bind(self.sim)
         self.scanner = LaserScanner(range_noise)
         self.tracker = TopFaceTracker(self.shape, self.config.box_size[2], origin=self.scanner.position,
@@ -129,12 +140,20 @@ class World:
             self._estimate = self.true_pose()
             return self._estimate
         m, d = self.sim.model, self.sim.data
-        fits = [self.tracker.fit(self.scanner.scan(m, d, self.rng), self._estimate)
-                for _ in range(SCANS_PER_OBSERVATION)]
+        fits = [self.tracker.fit(self._scan(m, d), self._estimate) for _ in range(SCANS_PER_OBSERVATION)]
         found = [f for f in fits if f is not None]
         self._lost = not found  # no scan saw enough of the top face: out of view, not a pose to fit
         self._estimate = self.tracker.average(found, self._estimate)
         return self._estimate
+
+    def _scan(self, model, data) -> np.ndarray:
+        """One laser sweep's points (N, 3; world, m) without the beams that may have hit an obstacle."""
+        points = self.scanner.scan(model, data, self.rng)
+        return drop_obstacle_beams(points, self.scanner.position, self.obstacles, self.scanner.range_noise)
+
+    def obstacle_contacts(self) -> list[dict]:
+        """Every contact event of the object or the pusher with an obstacle so far (`ObstacleContact` dicts)."""
+        return self.contact_monitor.summary()
 
     def perception_errors(self, n: int, rng: np.random.Generator) -> np.ndarray:
         """`perception_error` at n random table poses (x in [-0.05, 0.3] m, |y| <= 0.1 m, any heading), the

@@ -1,0 +1,385 @@
+"""Planning pushes among obstacles: a kinodynamic search on OMPL's control layer with the push model as
+the propagator, and the thesis planner for the last stretch.
+
+Each plan (`ObstaclePlanner.plan`, world frame, m, rad):
+
+1. The margin (`margin`): the object's outline is kept this far from every obstacle,
+   m = min(MARGIN_MAX, MODEL_ERROR + sqrt(sd_x^2 + sd_y^2) + R sd_theta), sd the belief's pose spread (the
+   tracker's measured error, TRACKER_SPREAD, without a filter) and R the outline's largest radius; the
+   model error is what one push's prediction errs by sideways in the MuJoCo world (about 1 cm over a
+   4 cm push, README; half of it here, as the plan is re-made after every push). Where the believed pose
+   is already nearer than m (the object starts 1.5 cm from a wall), the margin for this plan is that
+   clearance: no state may come nearer than the object is now.
+2. When the object's outline, slid straight from the believed pose to the goal (heading turned evenly),
+   stays clear by the margin, the thesis planner (`Planner`) picks the push, with every candidate whose tip
+   path comes within TIP_MARGIN of an obstacle, or whose predicted outcome comes nearer than the margin
+   (or the sample's own start clearance) for more than OUTCOME_SLACK of the samples, rejected.
+3. Otherwise a search: states are SE(2) poses of the object inside STATE_BOUNDS (where the scanner sees
+   the whole object); a control is (a candidate contact and angle of `Planner`'s whole-outline set, the
+   distance after contact of PUSH_DISTANCES); the propagator runs one push of the batched push model with the
+   prior's mean parameters and rejects it (an out-of-bounds state) when the tip's whole path, from where
+   it descends DESCENT_BACK behind the start to the push's end, comes within TIP_MARGIN of an obstacle,
+   or when the object's outline half-way comes nearer than the margin; a state is valid when its outline
+   keeps the margin. The goal region: pose distance (4.3.2, modulo the symmetry) below GOAL_REGION, from
+   where step 2 takes over. The planner is OMPL's control RRT (`oc.RRT`, goal bias 0.05); KPIECE1 on the
+   position projection is there to ask for. Distances come from PUSH_DISTANCES, and every control's motion
+   is computed once, in one batched rollout (`_motions`). SST, which the issue names, has no constructor in the OMPL
+   2.0 Python bindings installed here (nor PDST). The search runs until `search_time` has found at least
+   one solution and keeps the one with the fewest pushes, or gives up at `time_limit`: `NoPlan`.
+4. Reuse: the rest of the last solution is propagated again from the new believed pose; when every state
+   stays valid and it still ends in the goal region, it is the plan (no search).
+
+The loop executes the first push of the plan and plans again after the next look. OMPL draws from its
+process-wide generator (seeded once, `SEARCH_SEED`), so a search repeats exactly in a fresh process
+(a demo), not across a campaign worker's sequence of trials.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+from ompl import base as ob
+from ompl import control as oc
+from ompl import util as ou
+
+from pushlab.geometry import Polygon, Pose, angle_difference, pose_distance
+from pushlab.models import PushModel
+from pushlab.obstacles import Layout
+from pushlab.params import ParamPrior, PhysicalParams
+from pushlab.planning.planner import EdgePush, NoPlan, Plan, Planner, edge_pushes_to_world
+from pushlab.push import DESCENT_BACK, Push
+
+ou.setLogLevel(ou.LOG_WARN)
+SEARCH_SEED = 20170601
+ou.RNG.setSeed(SEARCH_SEED)
+
+MARGIN_MAX = 0.015  # m
+MODEL_ERROR = 0.005  # m
+TRACKER_SPREAD = (0.015, math.radians(2.4))  # m, rad: the tracker's measured error (perception/tracker.py)
+TIP_MARGIN = 0.005  # m: the tip's path clears obstacles by this (start noise 2 mm, and a little)
+OUTCOME_SLACK = 0.1  # share of samples whose predicted outcome may break the margin
+GOAL_REGION = 0.05  # pose distance (m, 4.3.2) at which the search hands over to the thesis planner
+STATE_BOUNDS = ((-0.06, 0.32), (-0.19, 0.19))  # m, world x and y of the object's origin
+PUSH_DISTANCES = (0.02, 0.04, 0.06, 0.08)  # m after contact
+CORRIDOR_STEP = 0.01  # m between the straight slide's checked poses
+PLANNERS = ("best-first", "rrt", "kpiece")
+HEURISTIC_WEIGHT = 3.0
+_OUT = 1e3  # m: where a rejected propagation lands (outside the bounds, so invalid)
+
+
+@dataclass(frozen=True)
+class ObstaclePlannerConfig:
+    """search_time: s of search after which the shortest solution found is taken; time_limit: s after which
+    "no plan" is declared; planner: "rrt" | "kpiece"."""
+
+    search_time: float = 0.5
+    time_limit: float = 5.0
+    planner: str = "best-first"
+    goal_region: float = GOAL_REGION
+    margin_max: float = MARGIN_MAX
+
+    def __post_init__(self):
+        if self.planner not in PLANNERS:
+            from pushlab.errors import PushlabError
+
+            raise PushlabError(f"unknown obstacle planner {self.planner!r}: allowed {', '.join(PLANNERS)}")
+
+
+class ObstaclePlanner:
+    """Plans pushes around the obstacles of `layout` (module docstring); the loop's planner interface."""
+
+    def __init__(self, local: Planner, layout: Layout, config: ObstaclePlannerConfig | None = None):
+        self.local = local
+        self.shape: Polygon = local.shape
+        self.layout = layout
+        self.config = config or ObstaclePlannerConfig()
+        self.model: PushModel = local.model
+        self.prior: ParamPrior = local.prior
+        self.tip_radius = local.config.tip_radius
+        self.mean = self.prior.mean()
+        self.reach = self.shape.max_radius()
+        self.controls = list(local._all_edge_pushes)  # contacts and angles whose run-up clears the object
+        self.motions = self._motions()
+        self.controls_distance = np.array([c.distance for c in self.controls])
+        self.last_solution: list[int] = []  # the rest of the last search's controls
+        self.last_margin = 0.0
+        self.search_times: list[float] = []
+        local.outcome_filter = self._outcomes_ok
+
+    # -- the margin and the checks ---------------------------------------------------------------------
+    def margin(self, pose: Pose, belief=None) -> float:
+        """The outline's margin for this plan (m; module docstring, step 1)."""
+        if belief is not None:
+            sd = np.asarray(belief.pose_sd(), float)
+            spread = math.hypot(sd[0], sd[1]) + self.reach * sd[2]
+        else:
+            spread = TRACKER_SPREAD[0] + self.reach * TRACKER_SPREAD[1]
+        m = min(self.config.margin_max, MODEL_ERROR + spread)
+        return float(min(m, self.clearance(pose.as_array())[0]))
+
+    def clearance(self, poses) -> np.ndarray:
+        """The outline's clearance (m) at poses (N, 3)."""
+        return self.layout.outline_clearance(self.shape, np.asarray(poses, float).reshape(-1, 3))
+
+    def tip_clear(self, starts, dirs, dists) -> np.ndarray:
+        """Whether each tip path (descent point DESCENT_BACK behind the start to the end) clears TIP_MARGIN."""
+        unit = np.stack([np.cos(dirs), np.sin(dirs)], axis=-1)
+        descent = starts - DESCENT_BACK * unit
+        end = starts + np.asarray(dists)[:, None] * unit
+        return self.layout.path_clearance(descent, end, self.tip_radius) >= TIP_MARGIN
+
+    def corridor_clear(self, pose: Pose, goal: Pose, margin: float) -> bool:
+        """Whether the outline slid straight from `pose` to `goal` (heading turned evenly, modulo the
+        symmetry) keeps `margin` everywhere."""
+        p, g = pose.as_array(), goal.as_array()
+        turn = float(angle_difference(g[2] - p[2], self.shape.symmetry_order))
+        n = max(2, int(math.ceil(max(math.hypot(*(g[:2] - p[:2])), self.reach * abs(turn)) / CORRIDOR_STEP)) + 1)
+        s = np.linspace(0.0, 1.0, n)[:, None]
+        poses = np.concatenate([p[:2] + s * (g[:2] - p[:2]), p[2] + s * turn], axis=1)
+        return bool(np.all(self.clearance(poses) >= margin - 1e-9))
+
+    def _outcomes_ok(self, pose: Pose, cands, samples, finals: np.ndarray) -> np.ndarray:
+        """The thesis planner's outcome filter (step 2): tip paths clear, predicted outcomes keep the margin."""
+        starts, dirs, dists = edge_pushes_to_world(self.shape, pose, cands, self.tip_radius)
+        tip = self.tip_clear(starts, dirs, dists)
+        n_c, n_s = finals.shape[:2]
+        need = np.minimum(self.last_margin, self.clearance(samples.poses))  # (S,)
+        ok = self.clearance(finals.reshape(-1, 3)).reshape(n_c, n_s) >= need[None] - 1e-9
+        return tip & (ok.mean(axis=1) >= 1.0 - OUTCOME_SLACK)
+
+    # -- one push of the model -------------------------------------------------------------------------
+    def _motions(self) -> np.ndarray:
+        """Every control's motion of the object, in its own frame (K * D, 3): one batched rollout from the
+        origin with the prior's mean parameters. The models are rigid-motion invariant (a push moves the
+        object the same way relative to itself wherever it lies on the table), so a push from any pose
+        moves the object by this motion composed onto that pose."""
+        controls = [EdgePush(c.edge, c.place, c.angle, d) for d in PUSH_DISTANCES for c in self.controls]
+        starts, dirs, dists = edge_pushes_to_world(self.shape, Pose(0.0, 0.0, 0.0), controls, self.tip_radius)
+        n = len(controls)
+        out = self.model.rollout(self.shape, np.zeros((n, 3)), starts, dirs, dists,
+                                 PhysicalParams.tile(self.mean, n), self.tip_radius)
+        return out.poses
+
+    def edge_push(self, control: int) -> EdgePush:
+        """Control `control` (an index over distance x candidate) as an EdgePush."""
+        d, k = divmod(int(control), len(self.controls))
+        c = self.controls[k]
+        return EdgePush(c.edge, c.place, c.angle, PUSH_DISTANCES[d])
+
+    def propagate(self, pose: np.ndarray, control: int, margin: float) -> np.ndarray | None:
+        """The object's pose (3,) after control `control` from `pose`, or None when the tip's path or the
+        object half-way breaks the margins."""
+        starts, dirs, dists = edge_pushes_to_world(self.shape, Pose.from_array(pose), [self.edge_push(control)],
+                                                   self.tip_radius)
+        if not self.tip_clear(starts, dirs, dists)[0]:
+            return None
+        dx, dy, dtheta = self.motions[int(control)]
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        final = np.array([pose[0] + c * dx - s * dy, pose[1] + s * dx + c * dy, pose[2] + dtheta])
+        half = np.array([pose[0] + (c * dx - s * dy) / 2, pose[1] + (s * dx + c * dy) / 2, pose[2] + dtheta / 2])
+        if self.clearance(half)[0] < margin - 1e-9:
+            return None
+        return final
+
+    def _path_of(self, pose: np.ndarray, controls, margin: float, goal: Pose) -> list | None:
+        """The poses of `controls` run from `pose`, or None when a state breaks the margins or the bounds, or
+        the last does not reach the goal region."""
+        poses = [pose]
+        for control in controls:
+            nxt = self.propagate(poses[-1], control, margin)
+            if nxt is None or not self._valid(nxt, margin):
+                return None
+            poses.append(nxt)
+        if pose_distance(poses[-1], goal.as_array(), self.shape.symmetry_order) > self.config.goal_region:
+            return None
+        return poses
+
+    def _valid(self, pose: np.ndarray, margin: float) -> bool:
+        (x0, x1), (y0, y1) = STATE_BOUNDS
+        if not (x0 <= pose[0] <= x1 and y0 <= pose[1] <= y1):
+            return False
+        return bool(self.clearance(pose)[0] >= margin - 1e-9)
+
+    # -- the planner interface -------------------------------------------------------------------------
+    def plan(self, pose: Pose, goal: Pose, belief=None) -> Plan:
+        """The next push from the believed `pose` toward `goal` (module docstring); raises NoPlan."""
+        t0 = time.perf_counter()
+        margin = self.margin(pose, belief)
+        self.last_margin = margin
+        if self.corridor_clear(pose, goal, margin):
+            try:
+                plan = self.local.plan(pose, goal, belief)
+                plan.path = [pose.as_array().tolist(), plan.predicted.as_array().tolist()]
+                self.last_solution = []
+                self.search_times.append(time.perf_counter() - t0)
+                return plan
+            except NoPlan:
+                pass  # every straight-ahead push breaks a margin: search instead
+        path = self._path_of(pose.as_array(), self.last_solution, margin, goal) if self.last_solution else None
+        controls = self.last_solution
+        if path is None:
+            controls, path = self._search(pose, goal, margin)
+        self.last_solution = controls[1:]
+        edge_push = self.edge_push(controls[0])
+        push = edge_push.to_world(self.shape, pose, self.tip_radius)
+        self.search_times.append(time.perf_counter() - t0)
+        cost = float(pose_distance(path[-1], goal.as_array(), self.shape.symmetry_order))
+        return Plan(push, edge_push, cost, Pose.from_array(path[1]), candidates=len(self.controls),
+                    path=[np.asarray(p).tolist() for p in path])
+
+    def reset(self) -> None:
+        """A new experiment: forget the last solution and the thesis planner's state."""
+        self.local.reset()
+        self.last_solution = []
+
+    # -- the search ------------------------------------------------------------------------------------
+    def _search(self, pose: Pose, goal: Pose, margin: float):
+        """The shortest solution (controls, poses) found within the search time, else NoPlan."""
+        t0 = time.perf_counter()
+        best = None
+        while True:
+            left = self.config.time_limit - (time.perf_counter() - t0)
+            if left <= 0.0 or (best is not None and time.perf_counter() - t0 >= self.config.search_time):
+                break
+            found = self._one_search(pose, goal, margin, left)
+            if found is not None and (best is None or len(found[0]) < len(best[0])):
+                best = found
+            if self.config.planner == "best-first":  # deterministic: a second search finds the same
+                break
+        if best is None:
+            raise NoPlan(f"no plan around the obstacles within {self.config.time_limit:g} s "
+                         f"(margin {margin * 100:.1f} cm)")
+        return best
+
+    def _one_search(self, pose: Pose, goal: Pose, margin: float, time_left: float):
+        if self.config.planner == "best-first":
+            return self._best_first(pose, goal, margin, time_left)
+        return self._ompl_search(pose, goal, margin, time_left)
+
+    def _children(self, pose: np.ndarray, margin: float):
+        """Every control's resulting pose from `pose` (K * D, 3) and whether it is allowed (tip path, half-way
+        and final outline, bounds): the propagator and validity check for all controls at once."""
+        starts, dirs, dists = edge_pushes_to_world(self.shape, Pose.from_array(pose), self.controls, self.tip_radius)
+        tip = np.concatenate([self.tip_clear(starts, dirs, dists - self.controls_distance + d) for d in PUSH_DISTANCES])
+        m = self.motions
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        step = np.stack([c * m[:, 0] - s * m[:, 1], s * m[:, 0] + c * m[:, 1], m[:, 2]], axis=1)
+        finals, halves = pose + step, pose + step / 2
+        ok = tip.copy()
+        (x0, x1), (y0, y1) = STATE_BOUNDS
+        ok &= (finals[:, 0] >= x0) & (finals[:, 0] <= x1) & (finals[:, 1] >= y0) & (finals[:, 1] <= y1)
+        idx = np.flatnonzero(ok)
+        both = self.clearance(np.concatenate([finals[idx], halves[idx]]))
+        ok[idx] = (both[:len(idx)] >= margin - 1e-9) & (both[len(idx):] >= margin - 1e-9)
+        return finals, ok
+
+    def _best_first(self, pose: Pose, goal: Pose, margin: float, time_left: float):
+        """Weighted A* over push sequences: a push costs 1, the heuristic is HEURISTIC_WEIGHT times the pose
+        distance to the goal over the longest push; poses on a grid (1 cm, 1 cm, 10 deg modulo the symmetry)
+        are expanded once. (controls, poses) of the first sequence into the goal region, or None."""
+        import heapq
+
+        t0 = time.perf_counter()
+        order, target = self.shape.symmetry_order, goal.as_array()
+        period = 2 * math.pi / order if order < 1000 else 2 * math.pi
+
+        def key(p):
+            return (round(p[0] / 0.01), round(p[1] / 0.01), round((p[2] % period) / math.radians(10.0)))
+
+        def h(p):
+            return HEURISTIC_WEIGHT * pose_distance(p, target, order) / PUSH_DISTANCES[-1]
+
+        root = pose.as_array()
+        nodes = [(root, -1, -1)]  # pose, parent index, control
+        heap = [(h(root), 0, 0)]
+        seen = {key(root)}
+        while heap and time.perf_counter() - t0 < time_left:
+            _, depth, i = heapq.heappop(heap)
+            here = nodes[i][0]
+            if pose_distance(here, target, order) <= self.config.goal_region:
+                controls, poses = [], []
+                while i > 0:
+                    controls.append(nodes[i][2])
+                    poses.append(nodes[i][0])
+                    i = nodes[i][1]
+                return controls[::-1], [root] + poses[::-1]
+            finals, ok = self._children(here, margin)
+            for k in np.flatnonzero(ok):
+                kk = key(finals[k])
+                if kk in seen:
+                    continue
+                seen.add(kk)
+                nodes.append((finals[k], i, int(k)))
+                heapq.heappush(heap, (depth + 1 + h(finals[k]), depth + 1, len(nodes) - 1))
+        return None
+
+    def _ompl_search(self, pose: Pose, goal: Pose, margin: float, time_left: float):
+        space = ob.SE2StateSpace()
+        bounds = ob.RealVectorBounds(2)
+        (x0, x1), (y0, y1) = STATE_BOUNDS
+        bounds.setLow(0, x0)
+        bounds.setHigh(0, x1)
+        bounds.setLow(1, y0)
+        bounds.setHigh(1, y1)
+        space.setBounds(bounds)
+        cspace = oc.RealVectorControlSpace(space, 1)
+        cb = ob.RealVectorBounds(1)
+        cb.setLow(0, 0.0)
+        cb.setHigh(0, len(self.motions) - 1e-6)
+        cspace.setBounds(cb)
+        setup = oc.SimpleSetup(cspace)
+        info = setup.getSpaceInformation()
+
+        def valid(state) -> bool:
+            return self._valid(np.array([state.getX(), state.getY(), state.getYaw()]), margin)
+
+        def propagate(start, control, duration, result) -> None:
+            here = np.array([start.getX(), start.getY(), start.getYaw()])
+            nxt = self.propagate(here, int(control[0]), margin)
+            if nxt is None:
+                result.setX(_OUT)
+                result.setY(_OUT)
+                result.setYaw(0.0)
+                return
+            result.setX(float(nxt[0]))
+            result.setY(float(nxt[1]))
+            result.setYaw(float(math.remainder(nxt[2], 2 * math.pi)))
+
+        setup.setStateValidityChecker(valid)
+        setup.setStatePropagator(propagate)
+        info.setPropagationStepSize(1.0)
+        info.setMinMaxControlDuration(1, 1)
+        target, order, region = goal.as_array(), self.shape.symmetry_order, self.config.goal_region
+
+        class Region(ob.GoalRegion):
+            def __init__(self, si):
+                super().__init__(si)
+                self.setThreshold(region)
+
+            def distanceGoal(self, state) -> float:
+                return float(pose_distance(np.array([state.getX(), state.getY(), state.getYaw()]), target, order))
+
+        start = space.allocState()
+        start.setX(pose.x)
+        start.setY(pose.y)
+        start.setYaw(math.remainder(pose.theta, 2 * math.pi))
+        setup.setStartState(start)
+        setup.setGoal(Region(info))
+        planner = oc.RRT(info) if self.config.planner == "rrt" else oc.KPIECE1(info)
+        if self.config.planner == "rrt":
+            planner.setGoalBias(0.05)
+        setup.setPlanner(planner)
+        setup.solve(float(time_left))
+        if not setup.haveExactSolutionPath():
+            return None
+        path = setup.getSolutionPath()
+        controls = [int(path.getControl(i)[0]) for i in range(path.getControlCount())]
+        poses = [np.array([pose.x, pose.y, pose.theta])]
+        for control in controls:  # the poses again, in the object's own heading (not wrapped)
+            poses.append(self.propagate(poses[-1], control, margin))
+            if poses[-1] is None:
+                return None
+        return controls, poses

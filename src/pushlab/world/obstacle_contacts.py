@@ -1,0 +1,67 @@
+"""Every contact of the object or a pusher (the tip, any Panda link) with an obstacle, as events.
+
+An event is one pair (obstacle geom, other body) in contact over consecutive physics steps: its start and
+end time (s, simulated), the bodies' names and the peak normal force (N, summed over the pair's contact
+points in a step). The monitor runs after every step (`Sim.after_step`) and looks only at the active
+contacts that involve an obstacle geom, so it costs little when nothing touches.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import mujoco
+import numpy as np
+
+
+@dataclass
+class ObstacleContact:
+    """One contact event: times in s (simulated), force in N."""
+
+    obstacle: str
+    body: str
+    start_time: float
+    end_time: float
+    peak_force: float
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+class ObstacleContactMonitor:
+    """Records contact events between the geoms named `obstacle_names` and anything else."""
+
+    def __init__(self, model: mujoco.MjModel, obstacle_names):
+        self.model = model
+        self.obstacle_geoms = np.array([model.geom(n).id for n in obstacle_names], int)
+        self.events: list[ObstacleContact] = []
+        self._open: dict[tuple[int, int], ObstacleContact] = {}
+        self._force = np.zeros(6)
+
+    def __call__(self, sim) -> None:
+        d = sim.data
+        now: dict[tuple[int, int], float] = {}
+        if d.ncon and len(self.obstacle_geoms):
+            geoms = d.contact.geom[:d.ncon]
+            hit = np.isin(geoms, self.obstacle_geoms)
+            for i in np.flatnonzero(hit[:, 0] ^ hit[:, 1]):
+                if d.contact.dist[i] > 0.0:  # within the margin only, not touching
+                    continue
+                ob, other = (geoms[i, 0], geoms[i, 1]) if hit[i, 0] else (geoms[i, 1], geoms[i, 0])
+                mujoco.mj_contactForce(self.model, d, int(i), self._force)
+                key = (int(ob), int(self.model.geom_bodyid[other]))
+                now[key] = now.get(key, 0.0) + abs(float(self._force[0]))
+        t = float(d.time)
+        for key, force in now.items():
+            event = self._open.get(key)
+            if event is None:
+                event = ObstacleContact(self.model.geom(key[0]).name, self.model.body(key[1]).name, t, t, force)
+                self._open[key] = event
+                self.events.append(event)
+            event.end_time, event.peak_force = t, max(event.peak_force, force)
+        for key in [k for k in self._open if k not in now]:
+            del self._open[key]
+
+    def summary(self) -> list[dict]:
+        """The events so far as dicts, in the order they began."""
+        return [e.to_dict() for e in self.events]
