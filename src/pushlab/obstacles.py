@@ -181,12 +181,24 @@ class Layout:
             raise PushlabError(f"--scene {str(p)!r} does not exist") from None
         except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
             raise PushlabError(f"--scene {str(p)!r} is not a JSON scene file ({type(exc).__name__})") from None
+        try:
+            return cls.from_dict(data)
+        except PushlabError as exc:
+            raise PushlabError(f"--scene {str(p)!r}: {exc}") from None
+
+    @classmethod
+    def from_dict(cls, data) -> Layout:
+        """A scene file's object (module docstring) as a Layout; PushlabError when malformed."""
         if not isinstance(data, dict) or not isinstance(data.get("obstacles"), list) or set(data) - {"obstacles"}:
-            raise PushlabError(f"--scene {str(p)!r}: expected one object {{\"obstacles\": [...]}}")
+            raise PushlabError("a scene is one object {\"obstacles\": [...]} (pushlab.obstacles)")
         return cls(obstacle_from_dict(d) for d in data["obstacles"])
 
     def to_dict(self) -> dict:
         return {"obstacles": [ob.to_dict() for ob in self.obstacles]}
+
+    def to_json(self) -> str:
+        """The scene file's text, canonical (sorted keys), \"\" for no obstacles."""
+        return json.dumps(self.to_dict(), sort_keys=True) if self.obstacles else ""
 
     def union(self) -> shapely.Geometry:
         """All footprints as one shapely geometry (empty for no obstacles)."""

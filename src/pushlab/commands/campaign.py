@@ -11,6 +11,7 @@ import time
 from pathlib import Path
 
 from pushlab.commands.loop_args import add_loop_arguments
+from pushlab.commands.scene_args import add_scene_arguments, resolve_scene
 from pushlab.commands.shape_args import add_shape_arguments
 from pushlab.errors import PushlabError
 from pushlab.experiments.config import (
@@ -30,6 +31,7 @@ from pushlab.experiments.config import (
     planning_model,
     resolve_shape,
 )
+from pushlab.experiments.obstacle_tasks import OBSTACLE_TASKS
 from pushlab.experiments.runner import run_campaign
 from pushlab.experiments.store import ResultStore
 from pushlab.experiments.worlds import check_cells_buildable
@@ -60,9 +62,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "(default 0,0)")
     add_loop_arguments(parser, repeat=True)
     add_shape_arguments(parser, repeat=True, default=DEFAULT_SHAPE)
-    parser.add_argument("--task", default=None, choices=tuple(TASKS),
-                        help="goal preset: thesis (0.20, 0, 0), Chapter 4's; turn (0.10, 0.10, 90 deg) "
-                             "(default thesis)")
+    parser.add_argument("--task", default=None, choices=tuple(TASKS) + tuple(OBSTACLE_TASKS),
+                        help="goal preset: thesis (0.20, 0, 0), Chapter 4's; turn (0.10, 0.10, 90 deg); among "
+                             "obstacles around, gap, wall, corner (docs/obstacles.md) (default thesis)")
+    add_scene_arguments(parser)
     parser.add_argument("--goal", default=None, metavar="X,Y,THETA_DEG",
                         help=f"goal pose (m, m, degrees) instead of a --task; {WORKSPACE_TEXT}")
     parser.add_argument("--lookahead", default="greedy", choices=LOOKAHEADS,
@@ -97,6 +100,7 @@ def config_from_args(args) -> CampaignConfig:
     offsets = tuple(dict.fromkeys(parse_cof_offset(t) for t in (args.cof_offset or ["0,0"])))
     calibration = tuple(dict.fromkeys(parse_cof_offset(t, "--calibration-offset")
                                       for t in (args.calibration_offset or ["0,0"])))
+    layout, task_goal, start_range = resolve_scene(args)
     return CampaignConfig(
         materials=parse_names(args.materials, "material", MATERIALS),
         methods=parse_names(args.methods, "method", METHODS),
@@ -114,8 +118,10 @@ def config_from_args(args) -> CampaignConfig:
         model=planning_model(args.model, args.estimator),
         estimator=args.estimator,
         shapes=tuple(dict.fromkeys(resolve_shape(t, args.shapes_file) for t in (args.shape or [DEFAULT_SHAPE]))),
-        goal=_goal(args),
+        goal=task_goal if task_goal is not None and args.goal is None else _goal(args),
         lookahead=args.lookahead,
+        scene=layout.to_json(),
+        start_range=start_range,
         prior_centre=tuple(read_fitted_for(args.params, args.shape or [DEFAULT_SHAPE]).items()) if args.params else (),
     )
 
@@ -126,7 +132,7 @@ def _goal(args) -> tuple[float, float, float]:
         raise PushlabError("give --task or --goal, not both")
     if args.goal is not None:
         return tuple(float(v) for v in parse_goal(args.goal).as_array())
-    return TASKS[args.task or "thesis"]
+    return TASKS.get(args.task or "thesis", TASKS["thesis"])
 
 
 

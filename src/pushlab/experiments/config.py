@@ -39,6 +39,7 @@ from pushlab.errors import PushlabError
 from pushlab.estimation import ESTIMATORS
 from pushlab.geometry import Polygon, Pose
 from pushlab.models import MODEL_NAMES
+from pushlab.obstacles import Layout, check_layout
 from pushlab.planning.planner import LOOKAHEADS
 from pushlab.push import check_calibration_offset
 from pushlab.shapes import parse_shape
@@ -57,6 +58,7 @@ FILTER_DEFAULT_MODEL = "limit-surface"
 DEFAULT_PUSH_DISTANCES = ((0.04,),)  # 4.1.3: one fixed 4 cm push
 DEFAULT_SHAPE = "box:0.10x0.15"  # the thesis's box (DESIGN.md)
 TASKS = {"thesis": (0.20, 0.0, 0.0), "turn": (0.10, 0.10, math.radians(90.0))}  # goals (m, m, rad)
+START_HALF_RANGE = (0.01, 0.02)  # m: 4.1.1, x within +-1 cm and y within +-2 cm of the origin
 GOAL_TEXT = "0.20,0,0"
 # Goals the scanner sees the whole object at (m, world frame): x in [-0.05, 0.30], |y| <= 0.20.
 WORKSPACE = ((-0.05, 0.30), 0.20)
@@ -91,6 +93,12 @@ class Cell:
     goal: tuple[float, float, float] = TASKS["thesis"]
     lookahead: str = "greedy"  # the planner's look-ahead (pushlab.planning.planner.LOOKAHEADS)
     prior_centre: tuple[tuple[str, float], ...] = ()  # a fitted object's (name, value): the prior's centres
+    scene: str = ""  # the obstacles, a scene file's JSON (pushlab.obstacles); "" for the empty table
+    start_range: tuple[float, float] = START_HALF_RANGE  # m: the start's half ranges in x and y (4.1.1)
+
+    def layout(self) -> Layout:
+        """The obstacles on the table (an empty layout for the empty table)."""
+        return Layout.from_dict(json.loads(self.scene)) if self.scene else Layout()
 
     def grid_values(self) -> dict:
         """The values that name the cell within a campaign (no seed, no campaign-wide settings)."""
@@ -104,7 +112,10 @@ class Cell:
                 "calibration_offset": list(self.calibration_offset), **self._shape_values()}
 
     def _shape_values(self) -> dict:
-        return {} if self.shape == DEFAULT_SHAPE else {"shape": self.shape}
+        out = {} if self.shape == DEFAULT_SHAPE else {"shape": self.shape}
+        if self.scene:  # the obstacles are part of the world; the empty table keeps Chapter 4's seeds
+            out.update(scene=self.scene, start_range=list(self.start_range))
+        return out
 
     def polygon(self) -> Polygon:
         """The object's outline (object frame, m)."""
@@ -112,13 +123,14 @@ class Cell:
 
     def to_dict(self) -> dict:
         d = asdict(self)
-        for name in ("cof_offset", "calibration_offset", "push_distances", "goal"):
+        for name in ("cof_offset", "calibration_offset", "push_distances", "goal", "start_range"):
             d[name] = list(getattr(self, name))
         d["outline"] = [list(v) for v in self.outline]
         # The default shape and goal stay out of the dict, so Chapter 4's cells keep their hashes.
         d["prior_centre"] = [list(v) for v in self.prior_centre]
         for name, default in (("shape", DEFAULT_SHAPE), ("outline", []), ("goal", list(TASKS["thesis"])),
-                              ("lookahead", "greedy"), ("prior_centre", [])):
+                              ("lookahead", "greedy"), ("prior_centre", []), ("scene", ""),
+                              ("start_range", list(START_HALF_RANGE))):
             if d[name] == default:
                 del d[name]
         return d
@@ -126,7 +138,7 @@ class Cell:
     @classmethod
     def from_dict(cls, d: dict) -> Cell:
         d = dict(d)
-        for name in ("cof_offset", "calibration_offset", "push_distances", "goal"):
+        for name in ("cof_offset", "calibration_offset", "push_distances", "goal", "start_range"):
             if name in d:
                 d[name] = tuple(float(v) for v in d[name])
         if "outline" in d:
@@ -189,6 +201,8 @@ class CampaignConfig:
     goal: tuple[float, float, float] = TASKS["thesis"]
     lookahead: str = "greedy"
     prior_centre: tuple[tuple[str, float], ...] = ()
+    scene: str = ""  # the obstacles (a scene file's JSON), "" for none
+    start_range: tuple[float, float] = START_HALF_RANGE
 
     def __post_init__(self):
         _check_names("material", self.materials, MATERIALS)
@@ -215,13 +229,19 @@ class CampaignConfig:
                 raise PushlabError(f"push distances must be in (0, 0.3] m, got {list(ds)}")
         check_goal(self.goal)
         _check_names("look-ahead", (self.lookahead,), LOOKAHEADS)
+        if self.scene:
+            layout = Layout.from_dict(json.loads(self.scene))
+            for text, outline in self.shapes:
+                shape = Polygon(outline) if outline else parse_shape(DEFAULT_SHAPE)
+                check_layout(layout, shape, (0.0, 0.0, 0.0), self.start_range, self.goal)
 
     def cells(self) -> list[Cell]:
         """Every cell of the grid, shape by shape: physics-based cells first, then the baseline."""
         common = {"pusher": self.pusher, "world": self.world, "perception": self.perception,
                   "samples": self.samples, "max_pushes": self.max_pushes, "seed": self.seed,
                   "model": self.model, "estimator": self.estimator, "goal": tuple(self.goal),
-                  "lookahead": self.lookahead, "prior_centre": tuple(self.prior_centre)}
+                  "lookahead": self.lookahead, "prior_centre": tuple(self.prior_centre), "scene": self.scene,
+                  "start_range": tuple(self.start_range)}
         out = []
         for shape, outline in self.shapes:
             out += self._cells_of_shape({**common, "shape": shape, "outline": tuple(outline)})

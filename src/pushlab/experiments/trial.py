@@ -18,29 +18,31 @@ import numpy as np
 
 from pushlab.control.stop_and_look import GOAL_TOLERANCE, run_experiment
 from pushlab.estimation import FilterConfig, ParticleFilter
-from pushlab.experiments.config import Cell
+from pushlab.experiments.config import START_HALF_RANGE, Cell
 from pushlab.experiments.worlds import make_world, world_truth
 from pushlab.geometry import Pose
 from pushlab.params import ParamPrior
+from pushlab.planning.obstacle_planner import ObstaclePlanner
 from pushlab.planning.planner import BaselinePlanner, Planner, PlannerConfig
 from pushlab.planning.prior import planning_prior_and_model
 
-START_HALF_RANGE = (0.01, 0.02)  # m: 4.1.1, x within +-1 cm and y within +-2 cm of the origin
-
-
-def start_pose(rng: np.random.Generator) -> Pose:
-    """The starting pose of 4.1.1 (world frame, m, rad)."""
-    return Pose(float(rng.uniform(-START_HALF_RANGE[0], START_HALF_RANGE[0])),
-                float(rng.uniform(-START_HALF_RANGE[1], START_HALF_RANGE[1])), 0.0)
+def start_pose(rng: np.random.Generator, half_range=START_HALF_RANGE) -> Pose:
+    """The starting pose of 4.1.1 (world frame, m, rad): uniform within `half_range` (m) of the origin in x
+    and y (a zero half range is not drawn), heading 0."""
+    x, y = (float(rng.uniform(-h, h)) if h > 0 else 0.0 for h in half_range)
+    return Pose(x, y, 0.0)
 
 
 def make_planner(cell: Cell, shape, prior: ParamPrior, model, rng: np.random.Generator):
-    """The cell's planner on `prior` with the batched `model` (the baseline uses neither)."""
+    """The cell's planner on `prior` with the batched `model` (the baseline uses neither); among obstacles
+    the thesis planner inside the obstacle planner (`pushlab.planning.obstacle_planner`)."""
     if cell.method == "baseline":
         return BaselinePlanner(shape)
     config = PlannerConfig(method=cell.method, cost=cell.cost, push_distances=tuple(cell.push_distances),
                            samples=cell.samples, model=cell.model, lookahead=cell.lookahead)
-    return Planner(shape, prior, config, rng, model=model)
+    planner = Planner(shape, prior, config, rng, model=model)
+    layout = cell.layout()
+    return ObstaclePlanner(planner, layout) if layout else planner
 
 
 def make_estimator(cell: Cell, shape, prior: ParamPrior, model, rng: np.random.Generator) -> ParticleFilter | None:
@@ -62,7 +64,7 @@ def run_trial(cell_dict: dict, index: int) -> dict:
     cell = Cell.from_dict(cell_dict)
     seq = cell.trial_seed(index)
     start_seq, planner_seq, world_seq, filter_seq = seq.spawn(4)
-    start = start_pose(np.random.default_rng(start_seq))
+    start = start_pose(np.random.default_rng(start_seq), cell.start_range)
     world, shape = make_world(cell, start, int(world_seq.generate_state(1)[0]))
     prior, model = planning_prior_and_model(ParamPrior.for_shape(shape), cell.model, dict(cell.prior_centre))
     planner = make_planner(cell, shape, prior, model, np.random.default_rng(planner_seq))

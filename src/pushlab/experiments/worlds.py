@@ -61,7 +61,7 @@ def make_world(cell: Cell, start: Pose, seed: int):
 
     world = World(material=cell.material, seed=seed, start_pose=start, perception=cell.perception,
                   actuation_noise=True, pusher=cell.pusher, cof_offset=tuple(cell.cof_offset),
-                  calibration_offset=tuple(cell.calibration_offset), shape=cell.polygon())
+                  calibration_offset=tuple(cell.calibration_offset), shape=cell.polygon(), obstacles=cell.layout())
     return world, world.shape
 
 

@@ -34,6 +34,8 @@ class ObstacleContactMonitor:
     def __init__(self, model: mujoco.MjModel, obstacle_names):
         self.model = model
         self.obstacle_geoms = np.array([model.geom(n).id for n in obstacle_names], int)
+        self._is_obstacle = np.zeros(model.ngeom, bool)
+        self._is_obstacle[self.obstacle_geoms] = True
         self.events: list[ObstacleContact] = []
         self._open: dict[tuple[int, int], ObstacleContact] = {}
         self._force = np.zeros(6)
@@ -43,7 +45,7 @@ class ObstacleContactMonitor:
         now: dict[tuple[int, int], float] = {}
         if d.ncon and len(self.obstacle_geoms):
             geoms = d.contact.geom[:d.ncon]
-            hit = np.isin(geoms, self.obstacle_geoms)
+            hit = self._is_obstacle[geoms]
             for i in np.flatnonzero(hit[:, 0] ^ hit[:, 1]):
                 if d.contact.dist[i] > 0.0:  # within the margin only, not touching
                     continue

@@ -1,0 +1,100 @@
+"""The obstacle tasks' figures (docs/obstacles.md): each preset, 4 materials x N trials, belief loop (particle
+filter, limit-surface model, method belief), tip pusher, MuJoCo world; plus the empty table (Chapter 4's task)
+for pushes to goal, and any scene files given (a layout not tuned on).
+
+    MUJOCO_GL=egl nice -n 10 .venv/bin/python benchmarks/obstacle_tasks.py --trials 5 --workers 2 \\
+        --out obstacles.json [--scene NAME=FILE.json ...] [--tasks around,gap,wall,corner,thesis]
+
+Per task: truly within 0.03 (share of trials), contact-free (no contact of object or pusher with an obstacle),
+contact events and their peak force (N), pushes (mean; of the trials that reached), faults, and the planning
+time per push (median, p95; s). Stores go to a temporary folder; the JSON is printed and written to --out.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from pushlab.experiments.config import MATERIALS, TASKS, CampaignConfig
+from pushlab.experiments.obstacle_tasks import OBSTACLE_TASKS
+from pushlab.experiments.runner import run_campaign
+from pushlab.experiments.store import ResultStore
+from pushlab.obstacles import Layout
+
+
+def task_config(name: str, trials: int, scene_file: str | None = None, goal=None) -> CampaignConfig:
+    common = dict(materials=MATERIALS, methods=("belief",), costs=("distance",), trials=trials,
+                  estimator="filter", model="limit-surface")
+    if scene_file is not None:
+        return CampaignConfig(**common, scene=Layout.read(scene_file).to_json(), goal=goal or TASKS["thesis"])
+    if name in OBSTACLE_TASKS:
+        task = OBSTACLE_TASKS[name]
+        return CampaignConfig(**common, scene=task.layout.to_json(), goal=task.goal, start_range=task.start_half_range)
+    return CampaignConfig(**common, goal=TASKS[name])
+
+
+def summarise(trials: list[dict]) -> dict:
+    recs = [t["record"] for t in trials]
+    within = [r["final_true_distance"] < 0.03 for r in recs]
+    contacts = [r.get("obstacle_contacts", 0) for r in recs]
+    forces = [c["peak_force"] for r in recs for c in r.get("contacts", [])]
+    times = [p["plan_s"] for r in recs for p in r["pushes"]]
+    reached = [len(r["pushes"]) for r in recs if r["reached"]]
+    faults = {}
+    for r in recs:
+        if r["fault"]:
+            key = r["fault"].split(":")[0]
+            faults[key] = faults.get(key, 0) + 1
+    return {
+        "trials": len(recs),
+        "truly_within_0.03": float(np.mean(within)),
+        "contact_free": float(np.mean([c == 0 for c in contacts])),
+        "contact_events": int(sum(contacts)),
+        "peak_force_max_N": float(max(forces)) if forces else 0.0,
+        "peak_force_median_N": float(np.median(forces)) if forces else 0.0,
+        "pushes_mean": float(np.mean([len(r["pushes"]) for r in recs])),
+        "pushes_mean_reached": float(np.mean(reached)) if reached else None,
+        "plan_s_median": float(np.median(times)) if times else None,
+        "plan_s_p95": float(np.percentile(times, 95)) if times else None,
+        "plan_s_max": float(max(times)) if times else None,
+        "final_true_distances": [round(r["final_true_distance"], 4) for r in recs],
+        "faults": faults,
+    }
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--trials", type=int, default=5)
+    p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--tasks", default="around,gap,wall,corner,thesis")
+    p.add_argument("--scene", action="append", default=[], metavar="NAME=FILE.json[@X,Y,DEG]")
+    p.add_argument("--out", default=None)
+    args = p.parse_args()
+    jobs = [(name, task_config(name, args.trials)) for name in args.tasks.split(",") if name]
+    for item in args.scene:
+        name, _, rest = item.partition("=")
+        path, _, goal = rest.partition("@")
+        g = None
+        if goal:
+            x, y, deg = (float(v) for v in goal.split(","))
+            g = (x, y, float(np.radians(deg)))
+        jobs.append((name, task_config(name, args.trials, path, g)))
+    out = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, config in jobs:
+            store = ResultStore.create(Path(tmp) / f"{name}.sqlite", resume=False)
+            store.claim_campaign(config.__dict__)
+            run_campaign(config, store, workers=args.workers, progress=False)
+            out[name] = summarise(store.trials())
+            store.close()
+            print(name, json.dumps(out[name]), flush=True)
+    if args.out:
+        Path(args.out).write_text(json.dumps(out, indent=1))
+
+
+if __name__ == "__main__":
+    main()
