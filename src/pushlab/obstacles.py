@@ -236,19 +236,6 @@ class Layout:
             out = np.minimum(out, np.maximum(_point_segment_distance(centre, p, q) - r - radius, 0.0))
         return out
 
-    def point_inside(self, points, margin: float = 0.0) -> np.ndarray:
-        """Whether world points (..., 2) lie within `margin` (m) of an obstacle's footprint."""
-        p = np.asarray(points, float)
-        flat = p.reshape(-1, 2)
-        hit = np.zeros(len(flat), bool)
-        for corners in self._corners:
-            c, d = corners, np.roll(corners, -1, axis=0)
-            near = _point_segment_distance(flat[:, None], c[None], d[None]).min(axis=1) <= margin
-            hit |= near | _inside(flat[:, None], corners)[:, 0]
-        for centre, r in zip(self._centres, self._radii, strict=True):
-            hit |= np.hypot(*(flat - centre).T) <= r + margin
-        return hit.reshape(p.shape[:-1])
-
 
 def outlines_at(shape: Polygon, poses) -> np.ndarray:
     """The outline's vertices at each pose (N, 3; world): (N, V, 2), world frame (m)."""

@@ -9,6 +9,7 @@ import sys
 import numpy as np
 
 from pushlab.commands.loop_args import add_loop_arguments
+from pushlab.commands.scene_args import add_scene_arguments, resolve_scene
 from pushlab.commands.shape_args import add_shape_arguments
 from pushlab.control.stop_and_look import PushRecord, run_experiment
 from pushlab.errors import PushlabError
@@ -22,11 +23,14 @@ from pushlab.experiments.config import (
     planning_model,
 )
 from pushlab.experiments.log_figure import plot_demo
+from pushlab.experiments.obstacle_tasks import OBSTACLE_TASKS
 from pushlab.experiments.trial import start_pose
 from pushlab.geometry import Pose, pose_distance
 from pushlab.models.fitted import read_fitted_for
+from pushlab.obstacles import check_layout
 from pushlab.outputs import check_output_folder
 from pushlab.params import ParamPrior
+from pushlab.planning.obstacle_planner import ObstaclePlanner
 from pushlab.planning.planner import LOOKAHEADS, Planner, PlannerConfig
 from pushlab.planning.planner import METHODS as PLANNER_METHODS
 from pushlab.planning.prior import planning_prior_and_model
@@ -65,6 +69,9 @@ def add_arguments(p) -> None:
                    help="greedy: one push ahead (default); two: two-push sequences")
     p.add_argument("--goal", default=None, metavar="X,Y,THETA_DEG",
                    help=f"goal pose (m, m, degrees; default {GOAL_TEXT}); {WORKSPACE_TEXT}")
+    p.add_argument("--task", default=None, choices=tuple(OBSTACLE_TASKS),
+                   help="an obstacle preset (docs/obstacles.md): its obstacles, goal and start range")
+    add_scene_arguments(p)
     p.add_argument("--pusher", default="tip", choices=("tip", "panda"), help="kinematic tip or the Panda arm")
     p.add_argument("--video", action="store_true", help="also write experiment.gif (needs MUJOCO_GL=egl)")
     p.add_argument("--method", default="sampling", choices=PLANNER_METHODS,
@@ -89,6 +96,12 @@ def run(args) -> int:
     calibration = check_calibration_offset(parse_cof_offset(args.calibration_offset or "0,0", "--calibration-offset"))
     model = planning_model(args.model, args.estimator)
     fitted = read_fitted_for(args.params, [args.shape or DEFAULT_SHAPE]) if args.params else None
+    if args.task and args.goal:
+        raise PushlabError("give --task or --goal, not both")
+    layout, task_goal, start_range = resolve_scene(args)
+    shape = parse_shape(args.shape or DEFAULT_SHAPE, args.shapes_file)
+    goal = parse_goal(args.goal or GOAL_TEXT) if task_goal is None else Pose(*task_goal)
+    check_layout(layout, shape, (0.0, 0.0, 0.0), start_range, goal.as_array())
     out = check_output_folder(args.out)  # before the experiment, not after it
     can_render, render_note = video_available()
     video = args.video and can_render
@@ -96,18 +109,18 @@ def run(args) -> int:
         print(f"no video: {render_note}", file=sys.stderr)
     root = np.random.SeedSequence(args.seed)
     start_seq, plan_seq, world_seq, filter_seq = root.spawn(4)
-    start = start_pose(np.random.default_rng(start_seq))
-    shape = parse_shape(args.shape or DEFAULT_SHAPE, args.shapes_file)
-    goal = parse_goal(args.goal or GOAL_TEXT)
+    start = start_pose(np.random.default_rng(start_seq), start_range)
     world = World(material=args.material, seed=int(world_seq.generate_state(1)[0]), start_pose=start,
                   perception="laser", actuation_noise=True, pusher=args.pusher, video=video, goal_marker=goal,
-                  calibration_offset=calibration, shape=shape)
+                  calibration_offset=calibration, shape=shape, obstacles=layout)
     start_view = world.render_top() if can_render else None
     prior, planning = planning_prior_and_model(ParamPrior.for_shape(world.shape), model, fitted)
     candidate_filter = ArmSafetyFilter(world.config) if args.arm_safe else None
     planner = Planner(world.shape, prior, PlannerConfig(method=args.method, cost="distance", model=model,
                                                     lookahead=args.lookahead),
                       rng=np.random.default_rng(plan_seq), model=planning, candidate_filter=candidate_filter)
+    if layout:
+        planner = ObstaclePlanner(planner, layout)
     estimator = None
     if args.estimator == "filter":
         estimator = ParticleFilter(world.shape, prior, planning, FilterConfig(), np.random.default_rng(filter_seq))
@@ -121,6 +134,8 @@ def run(args) -> int:
                             on_push=lambda i, rec: _print_row(i, rec, goal, order), state_model=planning)
     out.mkdir(parents=True, exist_ok=True)
     result = record.to_dict()
+    if layout:
+        result["obstacles"] = layout.to_dict()
     (out / "experiment.json").write_text(json.dumps(result, indent=1))
     verdict = "reached the goal" if record.reached else f"stopped ({record.fault or 'push limit'})"
     plot_demo(result, world.shape, out / "experiment.png",
@@ -132,6 +147,9 @@ def run(args) -> int:
               note=f"No rendered view: {render_note}.")
     print(f"{verdict} after {len(record.pushes)} pushes ({record.termination_rule}): estimated distance "
           f"{record.final_perceived_distance:.3f}, true distance {record.final_true_distance:.3f}")
+    if layout:
+        forces = ", ".join(f"{c['body']} {c['peak_force']:.1f} N" for c in record.contacts)
+        print(f"obstacle contacts: {record.obstacle_contacts}" + (f" ({forces})" if forces else ""))
     if estimator is not None:
         b = estimator.summary()["params"]
         print("final belief: " + ", ".join(f"{k} {v:.3f}" for k, v in b.items()))

@@ -7,7 +7,9 @@ the start a blue circle, the goal's outline dashed black with a cross; a legend 
 Takes the `ExperimentRecord.to_dict()` form, so a stored trial can be drawn without the objects
 that made it. The demo figure adds top views of the MuJoCo table and one panel per push; with the
 belief filter each panel also draws the posterior after the push (mean outline dash-dotted purple,
-its 2-sd position ellipse shaded).
+its 2-sd position ellipse shaded). Among obstacles (the record's "obstacles", a scene file's object) the
+obstacles are drawn filled slate blue, each push's planned path of object centres as a thin orange line,
+and every contact with an obstacle as a magenta star labelled with its peak force.
 """
 
 from __future__ import annotations
@@ -34,6 +36,48 @@ PUSH_COLOUR = "#d7191c"
 GOAL_COLOUR = "black"
 SAFE_BAND_COLOUR = "#2a9d3a"
 BELIEF_COLOUR = "#8e44ad"
+OBSTACLE_COLOUR = "#5a7399"
+PATH_COLOUR = "#f28e2b"
+CONTACT_COLOUR = "#e7298a"
+
+
+def _has_obstacles(record: dict) -> bool:
+    return bool((record.get("obstacles") or {}).get("obstacles"))
+
+
+def _obstacle_handles(record: dict) -> list:
+    """Legend entries for the obstacles, the planned paths and the contacts (none on the empty table)."""
+    if not _has_obstacles(record):
+        return []
+    handles = [PolygonPatch(np.zeros((3, 2)), facecolor=OBSTACLE_COLOUR, alpha=0.7, label="obstacle")]
+    if any(p.get("path") for p in record.get("pushes", [])):
+        handles.append(Line2D([], [], color=PATH_COLOUR, linewidth=1.0, label="planned path (centres, each push)"))
+    handles.append(Line2D([], [], color=CONTACT_COLOUR, linestyle="none", marker="*", markersize=9,
+                          label=f"contact with an obstacle ({len(record.get('contacts', []))})"))
+    return handles
+
+
+def _draw_obstacle_patches(ax, record: dict) -> None:
+    if not _has_obstacles(record):
+        return
+    from pushlab.obstacles import Layout
+
+    for ob in Layout.from_dict(record["obstacles"]).obstacles:
+        xy = np.asarray(ob.footprint().exterior.coords)
+        ax.add_patch(PolygonPatch(xy, closed=True, facecolor=OBSTACLE_COLOUR, edgecolor="none", alpha=0.7, zorder=1))
+
+
+def _draw_obstacles(ax, record: dict) -> None:
+    """The record's obstacles, each push's planned path and every contact."""
+    _draw_obstacle_patches(ax, record)
+    paths = [np.asarray(p["path"]) for p in record.get("pushes", []) if p.get("path")]
+    for k, path in enumerate(paths):
+        ax.plot(path[:, 0], path[:, 1], "-", color=PATH_COLOUR, linewidth=0.9, alpha=0.4 + 0.6 * (k == 0), zorder=2)
+    for c in record.get("contacts", []):
+        x, y = c.get("position", (np.nan, np.nan))
+        ax.plot(x, y, "*", color=CONTACT_COLOUR, markersize=11, zorder=7)
+        ax.annotate(f"{c['body']} {c['peak_force']:.1f} N", (x, y), xytext=(4, 4), textcoords="offset points",
+                    fontsize=6, color=CONTACT_COLOUR, zorder=7)
 
 
 def _outline(shape: Polygon, pose) -> np.ndarray:
@@ -133,6 +177,7 @@ def plot_experiment_log(record: dict, shape: Polygon, path_or_ax=None, *, title:
     else:
         ax, fig = path_or_ax, path_or_ax.figure
     pushes = record.get("pushes", [])
+    _draw_obstacles(ax, record)
     perceived = [p["before"] for p in pushes] + [pushes[-1]["perceived"]] if pushes else []
     if pushes and pushes[-1].get("fault"):
         perceived = perceived[:-1]  # a faulted push is not perceived after (4.1.2)
@@ -155,8 +200,9 @@ def plot_experiment_log(record: dict, shape: Polygon, path_or_ax=None, *, title:
         for y in (-safe_band, safe_band):
             ax.axhline(y, color=SAFE_BAND_COLOUR, linestyle="--", linewidth=1, zorder=0)
     ax.set_aspect("equal")
-    xs = [q[0] for q in perceived] + [goal[0]] + [float(p["push"]["start"][0]) for p in pushes]
-    ys = [q[1] for q in perceived] + [goal[1]] + [float(p["push"]["start"][1]) for p in pushes]
+    planned = [q for p in pushes for q in (p.get("path") or [])]
+    xs = [q[0] for q in perceived + planned] + [goal[0]] + [float(p["push"]["start"][0]) for p in pushes]
+    ys = [q[1] for q in perceived + planned] + [goal[1]] + [float(p["push"]["start"][1]) for p in pushes]
     reach = shape.max_radius() + 0.02
     ax.set_xlim(min(xs) - reach, max(xs) + reach)
     ax.set_ylim(min(ys) - reach, max(ys) + reach)
@@ -166,8 +212,8 @@ def plot_experiment_log(record: dict, shape: Polygon, path_or_ax=None, *, title:
     if title:
         ax.set_title(title, fontsize=9)
     if legend:
-        ax.legend(handles=_legend_handles(show_true, safe_band is not None, show_predicted), loc="upper center",
-                  bbox_to_anchor=(0.5, -0.13), ncol=3, fontsize=7, frameon=False)
+        ax.legend(handles=_legend_handles(show_true, safe_band is not None, show_predicted) + _obstacle_handles(record),
+                  loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=3, fontsize=7, frameon=False)
     if own_figure and path_or_ax is not None:
         fig.tight_layout()
         fig.savefig(Path(path_or_ax), dpi=110, bbox_inches="tight")
@@ -201,8 +247,10 @@ def plot_demo(record: dict, shape: Polygon, path, *, title: str, views: tuple | 
             ax.text(0.5, 0.5, textwrap.fill(note or "no rendered view", 48), ha="center", va="center", fontsize=8,
                     transform=ax.transAxes)
     for i, push in enumerate(pushes):
-        _plot_push_panel(fig.add_subplot(grid[2 + i // PANEL_COLUMNS, i % PANEL_COLUMNS]), shape, push, i + 1)
-    handles = _legend_handles(show_true=False, safe_band=False, show_predicted=False)
+        panel = fig.add_subplot(grid[2 + i // PANEL_COLUMNS, i % PANEL_COLUMNS])
+        _draw_obstacle_patches(panel, record)
+        _plot_push_panel(panel, shape, push, i + 1)
+    handles = _legend_handles(show_true=False, safe_band=False, show_predicted=False) + _obstacle_handles(record)
     if pushes:
         handles += [Line2D([], [], color="0.6", linewidth=1.0, label="panels: perceived before"),
                     Line2D([], [], color=PREDICTED_COLOUR, linestyle="--", linewidth=1.1, label="predicted"),

@@ -1,8 +1,8 @@
 """Every contact of the object or a pusher (the tip, any Panda link) with an obstacle, as events.
 
 An event is one pair (obstacle geom, other body) in contact over consecutive physics steps: its start and
-end time (s, simulated), the bodies' names and the peak normal force (N, summed over the pair's contact
-points in a step). The monitor runs after every step (`Sim.after_step`) and looks only at the active
+end time (s, simulated), the bodies' names, where it began (world x, y in m, the first contact point) and
+the peak normal force (N, summed over the pair's contact points in a step). The monitor runs after every step (`Sim.after_step`) and looks only at the active
 contacts that involve an obstacle geom, so it costs little when nothing touches.
 """
 
@@ -23,9 +23,12 @@ class ObstacleContact:
     start_time: float
     end_time: float
     peak_force: float
+    position: tuple[float, float] = (0.0, 0.0)
 
     def to_dict(self) -> dict:
-        return asdict(self)
+        d = asdict(self)
+        d["position"] = list(self.position)
+        return d
 
 
 class ObstacleContactMonitor:
@@ -43,6 +46,7 @@ class ObstacleContactMonitor:
     def __call__(self, sim) -> None:
         d = sim.data
         now: dict[tuple[int, int], float] = {}
+        where: dict[tuple[int, int], tuple[float, float]] = {}
         if d.ncon and len(self.obstacle_geoms):
             geoms = d.contact.geom[:d.ncon]
             hit = self._is_obstacle[geoms]
@@ -53,11 +57,13 @@ class ObstacleContactMonitor:
                 mujoco.mj_contactForce(self.model, d, int(i), self._force)
                 key = (int(ob), int(self.model.geom_bodyid[other]))
                 now[key] = now.get(key, 0.0) + abs(float(self._force[0]))
+                where.setdefault(key, (float(d.contact.pos[i, 0]), float(d.contact.pos[i, 1])))
         t = float(d.time)
         for key, force in now.items():
             event = self._open.get(key)
             if event is None:
-                event = ObstacleContact(self.model.geom(key[0]).name, self.model.body(key[1]).name, t, t, force)
+                event = ObstacleContact(self.model.geom(key[0]).name, self.model.body(key[1]).name, t, t, force,
+                                        where[key])
                 self._open[key] = event
                 self.events.append(event)
             event.end_time, event.peak_force = t, max(event.peak_force, force)
