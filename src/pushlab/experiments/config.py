@@ -231,7 +231,7 @@ class CampaignConfig:
         _check_names("look-ahead", (self.lookahead,), LOOKAHEADS)
         if self.scene:
             layout = Layout.from_dict(json.loads(self.scene))
-            for text, outline in self.shapes:
+            for _text, outline in self.shapes:
                 shape = Polygon(outline) if outline else parse_shape(DEFAULT_SHAPE)
                 check_layout(layout, shape, (0.0, 0.0, 0.0), self.start_range, self.goal)
 

@@ -26,6 +26,7 @@ from pushlab.planning.obstacle_planner import ObstaclePlanner
 from pushlab.planning.planner import BaselinePlanner, Planner, PlannerConfig
 from pushlab.planning.prior import planning_prior_and_model
 
+
 def start_pose(rng: np.random.Generator, half_range=START_HALF_RANGE) -> Pose:
     """The starting pose of 4.1.1 (world frame, m, rad): uniform within `half_range` (m) of the origin in x
     and y (a zero half range is not drawn), heading 0."""

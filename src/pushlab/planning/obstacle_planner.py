@@ -50,7 +50,7 @@ from pushlab.models import PushModel
 from pushlab.obstacles import Layout
 from pushlab.params import ParamPrior, PhysicalParams
 from pushlab.planning.planner import EdgePush, NoPlan, Plan, Planner, edge_pushes_to_world
-from pushlab.push import DESCENT_BACK, Push
+from pushlab.push import DESCENT_BACK
 
 ou.setLogLevel(ou.LOG_WARN)
 SEARCH_SEED = 20170601
@@ -67,6 +67,7 @@ PUSH_DISTANCES = (0.02, 0.04, 0.06, 0.08)  # m after contact
 CORRIDOR_STEP = 0.01  # m between the straight slide's checked poses
 PLANNERS = ("best-first", "rrt", "kpiece")
 HEURISTIC_WEIGHT = 3.0
+SEARCH_ANGLE_STRIDE = 2
 _OUT = 1e3  # m: where a rejected propagation lands (outside the bounds, so invalid)
 
 
@@ -101,7 +102,9 @@ class ObstaclePlanner:
         self.tip_radius = local.config.tip_radius
         self.mean = self.prior.mean()
         self.reach = self.shape.max_radius()
-        self.controls = list(local._all_edge_pushes)  # contacts and angles whose run-up clears the object
+        # Contacts and angles whose run-up clears the object: every SEARCH_ANGLE_STRIDE-th angle of the
+        # thesis planner's whole-outline candidates (5 of its 10 by default; halves the search's branching).
+        self.controls = list(local._all_edge_pushes)[::SEARCH_ANGLE_STRIDE]
         self.motions = self._motions()
         self.controls_distance = np.array([c.distance for c in self.controls])
         self.last_solution: list[int] = []  # the rest of the last search's controls
@@ -272,8 +275,9 @@ class ObstaclePlanner:
         (x0, x1), (y0, y1) = STATE_BOUNDS
         ok &= (finals[:, 0] >= x0) & (finals[:, 0] <= x1) & (finals[:, 1] >= y0) & (finals[:, 1] <= y1)
         idx = np.flatnonzero(ok)
-        both = self.clearance(np.concatenate([finals[idx], halves[idx]]))
-        ok[idx] = (both[:len(idx)] >= margin - 1e-9) & (both[len(idx):] >= margin - 1e-9)
+        ok[idx] = self.clearance(finals[idx]) >= margin - 1e-9
+        idx = np.flatnonzero(ok)
+        ok[idx] = self.clearance(halves[idx]) >= margin - 1e-9
         return finals, ok
 
     def _best_first(self, pose: Pose, goal: Pose, margin: float, time_left: float):
@@ -286,16 +290,19 @@ class ObstaclePlanner:
         order, target = self.shape.symmetry_order, goal.as_array()
         period = 2 * math.pi / order if order < 1000 else 2 * math.pi
 
-        def key(p):
-            return (round(p[0] / 0.01), round(p[1] / 0.01), round((p[2] % period) / math.radians(10.0)))
+        cell = np.array([0.01, 0.01, math.radians(10.0)])
 
-        def h(p):
-            return HEURISTIC_WEIGHT * pose_distance(p, target, order) / PUSH_DISTANCES[-1]
+        def keys(poses):
+            wrapped = np.column_stack([poses[:, :2], poses[:, 2] % period])
+            return [tuple(k) for k in np.round(wrapped / cell).astype(int).tolist()]
+
+        def h(poses):
+            return HEURISTIC_WEIGHT * pose_distance(poses, target, order) / PUSH_DISTANCES[-1]
 
         root = pose.as_array()
         nodes = [(root, -1, -1)]  # pose, parent index, control
-        heap = [(h(root), 0, 0)]
-        seen = {key(root)}
+        heap = [(float(h(root)), 0, 0)]
+        seen = set(keys(root[None]))
         while heap and time.perf_counter() - t0 < time_left:
             _, depth, i = heapq.heappop(heap)
             here = nodes[i][0]
@@ -307,13 +314,13 @@ class ObstaclePlanner:
                     i = nodes[i][1]
                 return controls[::-1], [root] + poses[::-1]
             finals, ok = self._children(here, margin)
-            for k in np.flatnonzero(ok):
-                kk = key(finals[k])
+            idx = np.flatnonzero(ok)
+            for k, kk, hk in zip(idx.tolist(), keys(finals[idx]), h(finals[idx]).tolist(), strict=True):
                 if kk in seen:
                     continue
                 seen.add(kk)
-                nodes.append((finals[k], i, int(k)))
-                heapq.heappush(heap, (depth + 1 + h(finals[k]), depth + 1, len(nodes) - 1))
+                nodes.append((finals[k], i, k))
+                heapq.heappush(heap, (depth + 1 + hk, depth + 1, len(nodes) - 1))
         return None
 
     def _ompl_search(self, pose: Pose, goal: Pose, margin: float, time_left: float):

@@ -2,8 +2,9 @@
 
 An event is one pair (obstacle geom, other body) in contact over consecutive physics steps: its start and
 end time (s, simulated), the bodies' names, where it began (world x, y in m, the first contact point) and
-the peak normal force (N, summed over the pair's contact points in a step). The monitor runs after every step (`Sim.after_step`) and looks only at the active
-contacts that involve an obstacle geom, so it costs little when nothing touches.
+the peak normal force (N, summed over the pair's contact points in a step). The monitor runs after
+every step (`Sim.after_step`) and looks only at the active contacts
+that involve an obstacle geom, so it costs little when nothing touches.
 """
 
 from __future__ import annotations

@@ -23,8 +23,8 @@ from pushlab.perception.obstacle_beams import drop_obstacle_beams
 from pushlab.perception.scanner import DEFAULT_RANGE_NOISE, LaserScanner
 from pushlab.perception.tracker import TopFaceTracker
 from pushlab.push import DEFAULT_TIP_RADIUS, DIRECTION_NOISE, START_NOISE, Push, check_calibration_offset
-from pushlab.world.pusher import Pusher, TipPusher
 from pushlab.world.obstacle_contacts import ObstacleContactMonitor
+from pushlab.world.pusher import Pusher, TipPusher
 from pushlab.world.scene import DEFAULT_BOX_SIZE, SceneConfig, add_obstacles, build_scene, compile_scene
 from pushlab.world.sim import Sim
 from pushlab.world.video import add_markers, render_top, with_caption
