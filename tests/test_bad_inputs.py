@@ -3,6 +3,7 @@ checked before any long work, nothing written."""
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -203,3 +204,17 @@ def test_the_belief_options_refuse_bad_values_before_running(tmp_path, capsys, a
     out = ["--out", str(tmp_path / ("r.sqlite" if argv[0] == "campaign" else "demo"))]
     _refused(capsys, argv + out, needle)
     assert not any(tmp_path.iterdir())  # nothing written
+
+
+@pytest.mark.parametrize("command", [["demo", "--out"], ["campaign", "--world", "model", "--out"]])
+@pytest.mark.parametrize("obstacle, needle", [
+    ({"type": "cylinder", "centre": [0.09, 0.0], "radius": 0.02}, "overlaps the object's start"),
+    ({"type": "box", "centre": [0.2, 0.0], "size": [0.03, 0.03]}, "puts the object inside obstacle box:0.2,0,0.03"),
+    ({"type": "wall", "from": [0.0, 0.5], "to": [0.0, 0.7]}, "lies outside the table"),
+])
+def test_bad_layouts_are_refused_before_anything_is_written(capsys, tmp_path, command, obstacle, needle):
+    scene = tmp_path / "scene.json"
+    scene.write_text(json.dumps({"obstacles": [obstacle]}))
+    out = tmp_path / ("out.sqlite" if command[0] == "campaign" else "out")
+    _refused(capsys, [*command, str(out), "--scene", str(scene)], needle)
+    assert not out.exists()

@@ -1,0 +1,64 @@
+"""Planning among obstacles: a plan's every state keeps the margins; a layout with no way through gives
+"no plan" (a fault the loop reports, not a crash)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from pushlab.experiments.obstacle_tasks import OBSTACLE_TASKS
+from pushlab.geometry import Polygon, Pose, pose_distance
+from pushlab.models import get_model
+from pushlab.obstacles import Layout, wall
+from pushlab.params import ParamPrior
+from pushlab.planning.obstacle_planner import (
+    STATE_BOUNDS,
+    TIP_MARGIN,
+    ObstaclePlanner,
+    ObstaclePlannerConfig,
+)
+from pushlab.planning.planner import NoPlan, Planner, PlannerConfig, edge_pushes_to_world
+from pushlab.push import DESCENT_BACK
+
+BOX = Polygon.box(0.10, 0.15)
+
+
+def _planner(layout: Layout, **config) -> ObstaclePlanner:
+    local = Planner(BOX, ParamPrior.for_shape(BOX), PlannerConfig(samples=10, model="limit-surface"),
+                    rng=np.random.default_rng(0), model=get_model("limit-surface"))
+    return ObstaclePlanner(local, layout, ObstaclePlannerConfig(**config))
+
+
+@pytest.mark.parametrize("task", ["around", "gap"])
+def test_every_state_of_a_plan_keeps_the_margin_and_every_push_the_tip_margin(task):
+    preset = OBSTACLE_TASKS[task]
+    planner = _planner(preset.layout)
+    start, goal = Pose(0.0, 0.0, 0.0), Pose(*preset.goal)
+    plan = planner.plan(start, goal)
+    margin = planner.margin(start)
+    path = np.array(plan.path)
+    assert len(path) >= 3  # the straight slide is blocked: a search, several pushes
+    assert np.allclose(path[0], start.as_array())
+    assert pose_distance(path[-1], goal.as_array(), BOX.symmetry_order) <= planner.config.goal_region
+    (x0, x1), (y0, y1) = STATE_BOUNDS
+    assert np.all((path[:, 0] >= x0) & (path[:, 0] <= x1) & (path[:, 1] >= y0) & (path[:, 1] <= y1))
+    # Each state, and each push's half-way pose, keeps the margin; each push's tip path clears TIP_MARGIN.
+    assert np.all(preset.layout.outline_clearance(BOX, path) >= margin - 1e-9)
+    controls = [plan.edge_push] + [planner.edge_push(c) for c in planner.last_solution]
+    assert len(controls) == len(path) - 1
+    for here, there, push in zip(path[:-1], path[1:], controls, strict=True):
+        half = here + (there - here) / 2
+        assert preset.layout.outline_clearance(BOX, half)[0] >= margin - 1e-9
+        starts, dirs, dists = edge_pushes_to_world(BOX, Pose.from_array(here), [push], planner.tip_radius)
+        unit = np.array([math.cos(dirs[0]), math.sin(dirs[0])])
+        tip = preset.layout.path_clearance(starts - DESCENT_BACK * unit, starts + dists[0] * unit,
+                                           planner.tip_radius)
+        assert tip[0] >= TIP_MARGIN
+
+
+def test_a_layout_with_no_way_through_gives_no_plan_within_the_time_limit():
+    # A wall across the whole scanned workspace between the start and the goal.
+    closed = Layout([wall((0.14, -0.40), (0.14, 0.40))])
+    planner = _planner(closed, time_limit=1.0)
+    with pytest.raises(NoPlan, match="no plan around the obstacles within 1 s"):
+        planner.plan(Pose(0.0, 0.0, 0.0), Pose(0.25, 0.0, 0.0))
