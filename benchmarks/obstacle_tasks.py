@@ -44,16 +44,14 @@ def summarise(trials: list[dict]) -> dict:
     forces = [c["peak_force"] for r in recs for c in r.get("contacts", [])]
     times = [p["plan_s"] for r in recs for p in r["pushes"]]
     reached = [len(r["pushes"]) for r in recs if r["reached"]]
-    faults = {}
-    for r in recs:
-        if r["fault"]:
-            key = r["fault"].split(":")[0]
-            faults[key] = faults.get(key, 0) + 1
+    faults = _count(r["fault"].split(":")[0] for r in recs if r["fault"])
     return {
         "trials": len(recs),
         "truly_within_0.03": float(np.mean(within)),
         "contact_free": float(np.mean([c == 0 for c in contacts])),
         "contact_events": int(sum(contacts)),
+        "trials_with_contacts": int(sum(c > 0 for c in contacts)),
+        "contact_bodies": _count(c["body"] for r in recs for c in r.get("contacts", [])),
         "peak_force_max_N": float(max(forces)) if forces else 0.0,
         "peak_force_median_N": float(np.median(forces)) if forces else 0.0,
         "pushes_mean": float(np.mean([len(r["pushes"]) for r in recs])),
@@ -66,6 +64,13 @@ def summarise(trials: list[dict]) -> dict:
     }
 
 
+def _count(names) -> dict:
+    out: dict = {}
+    for name in names:
+        out[name] = out.get(name, 0) + 1
+    return out
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--trials", type=int, default=5)
@@ -73,6 +78,7 @@ def main() -> None:
     p.add_argument("--tasks", default="around,gap,wall,corner,thesis")
     p.add_argument("--scene", action="append", default=[], metavar="NAME=FILE.json[@X,Y,DEG]")
     p.add_argument("--out", default=None)
+    p.add_argument("--stores", default=None, help="keep each task's store (NAME.sqlite) in this folder")
     args = p.parse_args()
     jobs = [(name, task_config(name, args.trials)) for name in args.tasks.split(",") if name]
     for item in args.scene:
@@ -85,8 +91,10 @@ def main() -> None:
         jobs.append((name, task_config(name, args.trials, path, g)))
     out = {}
     with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(args.stores or tmp)
+        folder.mkdir(parents=True, exist_ok=True)
         for name, config in jobs:
-            store = ResultStore.create(Path(tmp) / f"{name}.sqlite", resume=False)
+            store = ResultStore.create(folder / f"{name}.sqlite", resume=False)
             store.claim_campaign(config.__dict__)
             run_campaign(config, store, workers=args.workers, progress=False)
             out[name] = summarise(store.trials())
