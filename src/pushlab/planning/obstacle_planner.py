@@ -68,6 +68,9 @@ CORRIDOR_STEP = 0.01  # m between the straight slide's checked poses
 PLANNERS = ("best-first", "rrt", "kpiece")
 HEURISTIC_WEIGHT = 3.0
 SEARCH_ANGLE_STRIDE = 2
+ERROR_PER_M = 0.25  # m of model error per m of push beyond the shortest (1 cm over a 4 cm push, README)
+SOFT_CLEARANCE = 0.04  # m: a state nearer than this costs up to SOFT_WEIGHT pushes more (linear)
+SOFT_WEIGHT = 1.0
 _OUT = 1e3  # m: where a rejected propagation lands (outside the bounds, so invalid)
 
 
@@ -107,6 +110,8 @@ class ObstaclePlanner:
         self.controls = list(local._all_edge_pushes)[::SEARCH_ANGLE_STRIDE]
         self.motions = self._motions()
         self.controls_distance = np.array([c.distance for c in self.controls])
+        # Each control's margin beyond the plan's: the model's error grows with the push's length.
+        self.extra = np.repeat(ERROR_PER_M * (np.asarray(PUSH_DISTANCES) - PUSH_DISTANCES[0]), len(self.controls))
         self.last_solution: list[int] = []  # the rest of the last search's controls
         self.last_margin = 0.0
         self.search_times: list[float] = []
@@ -172,7 +177,7 @@ class ObstaclePlanner:
         c = self.controls[k]
         return EdgePush(c.edge, c.place, c.angle, PUSH_DISTANCES[d])
 
-    def propagate(self, pose: np.ndarray, control: int, margin: float) -> np.ndarray | None:
+    def propagate(self, pose: np.ndarray, control: int, margin: float, first: bool = False) -> np.ndarray | None:
         """The object's pose (3,) after control `control` from `pose`, or None when the tip's path or the
         object half-way breaks the margins."""
         starts, dirs, dists = edge_pushes_to_world(self.shape, Pose.from_array(pose), [self.edge_push(control)],
@@ -183,7 +188,8 @@ class ObstaclePlanner:
         c, s = math.cos(pose[2]), math.sin(pose[2])
         final = np.array([pose[0] + c * dx - s * dy, pose[1] + s * dx + c * dy, pose[2] + dtheta])
         half = np.array([pose[0] + (c * dx - s * dy) / 2, pose[1] + (s * dx + c * dy) / 2, pose[2] + dtheta / 2])
-        if self.clearance(half)[0] < margin - 1e-9:
+        need = margin + (self.extra[int(control)] if first else 0.0)
+        if self.clearance(half)[0] < need - 1e-9 or self.clearance(final)[0] < need - 1e-9:
             return None
         return final
 
@@ -192,13 +198,19 @@ class ObstaclePlanner:
         the last does not reach the goal region."""
         poses = [pose]
         for control in controls:
-            nxt = self.propagate(poses[-1], control, margin)
+            nxt = self.propagate(poses[-1], control, margin, first=len(poses) == 1)
             if nxt is None or not self._valid(nxt, margin):
                 return None
             poses.append(nxt)
-        if pose_distance(poses[-1], goal.as_array(), self.shape.symmetry_order) > self.config.goal_region:
+        if pose_distance(poses[-1], goal.as_array(), self.shape.symmetry_order) > self.region(pose, goal):
             return None
         return poses
+
+    def region(self, pose: np.ndarray, goal: Pose) -> float:
+        """The search's goal region (pose distance, m): GOAL_REGION, or half the distance still to go when the
+        object is already nearer (the thesis planner found no push there), so a plan always makes progress."""
+        left = float(pose_distance(pose, goal.as_array(), self.shape.symmetry_order))
+        return min(self.config.goal_region, 0.5 * left)
 
     def _valid(self, pose: np.ndarray, margin: float) -> bool:
         (x0, x1), (y0, y1) = STATE_BOUNDS
@@ -262,7 +274,7 @@ class ObstaclePlanner:
             return self._best_first(pose, goal, margin, time_left)
         return self._ompl_search(pose, goal, margin, time_left)
 
-    def _children(self, pose: np.ndarray, margin: float):
+    def _children(self, pose: np.ndarray, margin: float, first: bool):
         """Every control's resulting pose from `pose` (K * D, 3) and whether it is allowed (tip path, half-way
         and final outline, bounds): the propagator and validity check for all controls at once."""
         starts, dirs, dists = edge_pushes_to_world(self.shape, Pose.from_array(pose), self.controls, self.tip_radius)
@@ -274,11 +286,14 @@ class ObstaclePlanner:
         ok = tip.copy()
         (x0, x1), (y0, y1) = STATE_BOUNDS
         ok &= (finals[:, 0] >= x0) & (finals[:, 0] <= x1) & (finals[:, 1] >= y0) & (finals[:, 1] <= y1)
+        need = margin + (self.extra if first else 0.0) - 1e-9 + np.zeros(len(finals))
+        clear = np.full(len(finals), np.inf)
         idx = np.flatnonzero(ok)
-        ok[idx] = self.clearance(finals[idx]) >= margin - 1e-9
+        clear[idx] = self.clearance(finals[idx])
+        ok[idx] = clear[idx] >= need[idx]
         idx = np.flatnonzero(ok)
-        ok[idx] = self.clearance(halves[idx]) >= margin - 1e-9
-        return finals, ok
+        ok[idx] = self.clearance(halves[idx]) >= need[idx]
+        return finals, ok, clear
 
     def _best_first(self, pose: Pose, goal: Pose, margin: float, time_left: float):
         """Weighted A* over push sequences: a push costs 1, the heuristic is HEURISTIC_WEIGHT times the pose
@@ -300,30 +315,34 @@ class ObstaclePlanner:
             return HEURISTIC_WEIGHT * pose_distance(poses, target, order) / PUSH_DISTANCES[-1]
 
         root = pose.as_array()
+        region = self.region(root, goal)
         nodes = [(root, -1, -1)]  # pose, parent index, control
         heap = [(float(h(root)), 0, 0)]
         seen = set(keys(root[None]))
         while heap and time.perf_counter() - t0 < time_left:
             _, depth, i = heapq.heappop(heap)
             here = nodes[i][0]
-            if pose_distance(here, target, order) <= self.config.goal_region:
+            if pose_distance(here, target, order) <= region:
                 controls, poses = [], []
                 while i > 0:
                     controls.append(nodes[i][2])
                     poses.append(nodes[i][0])
                     i = nodes[i][1]
                 return controls[::-1], [root] + poses[::-1]
-            finals, ok = self._children(here, margin)
+            finals, ok, clear = self._children(here, margin, first=i == 0)
             idx = np.flatnonzero(ok)
-            for k, kk, hk in zip(idx.tolist(), keys(finals[idx]), h(finals[idx]).tolist(), strict=True):
+            step = 1.0 + SOFT_WEIGHT * np.clip(1.0 - clear[idx] / SOFT_CLEARANCE, 0.0, 1.0)
+            for k, kk, hk, sk in zip(idx.tolist(), keys(finals[idx]), h(finals[idx]).tolist(), step.tolist(),
+                                     strict=True):
                 if kk in seen:
                     continue
                 seen.add(kk)
                 nodes.append((finals[k], i, k))
-                heapq.heappush(heap, (depth + 1 + hk, depth + 1, len(nodes) - 1))
+                heapq.heappush(heap, (depth + sk + hk, depth + sk, len(nodes) - 1))
         return None
 
     def _ompl_search(self, pose: Pose, goal: Pose, margin: float, time_left: float):
+        root = pose.as_array()
         space = ob.SE2StateSpace()
         bounds = ob.RealVectorBounds(2)
         (x0, x1), (y0, y1) = STATE_BOUNDS
@@ -345,7 +364,7 @@ class ObstaclePlanner:
 
         def propagate(start, control, duration, result) -> None:
             here = np.array([start.getX(), start.getY(), start.getYaw()])
-            nxt = self.propagate(here, int(control[0]), margin)
+            nxt = self.propagate(here, int(control[0]), margin, first=bool(np.allclose(here, root)))
             if nxt is None:
                 result.setX(_OUT)
                 result.setY(_OUT)
@@ -359,7 +378,7 @@ class ObstaclePlanner:
         setup.setStatePropagator(propagate)
         info.setPropagationStepSize(1.0)
         info.setMinMaxControlDuration(1, 1)
-        target, order, region = goal.as_array(), self.shape.symmetry_order, self.config.goal_region
+        target, order, region = goal.as_array(), self.shape.symmetry_order, self.region(pose.as_array(), goal)
 
         class Region(ob.GoalRegion):
             def __init__(self, si):
@@ -386,7 +405,7 @@ class ObstaclePlanner:
         controls = [int(path.getControl(i)[0]) for i in range(path.getControlCount())]
         poses = [np.array([pose.x, pose.y, pose.theta])]
         for control in controls:  # the poses again, in the object's own heading (not wrapped)
-            poses.append(self.propagate(poses[-1], control, margin))
+            poses.append(self.propagate(poses[-1], control, margin, first=len(poses) == 1))
             if poses[-1] is None:
                 return None
         return controls, poses
