@@ -1,37 +1,45 @@
-"""Planning pushes among obstacles: a kinodynamic search on OMPL's control layer with the push model as
-the propagator, and the thesis planner for the last stretch.
+"""Planning pushes among obstacles: a search over push sequences with the push model as the propagator
+(a weighted A* of our own by default; OMPL's control RRT or KPIECE1 on request), and the thesis planner for
+the last stretch.
 
 Each plan (`ObstaclePlanner.plan`, world frame, m, rad):
 
-1. The margin (`margin`): the object's outline is kept this far from every obstacle,
-   m = min(MARGIN_MAX, MODEL_ERROR + sqrt(sd_x^2 + sd_y^2) + R sd_theta), sd the belief's pose spread (the
-   tracker's measured error, TRACKER_SPREAD, without a filter) and R the outline's largest radius; the
-   model error is what one push's prediction errs by sideways in the MuJoCo world (about 1 cm over a
-   4 cm push, README; half of it here, as the plan is re-made after every push). Where the believed pose
-   is already nearer than m (the object starts 1.5 cm from a wall), the margin for this plan is that
-   clearance: no state may come nearer than the object is now.
+1. The margin rule (`margin`): every planned state keeps the object's outline at least
+   m = min(MARGIN_MAX, MODEL_ERROR + sqrt(sd_x^2 + sd_y^2) + R sd_theta) from every obstacle, sd the
+   belief's pose spread (the tracker's measured error, TRACKER_SPREAD, without a filter) and R the
+   outline's largest radius; MODEL_ERROR is half of what one 4 cm push's prediction errs by in the MuJoCo
+   world (about 1 cm, README), as the plan is re-made after every push. The push about to be made (the
+   first of the plan, executed before the next look) keeps ERROR_PER_M per m of its length beyond the
+   shortest push more: its half-way and final outline keep m + ERROR_PER_M (d - 2 cm), so long pushes stay
+   away from obstacles and short ones go through narrow places. Where the believed pose is already
+   nearer than m (the object starts 1.5 cm from a wall), m is that clearance: no state may come nearer
+   than the object is now. Every push's tip path, from where it descends DESCENT_BACK behind its start
+   to its end, keeps TIP_MARGIN (the tip's path is in the world frame: it does not depend on the belief).
 2. When the object's outline, slid straight from the believed pose to the goal (heading turned evenly),
-   stays clear by the margin, the thesis planner (`Planner`) picks the push, with every candidate whose tip
-   path comes within TIP_MARGIN of an obstacle, or whose predicted outcome comes nearer than the margin
-   (or the sample's own start clearance) for more than OUTCOME_SLACK of the samples, rejected.
+   keeps the margin, the thesis planner (`Planner`) picks the push, with every candidate whose tip path
+   breaks TIP_MARGIN, or whose predicted outcome comes nearer than the margin (or the sample's own start
+   clearance) for more than OUTCOME_SLACK of the samples, rejected.
 3. Otherwise a search: states are SE(2) poses of the object inside STATE_BOUNDS (where the scanner sees
-   the whole object); a control is (a candidate contact and angle of `Planner`'s whole-outline set, the
-   distance after contact of PUSH_DISTANCES); the propagator runs one push of the batched push model with the
-   prior's mean parameters and rejects it (an out-of-bounds state) when the tip's whole path, from where
-   it descends DESCENT_BACK behind the start to the push's end, comes within TIP_MARGIN of an obstacle,
-   or when the object's outline half-way comes nearer than the margin; a state is valid when its outline
-   keeps the margin. The goal region: pose distance (4.3.2, modulo the symmetry) below GOAL_REGION, from
-   where step 2 takes over. The planner is OMPL's control RRT (`oc.RRT`, goal bias 0.05); KPIECE1 on the
-   position projection is there to ask for. Distances come from PUSH_DISTANCES, and every control's motion
-   is computed once, in one batched rollout (`_motions`). SST, which the issue names, has no constructor in the OMPL
-   2.0 Python bindings installed here (nor PDST). The search runs until `search_time` has found at least
-   one solution and keeps the one with the fewest pushes, or gives up at `time_limit`: `NoPlan`.
+   the whole object); a control is (a candidate contact and angle of `Planner`'s whole-outline set, every
+   SEARCH_ANGLE_STRIDE-th, the distance after contact of PUSH_DISTANCES); one push moves the object by the
+   batched push model's motion with the prior's mean parameters (computed once for every control,
+   `_motions`); it is rejected when it breaks a margin of step 1 at its half-way or final pose or its tip
+   path. The goal region: pose distance (4.3.2, modulo the symmetry) below GOAL_REGION (or half the
+   distance left, when nearer), from where step 2 takes over. The default search ("best-first") is a
+   weighted A* on a grid of poses (1 cm, 1 cm, 10 deg): a push costs 1, plus up to SOFT_WEIGHT more as its
+   end comes nearer than SOFT_CLEARANCE to an obstacle (paths keep wide where there is room), and the
+   heuristic is HEURISTIC_WEIGHT times the pose distance left over the longest push. "rrt" (`oc.RRT`,
+   goal bias 0.05) and "kpiece" (`oc.KPIECE1`) run the same propagator and checks on OMPL's control
+   layer, keeping the fewest-push solution found in `search_time`. SST and PDST, which the issue names,
+   have no constructor in the OMPL 2.0 Python bindings installed here. Nothing found within `time_limit`
+   (s): `NoPlan`, which the loop reports as the fault "no plan" and stops.
 4. Reuse: the rest of the last solution is propagated again from the new believed pose; when every state
    stays valid and it still ends in the goal region, it is the plan (no search).
 
-The loop executes the first push of the plan and plans again after the next look. OMPL draws from its
-process-wide generator (seeded once, `SEARCH_SEED`), so a search repeats exactly in a fresh process
-(a demo), not across a campaign worker's sequence of trials.
+The loop executes the first push of the plan and plans again after the next look. The best-first search
+is deterministic (the same pose, the same plan) unless it runs out of time; OMPL draws from its
+process-wide generator (seeded once, `SEARCH_SEED`), so an OMPL search repeats exactly in a fresh
+process (a demo), not across a campaign worker's sequence of trials.
 """
 
 from __future__ import annotations
@@ -76,8 +84,9 @@ _OUT = 1e3  # m: where a rejected propagation lands (outside the bounds, so inva
 
 @dataclass(frozen=True)
 class ObstaclePlannerConfig:
-    """search_time: s of search after which the shortest solution found is taken; time_limit: s after which
-    "no plan" is declared; planner: "rrt" | "kpiece"."""
+    """search_time: s of (OMPL) search after which the shortest solution found is taken; time_limit: s after
+    which "no plan" is declared; planner: "best-first" | "rrt" | "kpiece" (module docstring, step 3);
+    goal_region: pose distance (m) at which the search hands over to the thesis planner; margin_max (m)."""
 
     search_time: float = 0.5
     time_limit: float = 5.0
