@@ -79,7 +79,11 @@ def main() -> None:
     p.add_argument("--scene", action="append", default=[], metavar="NAME=FILE.json[@X,Y,DEG]")
     p.add_argument("--out", default=None)
     p.add_argument("--stores", default=None, help="keep each task's store (NAME.sqlite) in this folder")
+    p.add_argument("--table", default=None, metavar="OUT.json", help="only print the table of an --out file")
     args = p.parse_args()
+    if args.table:
+        print(markdown(json.loads(Path(args.table).read_text())))
+        return
     jobs = [(name, task_config(name, args.trials)) for name in args.tasks.split(",") if name]
     for item in args.scene:
         name, _, rest = item.partition("=")
@@ -100,8 +104,26 @@ def main() -> None:
             out[name] = summarise(store.trials())
             store.close()
             print(name, json.dumps(out[name]), flush=True)
+    print(markdown(out))
     if args.out:
         Path(args.out).write_text(json.dumps(out, indent=1))
+
+
+def markdown(out: dict) -> str:
+    """The figures as the docs' table (docs/obstacles.md)."""
+    rows = ["| task | trials | truly within 0.03 | contact-free trials | contact events (object, pusher) | peak force "
+            "max / median (N) | pushes (mean) | plan s median / p95 / max | faults |",
+            "|---|---|---|---|---|---|---|---|---|"]
+    for name, r in out.items():
+        bodies = r["contact_bodies"]
+        tip = sum(v for k, v in bodies.items() if k != "box")
+        plan = (f"{r['plan_s_median']:.2f} / {r['plan_s_p95']:.2f} / {r['plan_s_max']:.2f}"
+                if r["plan_s_median"] is not None else "-")
+        faults = ", ".join(f"{k} {v}" for k, v in r["faults"].items()) or "-"
+        rows.append(f"| {name} | {r['trials']} | {r['truly_within_0.03']:.0%} | {r['contact_free']:.0%} | "
+                    f"{r['contact_events']} ({bodies.get('box', 0)}, {tip}) | {r['peak_force_max_N']:.1f} / "
+                    f"{r['peak_force_median_N']:.1f} | {r['pushes_mean']:.1f} | {plan} | {faults} |")
+    return "\n".join(rows)
 
 
 if __name__ == "__main__":
