@@ -1,9 +1,10 @@
 """Every contact of the object or a pusher (the tip, any Panda link) with an obstacle, as events.
 
-An event is one pair (obstacle geom, other body) in contact over consecutive physics steps: its start and
-end time (s, simulated), the bodies' names, where it began (world x, y in m, the first contact point) and
-the peak normal force (N, summed over the pair's contact points in a step). The monitor runs after
-every step (`Sim.after_step`) and looks only at the active contacts
+An event is one pair (obstacle geom, other body) in contact over physics steps with no gap longer than
+REJOIN (s) between them (a corner sliding along a wall chatters, touching and leaving every few steps:
+one event, not dozens): its start and end time (s, simulated), the bodies' names, where it began (world
+x, y in m, the first contact point) and the peak normal force (N, summed over the pair's contact points
+in a step). The monitor runs after every step (`Sim.after_step`) and looks only at the active contacts
 that involve an obstacle geom, so it costs little when nothing touches.
 """
 
@@ -13,6 +14,8 @@ from dataclasses import asdict, dataclass
 
 import mujoco
 import numpy as np
+
+REJOIN = 0.05  # s: a pair touching again within this is the same contact event
 
 
 @dataclass
@@ -68,7 +71,7 @@ class ObstacleContactMonitor:
                 self._open[key] = event
                 self.events.append(event)
             event.end_time, event.peak_force = t, max(event.peak_force, force)
-        for key in [k for k in self._open if k not in now]:
+        for key in [k for k in self._open if k not in now and t - self._open[k].end_time > REJOIN]:
             del self._open[key]
 
     def summary(self) -> list[dict]:
