@@ -9,12 +9,12 @@ Each plan (`ObstaclePlanner.plan`, world frame, m, rad):
    belief's pose spread (the tracker's measured error, TRACKER_SPREAD, without a filter) and R the
    outline's largest radius; MODEL_ERROR is half of what one 4 cm push's prediction errs by in the MuJoCo
    world (about 1 cm, README), as the plan is re-made after every push. The push about to be made (the
-   first of the plan, executed before the next look) keeps ERROR_PER_M per m of its length beyond the
-   shortest push more: its half-way and final outline keep m + ERROR_PER_M (d - 2 cm), so long pushes stay
-   away from obstacles and short ones go through narrow places. Where the believed pose is already
-   nearer than m (the object starts 1.5 cm from a wall), m is that clearance: no state may come nearer
-   than the object is now. Every push's tip path, from where it descends DESCENT_BACK behind its start
-   to its end, keeps TIP_MARGIN (the tip's path is in the world frame: it does not depend on the belief).
+   first of the plan, executed before the next look) keeps ERROR_PER_M per m of its length beyond
+   FULL_PUSH more (an 8 cm push's prediction erred by 3-5 cm in the trials): its half-way and final
+   outline keep m + ERROR_PER_M max(d - 4 cm, 0), so long pushes stay away from obstacles. Where the
+   believed pose is already nearer than m (the object starts 1.5 cm from a wall), m is that clearance:
+   no state may come nearer than the object is now. Every push's tip path, from where it descends
+   DESCENT_BACK behind its start to its end, keeps TIP_MARGIN (a world-frame path: no belief in it).
 2. When the object's outline, slid straight from the believed pose to the goal (heading turned evenly),
    keeps the margin, the thesis planner (`Planner`) picks the push, with every candidate whose tip path
    breaks TIP_MARGIN, or whose predicted outcome comes nearer than the margin (or the sample's own start
@@ -76,7 +76,8 @@ CORRIDOR_STEP = 0.01  # m between the straight slide's checked poses
 PLANNERS = ("best-first", "rrt", "kpiece")
 HEURISTIC_WEIGHT = 3.0
 SEARCH_ANGLE_STRIDE = 2
-ERROR_PER_M = 0.25  # m of model error per m of push beyond the shortest (1 cm over a 4 cm push, README)
+ERROR_PER_M = 0.5  # m of model error per m of push beyond FULL_PUSH (8 cm pushes erred by 3-5 cm, measured)
+FULL_PUSH = 0.04  # m after contact: the thesis's push, whose error MODEL_ERROR covers
 SOFT_CLEARANCE = 0.04  # m: a state nearer than this costs up to SOFT_WEIGHT pushes more (linear)
 SOFT_WEIGHT = 1.0
 _OUT = 1e3  # m: where a rejected propagation lands (outside the bounds, so invalid)
@@ -120,7 +121,8 @@ class ObstaclePlanner:
         self.motions = self._motions()
         self.controls_distance = np.array([c.distance for c in self.controls])
         # Each control's margin beyond the plan's: the model's error grows with the push's length.
-        self.extra = np.repeat(ERROR_PER_M * (np.asarray(PUSH_DISTANCES) - PUSH_DISTANCES[0]), len(self.controls))
+        beyond = np.maximum(np.asarray(PUSH_DISTANCES) - FULL_PUSH, 0.0)
+        self.extra = np.repeat(ERROR_PER_M * beyond, len(self.controls))
         self.last_solution: list[int] = []  # the rest of the last search's controls
         self.last_margin = 0.0
         self.search_times: list[float] = []
