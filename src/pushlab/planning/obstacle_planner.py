@@ -17,8 +17,9 @@ Each plan (`ObstaclePlanner.plan`, world frame, m, rad):
    DESCENT_BACK behind its start to its end, keeps TIP_MARGIN (a world-frame path: no belief in it).
 2. When the object's outline, slid straight from the believed pose to the goal (heading turned evenly),
    keeps the margin, the thesis planner (`Planner`) picks the push, with every candidate whose tip path
-   breaks TIP_MARGIN, or whose predicted outcome comes nearer than the margin (or the sample's own start
-   clearance) for more than OUTCOME_SLACK of the samples, rejected.
+   breaks TIP_MARGIN, or whose predicted outcome comes nearer than the margin (or, for a sample already
+   nearer, than its own clearance plus RECOVER: the object is steered back out, not let drift in by each
+   push's error) for more than OUTCOME_SLACK of the samples, rejected.
 3. Otherwise a search: states are SE(2) poses of the object inside STATE_BOUNDS (where the scanner sees
    the whole object); a control is (a candidate contact and angle of `Planner`'s whole-outline set, every
    SEARCH_ANGLE_STRIDE-th, the distance after contact of PUSH_DISTANCES); one push moves the object by the
@@ -69,6 +70,7 @@ MODEL_ERROR = 0.005  # m
 TRACKER_SPREAD = (0.015, math.radians(2.4))  # m, rad: the tracker's measured error (perception/tracker.py)
 TIP_MARGIN = 0.005  # m: the tip's path clears obstacles by this (start noise 2 mm, and a little)
 OUTCOME_SLACK = 0.1  # share of samples whose predicted outcome may break the margin
+RECOVER = 0.003  # m: a sample nearer than the margin must end this much farther out (or at the margin)
 GOAL_REGION = 0.05  # pose distance (m, 4.3.2) at which the search hands over to the thesis planner
 STATE_BOUNDS = ((-0.06, 0.32), (-0.19, 0.19))  # m, world x and y of the object's origin
 PUSH_DISTANCES = (0.02, 0.04, 0.06, 0.08)  # m after contact
@@ -165,7 +167,7 @@ class ObstaclePlanner:
         starts, dirs, dists = edge_pushes_to_world(self.shape, pose, cands, self.tip_radius)
         tip = self.tip_clear(starts, dirs, dists)
         n_c, n_s = finals.shape[:2]
-        need = np.minimum(self.last_margin, self.clearance(samples.poses))  # (S,)
+        need = np.minimum(self.last_margin, self.clearance(samples.poses) + RECOVER)  # (S,)
         ok = self.clearance(finals.reshape(-1, 3)).reshape(n_c, n_s) >= need[None] - 1e-9
         return tip & (ok.mean(axis=1) >= 1.0 - OUTCOME_SLACK)
 
