@@ -1,11 +1,11 @@
 """The obstacle planner's searches compared (docs/obstacles.md): for the presets whose first plan is a search
 (around, gap; wall and corner start with a clear straight slide, which the thesis planner takes) and N
 starts drawn as the trials draw them (belief-free margin, the tracker's spread), the first plan of each
-search ("best-first", OMPL's "rrt" and "kpiece"): found or not, plan time (s) and pushes planned.
+search ("best-first", OMPL's "rrt" and "kpiece"): found or not, plan time (s of CPU, one core) and pushes planned.
 
     nice -n 10 .venv/bin/python benchmarks/obstacle_planners.py --starts 5 [--out planners.json]
 
-One process, one core; the machine's load is printed (the times are wall clock).
+One process, one core; the machine's load is printed.
 """
 
 from __future__ import annotations
@@ -34,12 +34,12 @@ def first_plan(task: str, planner: str, start: Pose) -> dict:
     local = Planner(BOX, ParamPrior.for_shape(BOX), PlannerConfig(model="limit-surface"),
                     rng=np.random.default_rng(0), model=get_model("limit-surface"))
     search = ObstaclePlanner(local, preset.layout, ObstaclePlannerConfig(planner=planner))
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     try:
         plan = search.plan(start, Pose(*preset.goal))
     except NoPlan:
-        return {"found": False, "plan_s": time.perf_counter() - t0, "pushes": None}
-    return {"found": True, "plan_s": time.perf_counter() - t0, "pushes": len(plan.path) - 1}
+        return {"found": False, "plan_s": time.process_time() - t0, "pushes": None}
+    return {"found": True, "plan_s": time.process_time() - t0, "pushes": len(plan.path) - 1}
 
 
 def main() -> None:

@@ -7,13 +7,15 @@ for pushes to goal, and any scene files given (a layout not tuned on).
 
 Per task: truly within 0.03 (share of trials), contact-free (no contact of object or pusher with an obstacle),
 contact events and their peak force (N), pushes (mean; of the trials that reached), faults, and the planning
-time per push (median, p95; s). Stores go to a temporary folder; the JSON is printed and written to --out.
+time per push (median, p95, max; s of the worker's CPU, one core, and wall clock, which a busy machine
+stretches). Stores go to a temporary folder; the JSON is printed and written to --out.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import tempfile
 from pathlib import Path
 
@@ -43,6 +45,7 @@ def summarise(trials: list[dict]) -> dict:
     contacts = [r.get("obstacle_contacts", 0) for r in recs]
     forces = [c["peak_force"] for r in recs for c in r.get("contacts", [])]
     times = [p["plan_s"] for r in recs for p in r["pushes"]]
+    cpu = [p["plan_cpu_s"] for r in recs for p in r["pushes"]]
     reached = [len(r["pushes"]) for r in recs if r["reached"]]
     faults = _count(r["fault"].split(":")[0] for r in recs if r["fault"])
     return {
@@ -59,6 +62,9 @@ def summarise(trials: list[dict]) -> dict:
         "plan_s_median": float(np.median(times)) if times else None,
         "plan_s_p95": float(np.percentile(times, 95)) if times else None,
         "plan_s_max": float(max(times)) if times else None,
+        "plan_cpu_s_median": float(np.median(cpu)) if cpu else None,
+        "plan_cpu_s_p95": float(np.percentile(cpu, 95)) if cpu else None,
+        "plan_cpu_s_max": float(max(cpu)) if cpu else None,
         "final_true_distances": [round(r["final_true_distance"], 4) for r in recs],
         "faults": faults,
     }
@@ -94,6 +100,7 @@ def main() -> None:
             g = (x, y, float(np.radians(deg)))
         jobs.append((name, task_config(name, args.trials, path, g)))
     out = {}
+    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores", flush=True)
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(args.stores or tmp)
         folder.mkdir(parents=True, exist_ok=True)
@@ -112,13 +119,13 @@ def main() -> None:
 def markdown(out: dict) -> str:
     """The figures as the docs' table (docs/obstacles.md)."""
     rows = ["| task | trials | truly within 0.03 | contact-free trials | contact events (object, pusher) | peak force "
-            "max / median (N) | pushes (mean) | plan s median / p95 / max | faults |",
-            "|---|---|---|---|---|---|---|---|---|"]
+            "max / median (N) | pushes (mean) | plan CPU s median / p95 / max | plan wall s median / p95 | faults |",
+            "|---|---|---|---|---|---|---|---|---|---|"]
     for name, r in out.items():
         bodies = r["contact_bodies"]
         tip = sum(v for k, v in bodies.items() if k != "box")
-        plan = (f"{r['plan_s_median']:.2f} / {r['plan_s_p95']:.2f} / {r['plan_s_max']:.2f}"
-                if r["plan_s_median"] is not None else "-")
+        plan = (f"{r['plan_cpu_s_median']:.2f} / {r['plan_cpu_s_p95']:.2f} / {r['plan_cpu_s_max']:.2f} | "
+                f"{r['plan_s_median']:.2f} / {r['plan_s_p95']:.2f}" if r["plan_s_median"] is not None else "- | -")
         faults = ", ".join(f"{k} {v}" for k, v in r["faults"].items()) or "-"
         rows.append(f"| {name} | {r['trials']} | {r['truly_within_0.03']:.0%} | {r['contact_free']:.0%} | "
                     f"{r['contact_events']} ({bodies.get('box', 0)}, {tip}) | {r['peak_force_max_N']:.1f} / "

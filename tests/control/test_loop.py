@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 
-from pushlab.control.stop_and_look import GOAL, run_experiment
+from pushlab.control.stop_and_look import GOAL, run_experiment, without_timings
 from pushlab.geometry import Polygon, Pose
 from pushlab.params import ParamPrior
 from pushlab.planning.planner import Planner, PlannerConfig
@@ -28,7 +28,9 @@ def test_default_planner_reaches_the_goal_in_19_of_20_noisy_trials():
 
 
 def test_same_seed_same_experiment():
-    assert _trial(5).to_dict() == _trial(5).to_dict()
+    a, b = _trial(5).to_dict(), _trial(5).to_dict()
+    assert without_timings(a) == without_timings(b)
+    assert all(p["plan_cpu_s"] > 0.0 for p in a["pushes"])
 
 
 class _FaultyWorld(ModelWorld):

@@ -13,11 +13,13 @@ def run_cli(*argv: str) -> int:
 
 
 def stored_records(path) -> dict:
-    """Every stored trial's record, by (cell hash, trial index)."""
+    """Every stored trial's record without its planning times (what the same seed repeats), by (cell hash,
+    trial index)."""
+    from pushlab.control.stop_and_look import without_timings
     from pushlab.experiments.store import ResultStore
 
     store = ResultStore.open(path)
     try:
-        return {(t["cell_hash"], t["trial_index"]): t["record"] for t in store.trials()}
+        return {(t["cell_hash"], t["trial_index"]): without_timings(t["record"]) for t in store.trials()}
     finally:
         store.close()

@@ -9,6 +9,7 @@ import time
 import pytest
 from helpers import FAST, run_cli, stored_records
 
+from pushlab.control.stop_and_look import without_timings
 from pushlab.experiments import runner
 from pushlab.experiments.config import CampaignConfig
 from pushlab.experiments.runner import run_campaign
@@ -61,7 +62,8 @@ def test_sigkill_then_resume_holds_every_trial_exactly_once(tmp_path):
     stored = {(t["cell_hash"], t["trial_index"]): t for t in store.trials()}
     store.close()
     cell, index = cfg.trials_list()[-1]
-    assert stored[(cell.hash, index)]["record"] == run_trial(cell.to_dict(), index)["record"]
+    again = run_trial(cell.to_dict(), index)["record"]
+    assert without_timings(stored[(cell.hash, index)]["record"]) == without_timings(again)
 
 
 def test_existing_out_is_refused_and_untouched(tmp_path, capsys):

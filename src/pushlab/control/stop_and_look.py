@@ -72,8 +72,9 @@ class PushRecord:
     expected_cost: float
     fault: str | None = None
     belief: dict | None = None  # the posterior after the push (ParticleFilter.summary), None without a filter
-    plan_s: float = 0.0  # s the planner took for this push
+    plan_s: float = 0.0  # s the planner took for this push (wall clock)
     path: list | None = None  # the planned object poses from `before` on, when the planner plans ahead
+    plan_cpu_s: float = 0.0  # s of this process's CPU time the planner took (one core: the loop is single-threaded)
 
 
 @dataclass
@@ -93,6 +94,14 @@ class ExperimentRecord:
 
     def to_dict(self) -> dict:
         return asdict(self)
+
+
+TIMINGS = ("plan_s", "plan_cpu_s")  # a push's planning times: the machine's, not the experiment's numbers
+
+
+def without_timings(record: dict) -> dict:
+    """An experiment record (`ExperimentRecord.to_dict`) without its pushes' TIMINGS: what the same seed repeats."""
+    return {**record, "pushes": [{k: v for k, v in p.items() if k not in TIMINGS} for p in record["pushes"]]}
 
 
 def _pose_list(p: Pose) -> list:
@@ -137,13 +146,13 @@ def run_experiment(world: World, planner: PushPlanner, goal: Pose = GOAL, *, mea
     order = world.shape.symmetry_order
     while not _arrived(q, goal, tolerance, estimator, order) and len(records) < max_pushes:
         true_before = world.true_pose()
-        t_plan = time.perf_counter()
+        t_plan, cpu_plan = time.perf_counter(), time.process_time()
         try:
             plan = planner.plan(q, goal, estimator)
         except NoPlan as exc:
             fault = f"no plan: {exc}"
             break
-        t_plan = time.perf_counter() - t_plan
+        t_plan, cpu_plan = time.perf_counter() - t_plan, time.process_time() - cpu_plan
         _, states = predict(state_model, world.shape, q, plan.push, mean_params, tip_radius)
         fault = world.execute(plan.push)
         perceived = world.observe() if fault is None else q
@@ -156,7 +165,7 @@ def run_experiment(world: World, planner: PushPlanner, goal: Pose = GOAL, *, mea
             belief = estimator.summary()
         record = PushRecord(_pose_list(q), _pose_list(true_before), plan.push.to_dict(), _pose_list(plan.predicted),
                             _pose_list(perceived), _pose_list(world.true_pose()), states, plan.expected_cost, fault,
-                            belief, t_plan, plan.path)
+                            belief, t_plan, plan.path, cpu_plan)
         records.append(record)
         if on_push is not None:
             on_push(len(records), record)

@@ -17,9 +17,8 @@ Each plan (`ObstaclePlanner.plan`, world frame, m, rad):
    DESCENT_BACK behind its start to its end, keeps TIP_MARGIN (a world-frame path: no belief in it).
 2. When the object's outline, slid straight from the believed pose to the goal (heading turned evenly),
    keeps the margin, the thesis planner (`Planner`) picks the push, with every candidate whose tip path
-   breaks TIP_MARGIN, or whose predicted outcome comes nearer than the margin (or, for a sample already
-   nearer, than its own clearance plus RECOVER: the object is steered back out, not let drift in by each
-   push's error) for more than OUTCOME_SLACK of the samples, rejected.
+   breaks TIP_MARGIN, or whose predicted outcome comes nearer than the margin (or the sample's own start
+   clearance) for more than OUTCOME_SLACK of the samples, rejected.
 3. Otherwise a search: states are SE(2) poses of the object inside STATE_BOUNDS (where the scanner sees
    the whole object); a control is (a candidate contact and angle of `Planner`'s whole-outline set, every
    SEARCH_ANGLE_STRIDE-th, the distance after contact of PUSH_DISTANCES); one push moves the object by the
@@ -70,7 +69,6 @@ MODEL_ERROR = 0.005  # m
 TRACKER_SPREAD = (0.015, math.radians(2.4))  # m, rad: the tracker's measured error (perception/tracker.py)
 TIP_MARGIN = 0.005  # m: the tip's path clears obstacles by this (start noise 2 mm, and a little)
 OUTCOME_SLACK = 0.1  # share of samples whose predicted outcome may break the margin
-RECOVER = 0.003  # m: a sample nearer than the margin must end this much farther out (or at the margin)
 GOAL_REGION = 0.05  # pose distance (m, 4.3.2) at which the search hands over to the thesis planner
 STATE_BOUNDS = ((-0.06, 0.32), (-0.19, 0.19))  # m, world x and y of the object's origin
 PUSH_DISTANCES = (0.02, 0.04, 0.06, 0.08)  # m after contact
@@ -88,7 +86,8 @@ _OUT = 1e3  # m: where a rejected propagation lands (outside the bounds, so inva
 @dataclass(frozen=True)
 class ObstaclePlannerConfig:
     """search_time: s of (OMPL) search after which the shortest solution found is taken; time_limit: s after
-    which "no plan" is declared; planner: "best-first" | "rrt" | "kpiece" (module docstring, step 3);
+    which "no plan" is declared (the best-first search counts this process's CPU time, so a busy machine
+    does not shorten it; OMPL counts wall time); planner: "best-first" | "rrt" | "kpiece" (module docstring, step 3);
     goal_region: pose distance (m) at which the search hands over to the thesis planner; margin_max (m)."""
 
     search_time: float = 0.5
@@ -127,7 +126,6 @@ class ObstaclePlanner:
         self.extra = np.repeat(ERROR_PER_M * beyond, len(self.controls))
         self.last_solution: list[int] = []  # the rest of the last search's controls
         self.last_margin = 0.0
-        self.search_times: list[float] = []
         local.outcome_filter = self._outcomes_ok
 
     # -- the margin and the checks ---------------------------------------------------------------------
@@ -167,7 +165,7 @@ class ObstaclePlanner:
         starts, dirs, dists = edge_pushes_to_world(self.shape, pose, cands, self.tip_radius)
         tip = self.tip_clear(starts, dirs, dists)
         n_c, n_s = finals.shape[:2]
-        need = np.minimum(self.last_margin, self.clearance(samples.poses) + RECOVER)  # (S,)
+        need = np.minimum(self.last_margin, self.clearance(samples.poses))  # (S,)
         ok = self.clearance(finals.reshape(-1, 3)).reshape(n_c, n_s) >= need[None] - 1e-9
         return tip & (ok.mean(axis=1) >= 1.0 - OUTCOME_SLACK)
 
@@ -234,7 +232,6 @@ class ObstaclePlanner:
     # -- the planner interface -------------------------------------------------------------------------
     def plan(self, pose: Pose, goal: Pose, belief=None) -> Plan:
         """The next push from the believed `pose` toward `goal` (module docstring); raises NoPlan."""
-        t0 = time.perf_counter()
         margin = self.margin(pose, belief)
         self.last_margin = margin
         if self.corridor_clear(pose, goal, margin):
@@ -242,7 +239,6 @@ class ObstaclePlanner:
                 plan = self.local.plan(pose, goal, belief)
                 plan.path = [pose.as_array().tolist(), plan.predicted.as_array().tolist()]
                 self.last_solution = []
-                self.search_times.append(time.perf_counter() - t0)
                 return plan
             except NoPlan:
                 pass  # every straight-ahead push breaks a margin: search instead
@@ -253,7 +249,6 @@ class ObstaclePlanner:
         self.last_solution = controls[1:]
         edge_push = self.edge_push(controls[0])
         push = edge_push.to_world(self.shape, pose, self.tip_radius)
-        self.search_times.append(time.perf_counter() - t0)
         cost = float(pose_distance(path[-1], goal.as_array(), self.shape.symmetry_order))
         return Plan(push, edge_push, cost, Pose.from_array(path[1]), candidates=len(self.controls),
                     path=[np.asarray(p).tolist() for p in path])
@@ -266,11 +261,11 @@ class ObstaclePlanner:
     # -- the search ------------------------------------------------------------------------------------
     def _search(self, pose: Pose, goal: Pose, margin: float):
         """The shortest solution (controls, poses) found within the search time, else NoPlan."""
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         best = None
         while True:
-            left = self.config.time_limit - (time.perf_counter() - t0)
-            if left <= 0.0 or (best is not None and time.perf_counter() - t0 >= self.config.search_time):
+            left = self.config.time_limit - (time.process_time() - t0)
+            if left <= 0.0 or (best is not None and time.process_time() - t0 >= self.config.search_time):
                 break
             found = self._one_search(pose, goal, margin, left)
             if found is not None and (best is None or len(found[0]) < len(best[0])):
@@ -314,7 +309,7 @@ class ObstaclePlanner:
         are expanded once. (controls, poses) of the first sequence into the goal region, or None."""
         import heapq
 
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         order, target = self.shape.symmetry_order, goal.as_array()
         period = 2 * math.pi / order if order < 1000 else 2 * math.pi
 
@@ -332,7 +327,7 @@ class ObstaclePlanner:
         nodes = [(root, -1, -1)]  # pose, parent index, control
         heap = [(float(h(root)), 0, 0)]
         seen = set(keys(root[None]))
-        while heap and time.perf_counter() - t0 < time_left:
+        while heap and time.process_time() - t0 < time_left:
             _, depth, i = heapq.heappop(heap)
             here = nodes[i][0]
             if pose_distance(here, target, order) <= region:
