@@ -16,10 +16,9 @@ Each plan (`ObstaclePlanner.plan`, world frame, m, rad):
    no state may come nearer than the object is now. Every push's tip path, from where it descends
    DESCENT_BACK behind its start to its end, keeps TIP_MARGIN (a world-frame path: no belief in it).
 2. When the object's outline, slid straight from the believed pose to the goal (heading turned evenly),
-   keeps SOFT_CLEARANCE (or, within the goal region, the margin), the thesis planner (`Planner`) picks the
-   push, with every candidate whose tip path breaks TIP_MARGIN, or whose predicted outcome comes nearer
-   than the margin (or the sample's own start clearance) for more than OUTCOME_SLACK of the samples,
-   rejected. Farther from the goal and nearer an obstacle, the search (step 3) plans, keeping wide of it.
+   keeps the margin, the thesis planner (`Planner`) picks the push, with every candidate whose tip path
+   breaks TIP_MARGIN, or whose predicted outcome comes nearer than the margin (or the sample's own start
+   clearance) for more than OUTCOME_SLACK of the samples, rejected.
 3. Otherwise a search: states are SE(2) poses of the object inside STATE_BOUNDS (where the scanner sees
    the whole object); a control is (a candidate contact and angle of `Planner`'s whole-outline set, every
    SEARCH_ANGLE_STRIDE-th, the distance after contact of PUSH_DISTANCES); one push moves the object by the
@@ -235,8 +234,7 @@ class ObstaclePlanner:
         """The next push from the believed `pose` toward `goal` (module docstring); raises NoPlan."""
         margin = self.margin(pose, belief)
         self.last_margin = margin
-        near = pose_distance(pose.as_array(), goal.as_array(), self.shape.symmetry_order) <= self.config.goal_region
-        if near and self.corridor_clear(pose, goal, margin) or self.corridor_clear(pose, goal, SOFT_CLEARANCE):
+        if self.corridor_clear(pose, goal, margin):
             try:
                 plan = self.local.plan(pose, goal, belief)
                 plan.path = [pose.as_array().tolist(), plan.predicted.as_array().tolist()]
