@@ -9,7 +9,7 @@ that made it. The demo figure adds top views of the MuJoCo table and one panel p
 belief filter each panel also draws the posterior after the push (mean outline dash-dotted purple,
 its 2-sd position ellipse shaded). Among obstacles (the record's "obstacles", a scene file's object) the
 obstacles are drawn filled slate blue, each push's planned path of object centres as a thin orange line,
-and every contact with an obstacle as a magenta star labelled with its peak force.
+and every contact with an obstacle as a magenta star, the strongest labelled with its peak force.
 """
 
 from __future__ import annotations
@@ -73,11 +73,15 @@ def _draw_obstacles(ax, record: dict) -> None:
     paths = [np.asarray(p["path"]) for p in record.get("pushes", []) if p.get("path")]
     for k, path in enumerate(paths):
         ax.plot(path[:, 0], path[:, 1], "-", color=PATH_COLOUR, linewidth=0.9, alpha=0.4 + 0.6 * (k == 0), zorder=2)
-    for c in record.get("contacts", []):
+    contacts = record.get("contacts", [])
+    for c in contacts:
         x, y = c.get("position", (np.nan, np.nan))
         ax.plot(x, y, "*", color=CONTACT_COLOUR, markersize=11, zorder=7)
-        ax.annotate(f"{c['body']} {c['peak_force']:.1f} N", (x, y), xytext=(4, 4), textcoords="offset points",
-                    fontsize=6, color=CONTACT_COLOUR, zorder=7)
+    if contacts:  # one label, the strongest (a wall grazed along its length has a row of stars)
+        c = max(contacts, key=lambda c: c["peak_force"])
+        ax.annotate(f"{c['body']} {c['peak_force']:.1f} N (peak of {len(contacts)})",
+                    c.get("position", (np.nan, np.nan)), xytext=(4, 4), textcoords="offset points", fontsize=6,
+                    color=CONTACT_COLOUR, zorder=7)
 
 
 def _outline(shape: Polygon, pose) -> np.ndarray:
