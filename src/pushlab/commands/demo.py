@@ -10,6 +10,7 @@ import numpy as np
 
 from pushlab import __version__
 from pushlab.commands.loop_args import add_loop_arguments
+from pushlab.commands.scene_args import add_scene_arguments, resolve_scene
 from pushlab.commands.shape_args import add_shape_arguments
 from pushlab.control.stop_and_look import PushRecord, pose_list, run_experiment
 from pushlab.errors import PushlabError
@@ -24,12 +25,15 @@ from pushlab.experiments.config import (
     planning_model,
 )
 from pushlab.experiments.log_figure import plot_demo
+from pushlab.experiments.obstacle_tasks import OBSTACLE_TASKS
 from pushlab.experiments.trial import start_pose
 from pushlab.geometry import Pose, pose_distance
 from pushlab.limits import MAX_THREADS
 from pushlab.models.fitted import read_fitted_for
+from pushlab.obstacles import check_layout
 from pushlab.outputs import UNITS, check_output_file, check_output_folder, staged_folder
 from pushlab.params import ParamPrior
+from pushlab.planning.obstacle_planner import ObstaclePlanner
 from pushlab.planning.planner import LOOKAHEADS, Planner, PlannerConfig
 from pushlab.planning.planner import METHODS as PLANNER_METHODS
 from pushlab.planning.prior import planning_prior_and_model
@@ -69,6 +73,9 @@ def add_arguments(p) -> None:
                    help="greedy: one push ahead (default); two: two-push sequences")
     p.add_argument("--goal", default=None, metavar="X,Y,THETA_DEG",
                    help=f"goal pose (m, m, degrees; default {GOAL_TEXT}); {WORKSPACE_TEXT}")
+    p.add_argument("--task", default=None, choices=tuple(OBSTACLE_TASKS),
+                   help="an obstacle preset (docs/obstacles.md): its obstacles, goal and start range")
+    add_scene_arguments(p)
     p.add_argument("--pusher", default="tip", choices=("tip", "panda"), help="kinematic tip or the Panda arm")
     p.add_argument("--video", action="store_true", help="also write experiment.gif (needs MUJOCO_GL=egl)")
     p.add_argument("--mcap", default=None, metavar="FILE",
@@ -95,8 +102,12 @@ def run(args) -> int:
     calibration = check_calibration_offset(parse_cof_offset(args.calibration_offset or "0,0", "--calibration-offset"))
     model = planning_model(args.model, args.estimator)
     fitted = read_fitted_for(args.params, [args.shape]) if args.params else None
+    if args.task and args.goal is not None:
+        raise PushlabError("give --task or --goal, not both")
+    layout, task_goal, start_range = resolve_scene(args)
     shape = parse_shape(args.shape, args.shapes_file)
-    goal = parse_goal(GOAL_TEXT if args.goal is None else args.goal)
+    goal = parse_goal(GOAL_TEXT if args.goal is None else args.goal) if task_goal is None else Pose(*task_goal)
+    check_layout(layout, shape, (0.0, 0.0, 0.0), start_range, goal.as_array())
     get_material(args.material)
     mcap_path = check_output_file(args.mcap, "--mcap") if args.mcap is not None else None
     if mcap_path is not None:
@@ -108,16 +119,18 @@ def run(args) -> int:
         print(f"no video: {render_note}", file=sys.stderr)
     root = np.random.SeedSequence(args.seed)
     start_seq, plan_seq, world_seq, filter_seq = root.spawn(4)
-    start = start_pose(np.random.default_rng(start_seq))
+    start = start_pose(np.random.default_rng(start_seq), start_range)
     world = World(material=args.material, seed=int(world_seq.generate_state(1)[0]), start_pose=start,
                   perception="laser", actuation_noise=True, pusher=args.pusher, video=video, goal_marker=goal,
-                  calibration_offset=calibration, shape=shape)
+                  calibration_offset=calibration, shape=shape, obstacles=layout)
     start_view = world.render_top() if can_render else None
     prior, planning = planning_prior_and_model(ParamPrior.for_shape(world.shape), model, fitted)
     candidate_filter = ArmSafetyFilter(world.config) if args.arm_safe else None
     planner = Planner(world.shape, prior, PlannerConfig(method=args.method, cost="distance", model=model,
                                                     lookahead=args.lookahead),
                       rng=np.random.default_rng(plan_seq), model=planning, candidate_filter=candidate_filter)
+    if layout:
+        planner = ObstaclePlanner(planner, layout)
     estimator = None
     if args.estimator == "filter":
         estimator = ParticleFilter(world.shape, prior, planning, FilterConfig(), np.random.default_rng(filter_seq))
@@ -146,11 +159,13 @@ def run(args) -> int:
         if log is not None:
             log.close()
     result = record.to_dict()
+    if layout:
+        result["obstacles"] = layout.to_dict()
     config = {"material": args.material, "method": args.method, "cost": "distance", "model": model,
               "estimator": args.estimator, "shape": args.shape,
               "outline": world.shape.vertices.tolist(), "pusher": args.pusher, "lookahead": args.lookahead,
               "seed": args.seed, "goal": pose_list(goal), "calibration_offset": list(calibration),
-              "params_file": args.params, "world": "mujoco", "perception": "laser"}
+              "params_file": args.params, "world": "mujoco", "perception": "laser", "task": args.task}
     document = {"pushlab": __version__, "units": UNITS, "config": config, **result}
     verdict = "reached the goal" if record.reached else f"stopped ({record.fault or 'push limit'})"
     with staged_folder(out) as stage:  # all the files or none
@@ -166,6 +181,9 @@ def run(args) -> int:
             world.save_gif(stage / "experiment.gif")
     print(f"{verdict} after {len(record.pushes)} pushes ({record.termination_rule}): estimated distance "
           f"{record.final_perceived_distance:.3f}, true distance {record.final_true_distance:.3f}")
+    if layout:
+        forces = ", ".join(f"{c['body']} {c['peak_force']:.1f} N" for c in record.contacts)
+        print(f"obstacle contacts: {record.obstacle_contacts}" + (f" ({forces})" if forces else ""))
     if estimator is not None:
         b = estimator.summary()["params"]
         print("final belief: " + ", ".join(f"{k} {v:.3f}" for k, v in b.items()))
