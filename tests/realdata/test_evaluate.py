@@ -204,18 +204,6 @@ def test_mujoco_sample_is_seeded_sorted_and_capped():
     assert len(mujoco_sample(7, 50, 0, "k")) == 7
 
 
-def test_mujoco_replay_takes_boxes_only():
-    from pushlab.errors import PushlabError
-    from pushlab.realdata.mit_replay import box_size_of
-
-    assert box_size_of(SQUARE) == pytest.approx((0.09, 0.09))
-    tri = np.array([[0.045, 0.045], [-0.1315, 0.045], [0.045, -0.08061]])
-    with pytest.raises(PushlabError, match="boxes only"):
-        box_size_of(tri)
-    with pytest.raises(PushlabError, match="boxes only"):
-        box_size_of(SQUARE + [0.01, 0.0])  # not centred on the object frame
-
-
 def test_mujoco_replay_of_a_centre_push_moves_the_box_straight_by_the_push_after_contact():
     from pushlab.realdata.mit_replay import replay
 

@@ -18,8 +18,10 @@ def add_arguments(p) -> None:
     p.add_argument("--model", default="all",
                    help=f"one of {', '.join(MODEL_NAMES)}, limit-surface-exact (the exact limit surface of "
                         "uniform pressure; physics-only, unfitted under --fit), mujoco (the MuJoCo world on a "
-                        "sample of the box pushes), a comma-separated list of them, or all (default: the models "
-                        "and limit-surface-exact, not mujoco)")
+                        "sample of the box pushes), limit-surface-pressure (the exact limit surface of a fitted "
+                        "pressure grid; uniform without --fit; about a minute a shape under --fit), a "
+                        "comma-separated list of them, or all (default: the models and limit-surface-exact, not "
+                        "mujoco or limit-surface-pressure)")
     p.add_argument("--mujoco-sample", type=int, default=DEFAULT_MUJOCO_SAMPLE,
                    help=f"pushes per shape and speed simulated with --model mujoco (seeded; default "
                         f"{DEFAULT_MUJOCO_SAMPLE})")
@@ -32,7 +34,7 @@ def add_arguments(p) -> None:
 
 
 def run(args) -> int:
-    from pushlab.realdata.evaluate import EVAL_MODELS, evaluate, format_table
+    from pushlab.realdata.evaluate import EVAL_MODELS, PRESSURE_MODEL, evaluate, format_table
 
     if args.figure and not args.fit:
         raise PushlabError("--figure draws the learning curve of --fit: add --fit")
@@ -42,7 +44,7 @@ def run(args) -> int:
         raise PushlabError(f"--mujoco-sample must be at least 1, got {args.mujoco_sample}")
     allowed = (*EVAL_MODELS, "mujoco")
     if args.model == "all":
-        models = list(EVAL_MODELS)
+        models = [m for m in EVAL_MODELS if m != PRESSURE_MODEL]
     else:
         models = [m.strip() for m in args.model.split(",")]
         for m in models:

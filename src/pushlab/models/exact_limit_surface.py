@@ -55,24 +55,57 @@ def uniform_support(outline, points: int) -> tuple[np.ndarray, np.ndarray]:
     return inside, np.full(len(inside), 1.0 / len(inside))
 
 
+def pressure_cells(outline, cells: int, points: int) -> tuple[np.ndarray, np.ndarray]:
+    """A piecewise-constant pressure basis over a simple outline (Polygon or (V, 2) vertices, object frame,
+    m): the `uniform_support` points (N, 2) of about `points` points and a basis (N, K) whose column k
+    spreads a unit of pressure evenly over the points of cell k of a cells x cells grid over the outline's
+    bounding box (cells holding no point are dropped). The weights of coefficients q (K,) >= 0 are
+    basis @ q; q proportional to each cell's point count is uniform pressure."""
+    if not (int(cells) == cells and cells >= 1):
+        raise PushlabError(f"the pressure grid needs >= 1 cell a side, got {cells}")
+    pts, _ = uniform_support(outline, points)
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    ij = np.clip(((pts - lo) / np.maximum(hi - lo, 1e-12) * cells).astype(int), 0, int(cells) - 1)
+    cell = ij[:, 0] * int(cells) + ij[:, 1]
+    used, index = np.unique(cell, return_inverse=True)
+    basis = np.zeros((len(pts), len(used)))
+    basis[np.arange(len(pts)), index] = 1.0
+    return pts, basis / basis.sum(axis=0)
+
+
 @dataclass(frozen=True)
 class ExactLimitSurfaceModel:
     """Batched exact limit-surface model (see the module docstring).
 
     step: tip travel per midpoint step in contact (m); support_points: grid points of the support;
-    support: optional Polygon or (V, 2) outline carrying the pressure (object frame, m; default the shape).
+    support: optional Polygon or (V, 2) outline carrying the pressure (object frame, m; default the shape);
+    pressure: optional (points (N, 2) object frame m, weights (N,) >= 0, not all 0) that replaces the
+    uniform support (support and support_points are then ignored; the weights' scale drops out).
     """
 
     name: str = "limit-surface-exact"
     step: float = 0.002
     support_points: int = 400
     support: np.ndarray | None = None
+    pressure: tuple | None = None
 
     def __post_init__(self):
         if not (np.isfinite(self.step) and self.step > 0):
             raise PushlabError(f"step must be a positive number of m, got {self.step}")
         if not (int(self.support_points) == self.support_points and self.support_points >= 1):
             raise PushlabError(f"support_points must be a whole number >= 1, got {self.support_points}")
+        if self.pressure is not None:
+            pts, weights = (np.asarray(a, float) for a in self.pressure)
+            if (pts.ndim != 2 or pts.shape[1] != 2 or weights.shape != (len(pts),) or not np.all(np.isfinite(pts))
+                    or not np.all(np.isfinite(weights)) or np.any(weights < 0) or weights.sum() <= 0):
+                raise PushlabError("pressure must be points (N, 2) and finite weights (N,) >= 0 with a positive sum")
+
+    def support_of(self, shape: Polygon) -> tuple[np.ndarray, np.ndarray]:
+        """The support points (N, 2) (object frame, m) and their weights (N,) summing to 1 for `shape`."""
+        if self.pressure is not None:
+            pts, weights = (np.asarray(a, float) for a in self.pressure)
+            return pts, weights / weights.sum()
+        return uniform_support(shape if self.support is None else self.support, int(self.support_points))
 
     def rollout(self, shape: Polygon, poses, starts, directions, distances, params: PhysicalParams,
                 tip_radius: float = DEFAULT_TIP_RADIUS, record_modes: bool = False) -> Rollout:
@@ -86,7 +119,7 @@ class ExactLimitSurfaceModel:
         n = len(starts)
         poses = expand(poses, n)
         verts = np.ascontiguousarray(shape.vertices, dtype=float)
-        pts, weights = uniform_support(shape if self.support is None else self.support, int(self.support_points))
+        pts, weights = self.support_of(shape)
         mu = expand(param_columns(params, n)[1], n)
         out = np.empty((n, 3))
         slips = np.zeros(n, dtype=np.int64)
@@ -94,9 +127,9 @@ class ExactLimitSurfaceModel:
         cap = 2 * int(np.ceil(np.max(distances, initial=0.0) / self.step)) + 6 if record_modes else 0
         modes = np.full((n, cap), -1, dtype=np.int64)
         unfinished = rollout_batch(verts, np.ascontiguousarray(pts[:, 0]), np.ascontiguousarray(pts[:, 1]),
-                                   weights, poses, starts, directions, distances, mu, float(tip_radius),
-                                   float(self.step), CONTACT_TOL, SLIP_RULE_FRACTION, out, slips, modes, n_modes,
-                                   bool(record_modes))
+                                   np.ascontiguousarray(weights), poses, starts, directions, distances, mu,
+                                   float(tip_radius), float(self.step), CONTACT_TOL, SLIP_RULE_FRACTION, out, slips,
+                                   modes, n_modes, bool(record_modes))
         if unfinished:
             raise PushlabError("exact limit-surface integration did not finish: step too small for the push")
         if record_modes:

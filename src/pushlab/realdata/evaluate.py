@@ -11,15 +11,24 @@ not the centroid); torque from uniform pressure over the true outline, passed to
 models as tau = c / R (see `pushlab.params`; R the largest COF-to-vertex distance).
 mu_s and mass are irrelevant quasi-statically (they scale every force alike).
 
-`mujoco` (a predictor name beside the models): the MuJoCo world (`pushlab.realdata.mit_replay`)
-on a seeded sample of `mujoco_sample` pushes per (surface, shape, speed), boxes (rect1-3) only;
-with it every predictor is reported on that same sample (other shapes are skipped). It is not
-fitted: physics defaults (pusher friction the files' mu) also under `fit`.
+`mujoco` and `pybullet` (predictor names beside the models, the ENGINES): the MuJoCo world
+(`pushlab.realdata.mit_replay`) and PyBullet with the same object, support and tip
+(`pushlab.realdata.pybullet_replay`) on a seeded sample of `mujoco_sample` pushes per (surface,
+shape, speed), any outline (a box or the outline's convex pieces); with either, every predictor is
+reported on that same sample. They are not fitted: the files' pusher friction and MU_S_STEEL_ABS,
+also under `fit`, unless a calibrated material (`pushlab.realdata.calibrate`) gives mu_p and mu_s.
 
 `limit-surface-exact` (a predictor name beside the models): the exact limit surface of uniform
 pressure over the true outline (`pushlab.models.exact_limit_surface`) instead of its ellipsoid; it
 takes only mu_p and is slow (about 15 ms a push), so `fit` reports it with the physics defaults,
 unfitted.
+
+`limit-surface-pressure` (a predictor name beside the models): the exact limit surface of a fitted
+non-negative pressure over the outline, PRESSURE_CELLS x PRESSURE_CELLS cells of PRESSURE_POINTS
+support points, with its pusher friction (`pushlab.realdata.pressure_fit`, a sequential second-order
+cone programme); under `fit` fitted on PRESSURE_TRAIN pushes of the same training half (the learning
+curve's seeded choice; no learning curve: it takes about a minute a group), without `fit` uniform
+pressure (the exact surface on the coarser grid).
 
 `fit`: per (surface, shape, speed), a seeded random half of the pushes is the training
 split; pusher friction and tau are grid-searched on it (minimising mean mm + mean deg),
@@ -58,9 +67,16 @@ REFINE_EVALUATIONS = 150  # Nelder-Mead evaluations of the joint refinement
 COF_SCALE = 0.002  # m: the refinement's unit step of the centre of friction
 CURVE_SIZES = (10, 25, 50, 100, 200)  # training pushes of the learning curve
 EXACT_MODEL = "limit-surface-exact"
-EVAL_MODELS = (*MODEL_NAMES, EXACT_MODEL)  # what evaluate and fit take besides mujoco
+PRESSURE_MODEL = "limit-surface-pressure"
+PRESSURE_CELLS = 5  # cells a side of the fitted pressure's grid
+PRESSURE_POINTS = 100  # support points of the fitted pressure
+PRESSURE_TRAIN = 100  # training pushes of the pressure fit (each step simulates them once per cell)
+EVAL_MODELS = (*MODEL_NAMES, EXACT_MODEL, PRESSURE_MODEL)  # what evaluate and fit take besides mujoco
 PHYSICS_ONLY = (EXACT_MODEL,)  # not fitted under --fit: reported with the physics defaults
+PARAMETER_MODELS = tuple(m for m in EVAL_MODELS if m not in (EXACT_MODEL, PRESSURE_MODEL))  # `fit` fits their
+# four parameters (FIT_NAMES) and draws their learning curve
 MUJOCO = "mujoco"
+ENGINES = (MUJOCO, "pybullet")
 DEFAULT_MUJOCO_SAMPLE = 50  # pushes per (surface, shape, speed) simulated in MuJoCo
 
 
@@ -124,6 +140,30 @@ def replay_model(name: str):
 
         return ExactLimitSurfaceModel()
     return model_reading_tau(name)
+
+
+def pressure_predictor(replay: Replay, train=None):
+    """The `limit-surface-pressure` predictor of one group: (model, values for `predict`, fit record or None).
+
+    With training pushes `train` the pressure and pusher friction are fitted on them
+    (`pushlab.realdata.pressure_fit.fit_pressure`); without, uniform pressure and the files' mu.
+    """
+    from pushlab.models.exact_limit_surface import ExactLimitSurfaceModel, pressure_cells
+
+    pts, basis = pressure_cells(replay.shape, PRESSURE_CELLS, PRESSURE_POINTS)
+    if train is None:
+        return ExactLimitSurfaceModel(pressure=(pts, basis.sum(axis=1))), {"mu_p": float(replay.group.mu)}, None
+    from pushlab.realdata.pressure_fit import fit_pressure
+
+    def simulate(weights, mu):
+        return predict(ExactLimitSurfaceModel(pressure=(pts, weights)), replay, {"mu_p": mu}, train)
+
+    fitted = fit_pressure(simulate, replay.group.final_pose[train], basis)
+    g = replay.group
+    record = {"model": PRESSURE_MODEL, "surface": g.surface, "shape": g.shape, "vel": int(g.vel),
+              "mu_p": fitted.mu_p, "cells": PRESSURE_CELLS, "q": [float(v) for v in fitted.q],
+              "train_objective": list(fitted.objective), "train": int(len(train))}
+    return ExactLimitSurfaceModel(pressure=(pts, basis @ fitted.q)), {"mu_p": fitted.mu_p}, record
 
 
 def default_params(replay: Replay) -> dict[str, float]:
@@ -233,47 +273,53 @@ def mujoco_sample(n: int, size: int, seed: int, key: str) -> np.ndarray:
     return np.sort(rng.permutation(n)[:min(size, n)])
 
 
+def engine_replay(name: str):
+    """The replay function of engine `name` (one of ENGINES): (outline, poses, starts, directions, distances,
+    speed m/s, mu_p, tip_radius, mu_s=..., progress=...) -> final poses (N, 3)."""
+    if name == MUJOCO:
+        from pushlab.realdata.mit_replay import replay
+    else:
+        from pushlab.realdata.pybullet_replay import replay
+    return replay
+
+
 def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, progress: bool | None = None,
-             mujoco_pushes: int = DEFAULT_MUJOCO_SAMPLE, curve_sizes=CURVE_SIZES) -> dict:
+             mujoco_pushes: int = DEFAULT_MUJOCO_SAMPLE, curve_sizes=CURVE_SIZES, speeds=None,
+             materials: dict | None = None) -> dict:
     """Replay every push in `data_dir` (the dataset root or its eval folder).
 
-    models: names from EVAL_MODELS and/or "mujoco" (see the module docstring; mujoco_pushes per group).
+    models: names from EVAL_MODELS and/or ENGINES (see the module docstring; mujoco_pushes per group).
+    speeds: optional pusher speeds (mm/s) to keep, default all. materials: optional {engine: Material} whose
+    mu_p and mu_s the engine uses instead of the files' mu and MU_S_STEEL_ABS (a calibrated material).
     Returns {"rows": [...], "moved_out": n, "fits": [...], "split": str} (rows as the
     CLI prints them) and, with do_fit, "learning_curve": {"sizes": [...], "rows": [...]}, one row per
     (model, surface, speed, training pushes) over all shapes (each group trains on min(n, its training half)).
     """
     for name in models:
-        if name not in EVAL_MODELS and name != MUJOCO:
-            raise PushlabError(f"unknown model {name!r}: allowed {', '.join(EVAL_MODELS)}, {MUJOCO} or all")
-    use_mujoco = MUJOCO in models
-    models = [m for m in models if m != MUJOCO]
+        if name not in EVAL_MODELS and name not in ENGINES:
+            raise PushlabError(f"unknown model {name!r}: allowed {', '.join((*EVAL_MODELS, *ENGINES))} or all")
+    engines = [m for m in models if m in ENGINES]
+    use_mujoco = bool(engines)
+    models = [m for m in models if m not in ENGINES]
+    materials = materials or {}
     if use_mujoco and (int(mujoco_pushes) != mujoco_pushes or mujoco_pushes < 1):
         raise PushlabError(f"the MuJoCo sample must be a whole number of pushes >= 1, got {mujoco_pushes}")
     from pathlib import Path
 
     root = Path(data_dir)
     groups = load_eval_dir(root)
+    if speeds is not None:
+        groups = [g for g in groups if int(g.vel) in {int(v) for v in speeds}]
+        if not groups:
+            raise PushlabError(f"no push group at speed {', '.join(str(v) for v in speeds)} mm/s in {root}")
     shapes_path = root / "shapes.json" if (root / "shapes.json").is_file() else root.parent / "shapes.json"
     outlines = read_shapes(shapes_path)
-    built = {name: replay_model(name) for name in models}
+    built = {name: replay_model(name) for name in models if name != PRESSURE_MODEL}
     per_push: dict[tuple, tuple] = {}  # (predictor, surface, vel) -> list of (shape, pos, ang)
     curve: dict[tuple, list] = {}  # (model, surface, vel, n) -> [pos arrays, ang arrays]
     rows, fits, moved = [], [], 0
-    if use_mujoco:
-        from pushlab.realdata.mit_replay import box_size_of
-
-        def _is_box(outline):
-            try:
-                box_size_of(outline)
-            except PushlabError:
-                return False
-            return True
-
-        groups = [g for g in groups if g.shape in outlines and _is_box(outlines[g.shape])]
-        if not groups:
-            raise PushlabError("the MuJoCo predictor replays boxes only (rect1-3): none in the data")
-    per_group = len(models) + (len(curve_sizes) * len([m for m in models if m not in PHYSICS_ONLY]) if do_fit else 0)
-    bar = tqdm(total=len(groups) * (per_group + 1 + (mujoco_pushes if use_mujoco else 0)), desc="evaluate",
+    per_group = len(models) + (len(curve_sizes) * len([m for m in models if m in PARAMETER_MODELS]) if do_fit else 0)
+    bar = tqdm(total=len(groups) * (per_group + 1 + mujoco_pushes * len(engines)), desc="evaluate",
                unit="step", disable=progress is False if progress is not None else None, leave=False)
     for group in groups:
         if group.shape not in outlines:
@@ -305,13 +351,20 @@ def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, p
                     bar.update(1)
             predictions[name] = predict(model, replay, values, test)
             bar.update(1)
-        if use_mujoco:
-            from pushlab.realdata.mit_replay import replay as mujoco_replay
-
-            predictions[MUJOCO] = mujoco_replay(outlines[group.shape], group.init_pose[test], replay.starts[test],
-                                                replay.directions[test], replay.distances[test],
-                                                group.vel / 1000.0, float(group.mu), MIT_TIP_RADIUS,
-                                                progress=lambda: bar.update(1))
+        if PRESSURE_MODEL in models:
+            chosen = curve_subsets(train, seed, key, (PRESSURE_TRAIN,))[PRESSURE_TRAIN] if do_fit else None
+            model, values, record = pressure_predictor(replay, chosen)
+            if record is not None:
+                fits.append(record)
+            predictions[PRESSURE_MODEL] = predict(model, replay, values, test)
+            bar.update(1)
+        for engine in engines:
+            material = materials.get(engine)
+            friction = ({} if material is None else {"mu_s": float(material.mu_s)})
+            predictions[engine] = engine_replay(engine)(
+                outlines[group.shape], group.init_pose[test], replay.starts[test], replay.directions[test],
+                replay.distances[test], group.vel / 1000.0, float(group.mu if material is None else material.mu_p),
+                MIT_TIP_RADIUS, progress=lambda: bar.update(1), **friction)
         for name, pred in predictions.items():
             pos, ang = errors(pred, truth)
             rows.append(_row(name, group, group.shape, pos, ang))
@@ -323,7 +376,7 @@ def evaluate(data_dir, models: list[str], do_fit: bool = False, seed: int = 0, p
         rows.append(_row(name, group, "all", np.concatenate(pos), np.concatenate(ang)))
     result = {"rows": rows, "moved_out": moved, "fits": fits,
               "split": ("test half" if do_fit else "all pushes") + (
-                  f", MuJoCo sample of {mujoco_pushes} per group" if use_mujoco else "")}
+                  f", engine sample of {mujoco_pushes} per group" if use_mujoco else "")}
     if do_fit:
         result["learning_curve"] = {
             "sizes": [int(n) for n in curve_sizes],
@@ -355,6 +408,11 @@ def format_table(result: dict) -> str:
     lines.append(f"pushes whose tip started overlapping the outline, moved out along the normal first: "
                  f"{result['moved_out']}")
     for f in result["fits"]:
+        if f["model"] == PRESSURE_MODEL:
+            lines.append(f"fit {f['model']} {f['surface']} {f['shape']} v{f['vel']}: mu_p {f['mu_p']:.3f}, "
+                         f"{len(f['q'])} cells, training objective {f['train_objective'][0]:.2f} -> "
+                         f"{f['train_objective'][-1]:.2f} on {f['train']} pushes")
+            continue
         lines.append(f"fit {f['model']} {f['surface']} {f['shape']} v{f['vel']}: mu_p {f['mu_p']:.3f}, "
                      f"tau {f['tau']:.3f} (uniform {f['tau_uniform']:.3f}), cof ({1000 * f['cof_x']:.1f}, "
                      f"{1000 * f['cof_y']:.1f}) mm, on {f['train']} training pushes")

@@ -21,7 +21,7 @@ def fit_object(data_dir, shape: str, model: str = "limit-surface", pushes: int =
     from pushlab.realdata.eval_files import load_eval_dir
     from pushlab.shapes import read_shapes
 
-    fittable = [m for m in ev.EVAL_MODELS if m not in ev.PHYSICS_ONLY]
+    fittable = list(ev.PARAMETER_MODELS)
     if model not in fittable:
         raise PushlabError(f"unknown or unfittable model {model!r}: allowed {', '.join(fittable)}")
     root = Path(data_dir)

@@ -45,9 +45,41 @@ MATERIALS: dict[str, Material] = {
 }
 
 
+MATERIAL_KEYS = ("name", "mass", "mu_s", "mu_p", "support")
+
+
+def read_material(path) -> Material:
+    """A material from a JSON file (`pushlab calibrate` writes one): an object with MATERIAL_KEYS (mass kg,
+    mu_s, mu_p friction coefficients, support grid|feet); other keys (the calibration's record) are ignored.
+    A missing file or a bad value raises PushlabError naming it."""
+    import json
+    from pathlib import Path
+
+    try:
+        raw = json.loads(Path(path).read_text())
+    except (OSError, ValueError) as exc:
+        raise PushlabError(f"cannot read the material file {path}: {exc}") from None
+    if not isinstance(raw, dict) or any(k not in raw for k in MATERIAL_KEYS):
+        raise PushlabError(f"material file {path} must be a JSON object with {', '.join(MATERIAL_KEYS)}")
+    try:
+        mass, mu_s, mu_p = (float(raw[k]) for k in ("mass", "mu_s", "mu_p"))
+    except (TypeError, ValueError):
+        raise PushlabError(f"material file {path}: mass, mu_s and mu_p must be numbers") from None
+    if not (0.0 < mass <= 20.0 and 0.0 < mu_s <= 2.0 and 0.0 <= mu_p <= 2.0):
+        raise PushlabError(f"material file {path}: need mass in (0, 20] kg, mu_s in (0, 2], mu_p in [0, 2], got "
+                           f"{mass}, {mu_s}, {mu_p}")
+    if raw["support"] not in ("grid", "feet"):
+        raise PushlabError(f"material file {path}: support must be grid or feet, got {raw['support']!r}")
+    return Material(str(raw["name"]), mass, mu_s, mu_p, raw["support"])
+
+
 def get_material(name: str) -> Material:
-    """The material called `name`; an unknown name raises PushlabError listing the known ones."""
+    """The material called `name`, or read from `name` when it ends in .json (`read_material`); an unknown
+    name raises PushlabError listing the known ones."""
+    if isinstance(name, str) and name.endswith(".json"):
+        return read_material(name)
     try:
         return MATERIALS[name]
     except (KeyError, TypeError):
-        raise PushlabError(f"unknown material {name!r}: known materials are {', '.join(MATERIALS)}") from None
+        raise PushlabError(f"unknown material {name!r}: known materials are {', '.join(MATERIALS)} "
+                           "or a .json material file") from None
