@@ -14,7 +14,7 @@ from importlib.metadata import version
 
 from pushlab.errors import PushlabError
 
-COMMANDS = ("demo", "predict", "campaign", "report", "evaluate", "fit", "bench")
+COMMANDS = ("demo", "predict", "campaign", "report", "evaluate", "fit", "calibrate", "bench")
 
 
 class _Parser(argparse.ArgumentParser):

@@ -17,14 +17,19 @@ def add_arguments(p) -> None:
     p.add_argument("--data", required=True, help="the MIT push data folder (holding eval/ and shapes.json)")
     p.add_argument("--model", default="all",
                    help=f"one of {', '.join(MODEL_NAMES)}, limit-surface-exact (the exact limit surface of "
-                        "uniform pressure; physics-only, unfitted under --fit), mujoco (the MuJoCo world on a "
-                        "sample of the box pushes), limit-surface-pressure (the exact limit surface of a fitted "
+                        "uniform pressure; physics-only, unfitted under --fit), mujoco or pybullet (the MuJoCo world, "
+                        "PyBullet with the same object, support and tip, on a sample of the pushes), "
+                        "limit-surface-pressure (the exact limit surface of a fitted "
                         "pressure grid; uniform without --fit; about a minute a shape under --fit), a "
                         "comma-separated list of them, or all (default: the models and limit-surface-exact, not "
-                        "mujoco or limit-surface-pressure)")
+                        "the engines or limit-surface-pressure)")
     p.add_argument("--mujoco-sample", type=int, default=DEFAULT_MUJOCO_SAMPLE,
-                   help=f"pushes per shape and speed simulated with --model mujoco (seeded; default "
+                   help=f"pushes per shape and speed simulated with --model mujoco or pybullet (seeded; default "
                         f"{DEFAULT_MUJOCO_SAMPLE})")
+    p.add_argument("--speed", type=int, choices=(10, 20), help="only the pushes at this speed (mm/s; default both)")
+    p.add_argument("--material", action="append", default=[],
+                   help="a calibrated material file (`pushlab calibrate`): its engine uses its mu_p and mu_s "
+                        "(repeat for both engines)")
     p.add_argument("--fit", action="store_true",
                    help="fit pusher friction, torque ratio and centre of friction per shape and speed on a seeded "
                         "half of the pushes, report on the other half, with a learning curve (10-200 pushes)")
@@ -34,7 +39,8 @@ def add_arguments(p) -> None:
 
 
 def run(args) -> int:
-    from pushlab.realdata.evaluate import EVAL_MODELS, PRESSURE_MODEL, evaluate, format_table
+    from pushlab.realdata.calibrate import read_calibrated
+    from pushlab.realdata.evaluate import ENGINES, EVAL_MODELS, PRESSURE_MODEL, evaluate, format_table
 
     if args.figure and not args.fit:
         raise PushlabError("--figure draws the learning curve of --fit: add --fit")
@@ -42,7 +48,7 @@ def run(args) -> int:
         raise PushlabError(f"--seed must be an integer >= 0, got {args.seed}")
     if args.mujoco_sample < 1:
         raise PushlabError(f"--mujoco-sample must be at least 1, got {args.mujoco_sample}")
-    allowed = (*EVAL_MODELS, "mujoco")
+    allowed = (*EVAL_MODELS, *ENGINES)
     if args.model == "all":
         models = [m for m in EVAL_MODELS if m != PRESSURE_MODEL]
     else:
@@ -50,7 +56,9 @@ def run(args) -> int:
         for m in models:
             if m not in allowed:
                 raise PushlabError(f"unknown model {m!r}: allowed {', '.join(allowed)}, all")
-    result = evaluate(args.data, models, do_fit=args.fit, seed=args.seed, mujoco_pushes=args.mujoco_sample)
+    materials = dict(read_calibrated(path) for path in args.material)
+    result = evaluate(args.data, models, do_fit=args.fit, seed=args.seed, mujoco_pushes=args.mujoco_sample,
+                      speeds=None if args.speed is None else (args.speed,), materials=materials)
     if args.figure:
         from pushlab.realdata.learning_curve import plot_learning_curve
 

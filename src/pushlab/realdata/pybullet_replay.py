@@ -10,8 +10,8 @@ The same object, support and tip as `pushlab.realdata.mit_replay` builds in MuJo
   a side, radius `scene.SUPPORT_RADIUS`), each its own massless-ish link fixed to the object so it
   carries its own friction; only the spheres touch the floor, the prisms touch only the tip;
 - the tip: a vertical cylinder of the dataset's radius at `pusher.PUSH_HEIGHT`, on two world slide
-  joints driven at the stroke speed by velocity motors of force TIP_FORCE (N), so the object's reaction
-  does not deflect it.
+  joints of TIP_MASS each whose positions and velocities are written every step (as the MuJoCo world's
+  kinematic tip: the object's reaction cannot deflect it, the solver sees the tip's true velocity).
 
 Contact settings (PyBullet 3.2, documented because they are what differs from MuJoCo): time step
 TIME_STEP (s) with SOLVER_ITERATIONS iterations of Bullet's sequential-impulse (PGS) solver; friction
@@ -39,11 +39,13 @@ from pushlab.realdata.mit_replay import BOX_HEIGHT, GRID_N, MU_S_STEEL_ABS, repl
 
 TIME_STEP = 1.0 / 480.0  # s
 SOLVER_ITERATIONS = 50
-TIP_FORCE = 500.0  # N, the tip motors' force limit
+TIP_MASS = 5.0  # kg of each tip slide link: heavy against the object, so a contact barely slows it in a step
 TIP_LENGTH = 0.02  # m, the tip cylinder's length (centred at PUSH_HEIGHT, clear of the floor)
 SUPPORT_STIFFNESS = 2.0e4  # N/m per support sphere
 SUPPORT_DAMPING = 50.0  # N s/m per support sphere
 SETTLE = 0.3  # s after the stroke
+COMPOUND_MAX = 16  # shapes in one PyBullet compound collision shape
+TABLE_GROUP, PUSH_GROUP = 1, 2  # collision groups: floor and supports; object hull and tip
 LINK_MASS = 1e-4  # kg of each joint link and support sphere (Bullet's multibody needs a mass per link)
 
 
@@ -56,35 +58,39 @@ def _object(p, shape: Polygon, mass: float) -> int:
     config = SceneConfig.make(Material("replay", mass, 1.0, 1.0, "grid"), (shape.width, shape.length, h), "grid",
                               GRID_N, shape=shape, mass=mass)
     supports = config.support_points()
-    types = [p.GEOM_SPHERE] * len(supports)
-    frames = [[float(x), float(y), SUPPORT_RADIUS] for x, y in supports]
-    half = [[0.0, 0.0, 0.0]] * len(supports)
-    prisms = []  # convex mesh pieces, each on its own link fixed to the object (a compound takes no vertices)
+    # Fixed child links of the object (link 3): its hull (the box, or one convex prism per piece) and its
+    # supports, COMPOUND_MAX spheres a link (PyBullet's limit on a compound's shapes). Hull links touch only
+    # the tip, support links only the floor (collision groups, as the MuJoCo world's contype bits).
     if shape.is_box:
-        types, frames, half = [p.GEOM_BOX, *types], [[0.0, 0.0, h / 2], *frames], [[shape.width / 2,
-                                                                                   shape.length / 2, h / 2], *half]
+        hulls = [p.createCollisionShape(p.GEOM_BOX, halfExtents=[shape.width / 2, shape.length / 2, h / 2],
+                                        collisionFramePosition=[0, 0, h / 2])]
     else:
-        for q in shape.convex_parts():
-            verts = np.concatenate([np.column_stack([q, np.zeros(len(q))]), np.column_stack([q, np.full(len(q), h)])])
-            prisms.append(p.createCollisionShape(p.GEOM_MESH, vertices=verts.tolist()))
-    compound = p.createCollisionShapeArray(types, radii=[SUPPORT_RADIUS] * len(types), halfExtents=half,
-                                           collisionFramePositions=frames)
+        hulls = [p.createCollisionShape(p.GEOM_MESH, vertices=np.concatenate(
+            [np.column_stack([q, np.zeros(len(q))]), np.column_stack([q, np.full(len(q), h)])]).tolist())
+            for q in shape.convex_parts()]
+    groups = [supports[i:i + COMPOUND_MAX] for i in range(0, len(supports), COMPOUND_MAX)]
+    feet = [p.createCollisionShapeArray([p.GEOM_SPHERE] * len(g), radii=[SUPPORT_RADIUS] * len(g),
+                                        collisionFramePositions=[[float(x), float(y), SUPPORT_RADIUS] for x, y in g])
+            for g in groups]
     ixx, iyy, _ = shape.second_moments / shape.area
     cx, cy = (float(v) for v in shape.centroid)
-    # Links: 0 slide x, 1 slide y, 2 slide z, 3 yaw (the object: its supports, and its box), 4.. its prisms.
-    k = len(prisms)
+    # Links: 0 slide x, 1 slide y, 2 slide z, 3 yaw (the object's mass), 4.. its hulls, then its supports.
+    k = len(hulls) + len(feet)
     n = 4 + k
     body = p.createMultiBody(baseMass=0, basePosition=[0, 0, 0], linkMasses=[LINK_MASS] * 3 + [mass] + [LINK_MASS] * k,
-                             linkCollisionShapeIndices=[-1, -1, -1, compound, *prisms], linkVisualShapeIndices=[-1] * n,
+                             linkCollisionShapeIndices=[-1, -1, -1, -1, *hulls, *feet], linkVisualShapeIndices=[-1] * n,
                              linkPositions=[[0, 0, 0]] * n, linkOrientations=[[0, 0, 0, 1]] * n,
-                             linkInertialFramePositions=[[0, 0, 0]] * 3 + [[cx, cy, h / 2]] + [[cx, cy, h / 2]] * k,
+                             linkInertialFramePositions=[[0, 0, 0]] * 3 + [[cx, cy, h / 2]] + [[0, 0, 0]] * k,
                              linkInertialFrameOrientations=[[0, 0, 0, 1]] * n,
                              linkParentIndices=[0, 1, 2, 3] + [4] * k,
                              linkJointTypes=[p.JOINT_PRISMATIC] * 3 + [p.JOINT_REVOLUTE] + [p.JOINT_FIXED] * k,
                              linkJointAxis=[[1, 0, 0], [0, 1, 0], [0, 0, 1]] + [[0, 0, 1]] * (1 + k))
+    for link in range(4, n):
+        bits = PUSH_GROUP if link < 4 + len(hulls) else TABLE_GROUP
+        p.setCollisionFilterGroupMask(body, link, bits, bits)
     p.changeDynamics(body, 3, localInertiaDiagonal=[mass * (ixx + h * h / 12), mass * (iyy + h * h / 12),
                                                     mass * (ixx + iyy)])
-    p.setJointMotorControlArray(body, [0, 1, 2, 3], p.VELOCITY_CONTROL, forces=[0.0] * 4)
+    p.setJointMotorControlArray(body, [0, 1, 2, 3], p.VELOCITY_CONTROL, forces=[0.0] * 4)  # no default motors
     for link in range(-1, n):
         p.changeDynamics(body, link, linearDamping=0.0, angularDamping=0.0, jointDamping=0.0, lateralFriction=1.0,
                          spinningFriction=0.0, rollingFriction=0.0)
@@ -96,13 +102,14 @@ def _tip(p, tip_radius: float, mu_p: float) -> int:
     from pushlab.world.pusher import PUSH_HEIGHT
 
     cyl = p.createCollisionShape(p.GEOM_CYLINDER, radius=tip_radius, height=TIP_LENGTH)
-    body = p.createMultiBody(baseMass=0, basePosition=[0, 0, PUSH_HEIGHT], linkMasses=[0.1, 0.1],
+    body = p.createMultiBody(baseMass=0, basePosition=[0, 0, PUSH_HEIGHT], linkMasses=[TIP_MASS] * 2,
                              linkCollisionShapeIndices=[-1, cyl], linkVisualShapeIndices=[-1, -1],
                              linkPositions=[[0, 0, 0]] * 2, linkOrientations=[[0, 0, 0, 1]] * 2,
                              linkInertialFramePositions=[[0, 0, 0]] * 2,
                              linkInertialFrameOrientations=[[0, 0, 0, 1]] * 2, linkParentIndices=[0, 1],
                              linkJointTypes=[p.JOINT_PRISMATIC] * 2, linkJointAxis=[[1, 0, 0], [0, 1, 0]])
     p.changeDynamics(body, 1, lateralFriction=float(mu_p), spinningFriction=0.0, rollingFriction=0.0)
+    p.setCollisionFilterGroupMask(body, 1, PUSH_GROUP, PUSH_GROUP)
     return body
 
 
@@ -129,6 +136,7 @@ def replay(outline, init_poses, starts, directions, distances, speed: float, mu_
         floor = p.createMultiBody(baseMass=0, baseCollisionShapeIndex=p.createCollisionShape(p.GEOM_PLANE))
         p.changeDynamics(floor, -1, lateralFriction=float(mu_s), spinningFriction=0.0, rollingFriction=0.0,
                          contactStiffness=SUPPORT_STIFFNESS, contactDamping=SUPPORT_DAMPING)
+        p.setCollisionFilterGroupMask(floor, -1, TABLE_GROUP, TABLE_GROUP)
         body = _object(p, shape, mass)
         tip = _tip(p, tip_radius, mu_p)
         state = p.saveState()
@@ -137,22 +145,21 @@ def replay(outline, init_poses, starts, directions, distances, speed: float, mu_
         def push_one(theta0, start, direction, length):
             p.restoreState(state)
             p.resetJointState(body, 3, theta0)
-            p.resetJointState(tip, 0, float(start[0]))
-            p.resetJointState(tip, 1, float(start[1]))
+            u = np.array([np.cos(direction), np.sin(direction)])
+
+            def hold(at, velocity):  # the tip's slides written every step: a perfect position controller
+                for j in (0, 1):
+                    p.resetJointState(tip, j, float(at[j]), float(velocity[j]))
+                p.stepSimulation()
+
             for _ in range(settle):  # the supports sink to their rest under the weight
-                p.setJointMotorControlArray(tip, [0, 1], p.VELOCITY_CONTROL, targetVelocities=[0.0, 0.0],
-                                            forces=[TIP_FORCE] * 2)
-                p.stepSimulation()
-            v = speed * np.array([np.cos(direction), np.sin(direction)])
+                hold(start, (0.0, 0.0))
             steps = int(round(length / speed / TIME_STEP))
-            p.setJointMotorControlArray(tip, [0, 1], p.VELOCITY_CONTROL, targetVelocities=v.tolist(),
-                                        forces=[TIP_FORCE] * 2)
-            for _ in range(steps):
-                p.stepSimulation()
-            p.setJointMotorControlArray(tip, [0, 1], p.VELOCITY_CONTROL, targetVelocities=[0.0, 0.0],
-                                        forces=[TIP_FORCE] * 2)
+            for i in range(1, steps + 1):
+                hold(np.asarray(start) + (length * i / steps) * u, speed * u)
+            end = np.asarray(start) + length * u
             for _ in range(settle):
-                p.stepSimulation()
+                hold(end, (0.0, 0.0))
             x, y, _, th = (s[0] for s in p.getJointStates(body, [0, 1, 2, 3]))
             return x, y, th
 
