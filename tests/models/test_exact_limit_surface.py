@@ -176,3 +176,35 @@ def test_bad_input_is_refused_by_name_as_for_every_model():
         ExactLimitSurfaceModel(support_points=0)
     out = model.rollout(BOX, np.zeros((2, 3)), [[-0.07, 0.0], [-0.045, 0.0]], [0.0, 0.0], [0.05, 0.05], params)
     assert out.starts_inside.tolist() == [False, True]
+
+
+def test_pressure_cells_spread_each_cell_evenly_and_their_counts_give_uniform_pressure():
+    from pushlab.models.exact_limit_surface import pressure_cells
+
+    pts, basis = pressure_cells(BOX.vertices, 3, 90)
+    np.testing.assert_allclose(pts, uniform_support(BOX.vertices, 90)[0])
+    np.testing.assert_allclose(basis.sum(axis=0), 1.0)
+    assert np.all(np.count_nonzero(basis, axis=1) == 1) and basis.shape[1] == 9  # each point in one cell
+    counts = np.count_nonzero(basis, axis=0)
+    np.testing.assert_allclose(basis @ counts, 1.0)  # q proportional to the counts: every point alike
+    with pytest.raises(PushlabError, match="cell"):
+        pressure_cells(BOX.vertices, 0, 90)
+
+
+def test_a_given_pressure_replaces_the_support_and_a_mirrored_one_mirrors_the_push():
+    params = PhysicalParams(0.3, 0.3, 0.5, 0.2, 0.0, 0.0)
+    pts, w = uniform_support(BOX.vertices, 200)
+    push = Push((-0.07, 0.01), 0.05, 0.06)
+    same, _ = predict(ExactLimitSurfaceModel(pressure=(pts, 3.0 * w), support_points=200), BOX, Pose(0, 0, 0), push,
+                      params, R)
+    base, _ = predict(ExactLimitSurfaceModel(support_points=200), BOX, Pose(0, 0, 0), push, params, R)
+    np.testing.assert_allclose(same.as_array(), base.as_array(), atol=1e-12)  # the weights' scale drops out
+    heavy = np.where(pts[:, 1] > 0, 3.0, 1.0) * w  # more pressure on the +y half
+    mirror = pts * [1.0, -1.0]
+    a, _ = predict(ExactLimitSurfaceModel(pressure=(pts, heavy)), BOX, Pose(0, 0, 0), push, params, R)
+    b, _ = predict(ExactLimitSurfaceModel(pressure=(mirror, heavy)), BOX, Pose(0, 0, 0),
+                   Push((-0.07, -0.01), -0.05, 0.06), params, R)
+    np.testing.assert_allclose([a.x, a.y, a.theta], [b.x, -b.y, -b.theta], atol=1e-9)
+    assert abs(a.theta - base.theta) > math.radians(0.5)  # the pressure changes the turn
+    with pytest.raises(PushlabError, match="pressure"):
+        ExactLimitSurfaceModel(pressure=(pts, -w))

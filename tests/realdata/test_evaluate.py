@@ -219,6 +219,18 @@ def test_mujoco_replay_of_a_centre_push_moves_the_box_straight_by_the_push_after
     assert abs(moved @ [-s, c]) < 0.001 and abs(out[0, 2] - pose[2]) < np.radians(1.0)
 
 
+def test_mujoco_replays_any_outline_a_five_vertex_square_as_its_box():
+    from pushlab.realdata.mit_replay import replay
+
+    pentagon = np.array([[0.045, 0.045], [-0.045, 0.045], [-0.045, 0.0], [-0.045, -0.045], [0.045, -0.045]])
+    start = [[-0.045 - MIT_TIP_RADIUS - 0.003, 0.03]]
+    box = replay(SQUARE, np.zeros((1, 3)), start, [0.0], [0.03], 0.02)
+    mesh = replay(pentagon, np.zeros((1, 3)), start, [0.0], [0.03], 0.02)
+    assert box[0, 2] < -np.radians(5)  # it does turn
+    np.testing.assert_allclose(mesh[0, :2], box[0, :2], atol=1e-3)
+    assert mesh[0, 2] == pytest.approx(box[0, 2], abs=np.radians(1))
+
+
 @needs_data
 def test_mujoco_rows_on_a_sample_beside_the_models(tmp_path, capsys):
     data = _linked_data(tmp_path, ("rect1",))

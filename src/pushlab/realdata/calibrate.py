@@ -41,7 +41,7 @@ from pushlab.realdata.evaluate import (
 from pushlab.realdata.mit_replay import MU_S_STEEL_ABS, STEEL_DENSITY, STEEL_THICKNESS
 from pushlab.world.materials import Material, read_material
 
-MU_P_GRID = (0.1, 0.15, 0.2, 0.25, 0.3, 0.4)
+MU_P_GRID = (0.1, 0.15, 0.2, 0.25, 0.35)
 MU_S_GRID = (0.15, 0.25, 0.4)
 TRAIN_SAMPLE = 3  # training pushes per shape simulated for each setting
 TEST_SAMPLE = 10  # held-out pushes per shape for before/after
