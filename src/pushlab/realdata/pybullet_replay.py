@@ -37,7 +37,7 @@ from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon
 from pushlab.realdata.mit_replay import BOX_HEIGHT, GRID_N, MU_S_STEEL_ABS, replay_at_origin, steel_mass
 
-TIME_STEP = 1.0 / 480.0  # s
+TIME_STEP = 1.0 / 240.0  # s, Bullet's default
 SOLVER_ITERATIONS = 50
 TIP_MASS = 5.0  # kg of each tip slide link: heavy against the object, so a contact barely slows it in a step
 TIP_LENGTH = 0.02  # m, the tip cylinder's length (centred at PUSH_HEIGHT, clear of the floor)

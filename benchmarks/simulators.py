@@ -1,0 +1,150 @@
+"""Which simulator pushes like the real world: the page docs/simulators.md and its summary tables.
+
+Reads the JSON that these commands print (run them first; the engines take a seeded sample of each shape's
+test half, the models the whole test half):
+
+    pushlab evaluate --data DATA --fit --model limit-surface-pressure,limit-surface-exact --json > models.json
+    pushlab evaluate --data DATA --fit --model limit-surface-exact,mujoco,pybullet --speed 10 \
+        --mujoco-sample 10 --json > engines.json
+    pushlab calibrate --data DATA --engine mujoco --out mujoco.json      # and --engine pybullet
+    pushlab evaluate --data DATA --fit --model mujoco,pybullet --speed 10 --mujoco-sample 10 \
+        --material mujoco.json --material pybullet.json --json > calibrated.json
+
+and prints (1) the fitted pressure against the files' poly4 on the test half, per speed, all shapes, with
+the gain in per cent, (2) the engines against the real pushes on their sample, and writes the page with one
+table per shape (`--out`).
+
+    python benchmarks/simulators.py --models models.json --engines engines.json [--calibrated calibrated.json]
+        [--calibration mujoco.json pybullet.json] [--out docs/simulators.md]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+POLY4, PRESSURE, EXACT = "file-baseline-poly4", "limit-surface-pressure", "limit-surface-exact"
+NAMES = {"file-baseline-quadratic": "dataset's quadratic fit", POLY4: "dataset's poly4 fit",
+         EXACT: "exact limit surface, uniform pressure (unfitted)", PRESSURE: "fitted pressure grid (ours)",
+         "mujoco": "MuJoCo world", "pybullet": "PyBullet", "no-motion": "no motion"}
+ENGINES = ("mujoco", "pybullet")
+
+
+def _rows(path):
+    return json.loads(Path(path).read_text())["rows"] if path else []
+
+
+def _cell(r):
+    return f"{r['pos_mm']:.2f} / {r['angle_deg']:.2f}"
+
+
+def gain(new: float, old: float) -> float:
+    """Per cent by which `new` is below `old` (positive: better)."""
+    return 100.0 * (old - new) / old
+
+
+def pressure_summary(models) -> list[str]:
+    """Markdown lines: the fitted pressure against poly4 on the test half, all shapes, per (surface, speed)."""
+    out = ["| surface, speed | pushes | dataset's poly4 mm / deg | fitted pressure mm / deg | gain position | "
+           "gain angle |", "| --- | --- | --- | --- | --- | --- |"]
+    for r in models:
+        if r["model"] != PRESSURE or r["shape"] != "all":
+            continue
+        p = next(q for q in models if (q["model"], q["shape"], q["surface"], q["vel"]) == (POLY4, "all", r["surface"],
+                                                                                          r["vel"]))
+        out.append(f"| {r['surface']}, {r['vel']} mm/s | {r['pushes']} | {_cell(p)} | {_cell(r)} | "
+                   f"{gain(r['pos_mm'], p['pos_mm']):+.1f} % | {gain(r['angle_deg'], p['angle_deg']):+.1f} % |")
+    return out
+
+
+def engine_summary(engines, calibrated) -> list[str]:
+    """Markdown lines: every predictor on the engines' sample, all shapes, per (surface, speed)."""
+    out = ["| predictor | surface, speed | pushes | mm / deg | vs the exact limit surface (mm, deg) |",
+           "| --- | --- | --- | --- | --- |"]
+    exact = {(r["surface"], r["vel"]): r for r in engines if r["model"] == EXACT and r["shape"] == "all"}
+    for label, rows in (("", engines), (" calibrated", calibrated)):
+        for r in rows:
+            if r["shape"] != "all" or (label and r["model"] not in ENGINES) or r["model"] == "no-motion":
+                continue
+            e = exact[(r["surface"], r["vel"])]
+            out.append(f"| {NAMES.get(r['model'], r['model'])}{label} | {r['surface']}, {r['vel']} mm/s | "
+                       f"{r['pushes']} | {_cell(r)} | {r['pos_mm'] / e['pos_mm']:.2f} x, "
+                       f"{r['angle_deg'] / e['angle_deg']:.2f} x |")
+    return out
+
+
+def shape_tables(models, engines, calibrated) -> list[str]:
+    """Markdown lines: one table per shape, a row per predictor, a column per speed."""
+    out = []
+    shapes = list(dict.fromkeys(r["shape"] for r in models + engines if r["shape"] != "all"))
+    vels = sorted({r["vel"] for r in models + engines})
+    for shape in shapes:
+        out += [f"### {shape}", "", "| predictor | split | " + " | ".join(f"{v} mm/s mm / deg (pushes)" for v in vels)
+                + " |", "| --- | --- | " + " | ".join("---" for _ in vels) + " |"]
+        for split, label, rows in (("test half", "", models), ("engine sample", "", engines),
+                                   ("engine sample", " calibrated", calibrated)):
+            names = list(dict.fromkeys(r["model"] for r in rows if r["shape"] == shape))
+            for name in names:
+                if name == "no-motion" or (label and name not in ENGINES):
+                    continue
+                cells = []
+                for v in vels:
+                    r = next((q for q in rows if (q["model"], q["shape"], q["vel"]) == (name, shape, v)), None)
+                    cells.append(f"{_cell(r)} ({r['pushes']})" if r else "")
+                out.append(f"| {NAMES.get(name, name)}{label} | {split} | " + " | ".join(cells) + " |")
+        out.append("")
+    return out
+
+
+def calibration_lines(paths) -> list[str]:
+    out = []
+    for path in paths:
+        c = json.loads(Path(path).read_text())["calibration"]
+        out.append(f"- {c['engine']} on {c['surface']} at {c['speed']} mm/s: mu_p {c['mu_p']:.2f}, "
+                   f"mu_s {c['mu_s']:.2f} "
+                   f"(defaults {c['default_mu_p']:.2f}, {c['default_mu_s']:.2f}), searched on {c['train_pushes']} "
+                   f"training pushes; held-out {c['test_pushes']} pushes: before {_cell(c['before'])}, after "
+                   f"{_cell(c['after'])}, exact limit surface {_cell(c['exact'])} mm / deg (after / exact: "
+                   f"{c['after']['pos_mm'] / c['exact']['pos_mm']:.2f} x, "
+                   f"{c['after']['angle_deg'] / c['exact']['angle_deg']:.2f} x)")
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--models", required=True, help="evaluate --fit --json with limit-surface-pressure")
+    ap.add_argument("--engines", required=True, help="evaluate --fit --json with mujoco,pybullet")
+    ap.add_argument("--calibrated", help="evaluate --fit --json of the engines with their calibrated materials")
+    ap.add_argument("--calibration", nargs="*", default=[], help="material files pushlab calibrate wrote")
+    ap.add_argument("--out", help="write the page here (Markdown)")
+    args = ap.parse_args()
+    models, engines, calibrated = _rows(args.models), _rows(args.engines), _rows(args.calibrated)
+    summary, engine_lines, cal = pressure_summary(models), engine_summary(engines, calibrated), \
+        calibration_lines(args.calibration)
+    print("\n".join(summary + [""] + engine_lines + [""] + cal))
+    if args.out:
+        page = ["# Which simulator pushes like the real world", "",
+                "Real pushes: the MIT push dataset's held-out files (abs surface, 11 steel shapes, a 4.75 mm steel "
+                "tip). Errors are the mean final position error (mm) and absolute angle error (deg) against the "
+                "measured final pose. `--fit` splits each (shape, speed) in seeded halves; everything fitted sees "
+                "only the training half and is measured on the test half. The engines are slow (a few seconds a "
+                "push on a busy 2-core machine), so they replay a seeded sample of 10 test-half pushes per shape "
+                "(`evaluate --mujoco-sample 10`), and every other predictor is also reported on that sample.",
+                "", "Written by `benchmarks/simulators.py` from the JSON of the commands in its docstring.", "",
+                "## The fitted pressure grid against the dataset's poly4 (test half, all shapes)", "",
+                "One procedure for every shape and speed (`pushlab.realdata.pressure_fit`): the exact limit surface "
+                "of a non-negative 5 x 5 grid of pressure over the outline and the pusher friction, fitted on 100 "
+                "training pushes by a sequential second-order cone programme (cvxpy, Clarabel).", "", *summary, "",
+                "## The engines against real pushes (engine sample, all shapes)", "",
+                "Settings: `pushlab.realdata.mit_replay` (the MuJoCo world: elliptic cones, soft support spheres, "
+                "2 ms step) and `pushlab.realdata.pybullet_replay` (its docstring lists Bullet's contact settings: "
+                "1/240 s step, implicit cone friction, soft floor contacts).", "", *engine_lines, ""]
+        if cal:
+            page += ["## Calibrated worlds (`pushlab calibrate`)", "", *cal, ""]
+        page += ["## Per shape", "", *shape_tables(models, engines, calibrated)]
+        Path(args.out).write_text("\n".join(page))
+
+
+if __name__ == "__main__":
+    main()
