@@ -59,7 +59,8 @@ def add_arguments(p) -> None:
     p.add_argument("--out", default="./pushlab-demo", help="output folder (default ./pushlab-demo)")
     p.add_argument("--seed", type=int, default=0, help="seed of the start pose, samples and noise (default 0)")
     p.add_argument("--threads", default="1", help="threads for the planner's rollouts (default 1; same plan for any)")
-    p.add_argument("--material", default="paper", help=f"box bottom: {', '.join(MATERIALS)} (default paper)")
+    p.add_argument("--material", default="paper",
+                   help=f"bottom: {', '.join(MATERIALS)} or a material file (.json; pushlab calibrate) (default paper)")
     add_shape_arguments(p, default=DEFAULT_SHAPE)
     p.add_argument("--lookahead", default="greedy", choices=LOOKAHEADS,
                    help="greedy: one push ahead (default); two: two-push sequences")

@@ -14,16 +14,19 @@ The same object, support and tip as `pushlab.realdata.mit_replay` builds in MuJo
   kinematic tip: the object's reaction cannot deflect it, the solver sees the tip's true velocity).
 
 Contact settings (PyBullet 3.2, documented because they are what differs from MuJoCo): time step
-TIME_STEP (s) with SOLVER_ITERATIONS iterations of Bullet's sequential-impulse (PGS) solver; friction
-is Bullet's implicit cone (`enableConeFriction=1`, a circular cone solved by two orthogonal friction
-directions per contact point, not a pyramid) and the combined friction of two bodies is the product
-of their lateral frictions, so the floor and the object's sides have friction 1 and the spheres carry
-mu_s, the tip mu_p; one contact point per sphere-floor pair (Bullet's persistent manifold keeps up to
-four, a sphere on a plane makes one) and one anchor per tip-side contact; no rolling or spinning
-friction; every link's linear and angular damping is 0 and the planar joints' default motors are
-switched off (force 0), so only contacts resist motion. The supports' contact stiffness and damping
-(SUPPORT_STIFFNESS N/m, SUPPORT_DAMPING N s/m) make them soft like the MuJoCo world's, so each sphere
-carries an even share of the weight (a soft, untilting object sinks alike on every sphere).
+TIME_STEP (s, Bullet's default) with SOLVER_ITERATIONS iterations of Bullet's sequential-impulse (PGS)
+solver; friction is Bullet's implicit cone (`enableConeFriction=1`: two orthogonal friction directions
+per contact point whose combined impulse is clamped to the circle, not a pyramid); friction anchors off
+(Bullet's default: a contact's friction point is re-made each step); the combined friction of two
+bodies is the product of their lateral frictions, so the object's links have friction 1, the floor
+mu_s and the tip mu_p; one contact point per sphere-floor pair and per tip-side contact; no rolling
+or spinning friction; every link's linear and angular damping is 0 and the planar joints' default
+motors are switched off (force 0), so only contacts resist motion. The floor's contact stiffness and
+damping (SUPPORT_STIFFNESS N/m, SUPPORT_DAMPING N s/m; only the spheres touch it) make the supports
+soft like the MuJoCo world's, so each sphere carries an even share of the weight (an untilting object
+sinks alike on every sphere). PGS does not converge on these many-contact pushes: the turn of an
+off-centre push changes with the time step by tens of per cent (and a mirrored push turns by up to a
+degree more or less), so the step is part of the engine's answer; the default step is the one measured.
 
 Each push runs as in `mit_replay.replay_at_origin`: object at rest at the origin, tip BACK_OFF
 behind, the stroke at the files' speed, then SETTLE s with the tip stopped.
