@@ -39,6 +39,16 @@ def test_bad_calibrate_arguments_exit_2_and_write_nothing(tmp_path, capsys):
     assert stop.value.code == 2 and "ode" in capsys.readouterr().err
 
 
+def test_a_setting_replaces_the_best_only_by_a_clear_paired_gain():
+    from pushlab.realdata.calibrate import better
+
+    rng = np.random.default_rng(0)
+    base = rng.uniform(2.0, 12.0, 40)  # per-push objectives of the incumbent
+    assert better(base - 1.0 + rng.normal(0, 0.3, 40), base)  # 1 better on every push, small noise
+    assert not better(base - 0.1 + rng.normal(0, 3.0, 40), base)  # a little better on average, noisy
+    assert not better(base + 1.0, base)
+
+
 @needs_data
 def test_calibration_picks_the_better_setting_and_evaluate_replays_the_file(tmp_path, capsys, monkeypatch):
     import pushlab.realdata.calibrate as cal
@@ -50,7 +60,7 @@ def test_calibration_picks_the_better_setting_and_evaluate_replays_the_file(tmp_
     assert main(["calibrate", "--data", str(data), "--engine", "pybullet", "--out", str(out), "--train-sample", "1",
                  "--test-sample", "1", "--speed", "20", "--json"]) == 0
     record = json.loads(capsys.readouterr().out)
-    assert [(s["mu_p"], s["mu_s"]) for s in record["search"]] == [(0.0, 0.25), (0.25, 0.25)]
+    assert [(s["mu_p"], s["mu_s"]) for s in record["search"]] == [(0.0, 0.25), (0.25, 0.25)]  # the grid's order
     best = min(record["search"], key=lambda s: s["pos_mm"] + s["angle_deg"])
     assert (record["mu_p"], record["mu_s"]) == (best["mu_p"], best["mu_s"])
     assert record["train_pushes"] == 1 and record["test_pushes"] == 1

@@ -17,7 +17,7 @@ def add_arguments(p) -> None:
     p.add_argument("--engine", required=True, choices=ENGINES, help="the simulator to calibrate")
     p.add_argument("--out", required=True, help="the material file to write (.json)")
     p.add_argument("--speed", type=int, default=10, choices=(10, 20), help="pusher speed of the pushes (mm/s)")
-    p.add_argument("--train-sample", type=int, default=3, help="training pushes per shape for each setting")
+    p.add_argument("--train-sample", type=int, default=8, help="training pushes per shape for each setting")
     p.add_argument("--test-sample", type=int, default=10, help="held-out pushes per shape for before/after")
     p.add_argument("--seed", type=int, default=0, help="seed of the train/test split and the samples (default 0)")
     p.add_argument("--json", action="store_true", help="print one JSON object (the calibration record)")

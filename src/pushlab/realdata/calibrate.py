@@ -5,7 +5,10 @@ The engine (`mujoco`: the MuJoCo world, `pybullet`: the same object, support and
 training half (`evaluate.split`, the same seeded halves as `evaluate --fit`), at one speed, all shapes
 of the surface together. Its pusher friction mu_p (tip on the object's side) and support friction mu_s
 (object on the surface) are searched by coordinates, minimising mean position error (mm) plus mean
-angle error (deg): mu_p over MU_P_GRID at the default mu_s, then mu_s over MU_S_GRID at the best mu_p.
+angle error (deg): mu_p over MU_P_GRID at the default mu_s, then mu_s over MU_S_GRID at the best mu_p,
+starting from the defaults (the files' mu_p, MU_S_STEEL_ABS); a setting replaces the best so far only
+if it gains more than SIGNIFICANCE paired standard errors on the same training pushes (on a small
+sample a lucky setting otherwise wins: with 3 pushes a shape the chosen one was worse held out).
 One material for the surface (not per shape): the world's settings, not an object's.
 
 Before and after are measured on the held-out half: the engine sample (`evaluate.mujoco_sample`, the
@@ -43,8 +46,9 @@ from pushlab.world.materials import Material, read_material
 
 MU_P_GRID = (0.1, 0.15, 0.2, 0.25, 0.35)
 MU_S_GRID = (0.15, 0.25, 0.4)
-TRAIN_SAMPLE = 3  # training pushes per shape simulated for each setting
+TRAIN_SAMPLE = 8  # training pushes per shape simulated for each setting
 TEST_SAMPLE = 10  # held-out pushes per shape for before/after
+SIGNIFICANCE = 2.0  # paired standard errors a setting must gain over the best so far to replace it
 
 
 def _groups(data_dir, speed: int):
@@ -66,8 +70,8 @@ def _groups(data_dir, speed: int):
     return groups, outlines
 
 
-def _score(engine: str, items, mu_p: float, mu_s: float) -> tuple[float, float]:
-    """Mean position (mm) and angle (deg) error of the engine over items [(replay, outline, index)]."""
+def _per_push(engine: str, items, mu_p: float, mu_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """Per-push position (mm) and angle (deg) errors of the engine over items [(replay, outline, index)]."""
     run = engine_replay(engine)
     pos, ang = [], []
     for rep, outline, idx in items:
@@ -77,7 +81,22 @@ def _score(engine: str, items, mu_p: float, mu_s: float) -> tuple[float, float]:
         p, a = errors(pred, g.final_pose[idx])
         pos.append(p)
         ang.append(a)
-    return float(np.mean(np.concatenate(pos))), float(np.mean(np.concatenate(ang)))
+    return np.concatenate(pos), np.concatenate(ang)
+
+
+def _score(engine: str, items, mu_p: float, mu_s: float) -> tuple[float, float]:
+    """Mean position (mm) and angle (deg) error of the engine over items [(replay, outline, index)]."""
+    pos, ang = _per_push(engine, items, mu_p, mu_s)
+    return float(pos.mean()), float(ang.mean())
+
+
+def better(challenger: np.ndarray, incumbent: np.ndarray) -> bool:
+    """Whether per-push objectives `challenger` beat `incumbent` on the same pushes by more than SIGNIFICANCE
+    paired standard errors of the mean difference (a noisy small sample keeps the incumbent)."""
+    d = np.asarray(incumbent, float) - np.asarray(challenger, float)
+    if len(d) < 2:
+        return bool(d.mean() > 0)
+    return bool(d.mean() > SIGNIFICANCE * d.std(ddof=1) / np.sqrt(len(d)))
 
 
 def calibrate(data_dir, engine: str, speed: int = 10, seed: int = 0, train_sample: int = TRAIN_SAMPLE,
@@ -100,18 +119,27 @@ def calibrate(data_dir, engine: str, speed: int = 10, seed: int = 0, train_sampl
         train_items.append((rep, outlines[g.shape], train[mujoco_sample(len(train), int(train_sample), seed + 1, key)]))
         test_items.append((rep, outlines[g.shape], test[mujoco_sample(len(test), int(test_sample), seed, key)]))
     search: dict[tuple, dict] = {}
+    per_push: dict[tuple, np.ndarray] = {}
 
     def tried(mu_p, mu_s):
         if (mu_p, mu_s) not in search:
-            pos, ang = _score(engine, train_items, mu_p, mu_s)
-            search[(mu_p, mu_s)] = {"mu_p": float(mu_p), "mu_s": float(mu_s), "pos_mm": pos, "angle_deg": ang}
+            pos, ang = _per_push(engine, train_items, mu_p, mu_s)
+            per_push[(mu_p, mu_s)] = pos + ang
+            search[(mu_p, mu_s)] = {"mu_p": float(mu_p), "mu_s": float(mu_s), "pos_mm": float(pos.mean()),
+                                    "angle_deg": float(ang.mean())}
             if log is not None:
-                log(f"{engine} mu_p {mu_p:.2f} mu_s {mu_s:.2f}: train {pos:.2f} mm / {ang:.2f} deg")
-        return search[(mu_p, mu_s)]["pos_mm"] + search[(mu_p, mu_s)]["angle_deg"]
+                log(f"{engine} mu_p {mu_p:.2f} mu_s {mu_s:.2f}: train {pos.mean():.2f} mm / {ang.mean():.2f} deg")
+        return per_push[(mu_p, mu_s)]
 
     default_mu_p = float(groups[0].mu)
-    best_p = min(MU_P_GRID, key=lambda m: tried(m, MU_S_STEEL_ABS))
-    best_s = min(MU_S_GRID, key=lambda m: tried(best_p, m))
+    best = (default_mu_p, MU_S_STEEL_ABS)
+    for m in MU_P_GRID:
+        if better(tried(m, best[1]), tried(*best)):
+            best = (m, best[1])
+    for m in MU_S_GRID:  # then the support friction at the best pusher friction
+        if better(tried(best[0], m), tried(*best)):
+            best = (best[0], m)
+    best_p, best_s = best
     before = _score(engine, test_items, default_mu_p, MU_S_STEEL_ABS)
     after = _score(engine, test_items, best_p, best_s)
     exact = replay_model(EXACT_MODEL)
