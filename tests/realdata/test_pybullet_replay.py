@@ -48,3 +48,8 @@ def test_bad_pushes_are_refused():
         replay(SQUARE, [[0, 0, 0]], [[np.nan, 0.0]], [0.0], [0.03], 0.02)
     with pytest.raises(PushlabError, match="speed"):
         replay(SQUARE, [[0, 0, 0]], [[-0.06, 0.0]], [0.0], [0.03], 0.0)
+
+
+def test_the_engine_prints_nothing_on_stdout(capfd):
+    replay(SQUARE, np.zeros((1, 3)), [[-0.06, 0.0]], [0.0], [0.0], 0.02)  # a zero-length stroke
+    assert capfd.readouterr().out == ""  # `evaluate --json` prints one JSON object

@@ -116,6 +116,26 @@ def _tip(p, tip_radius: float, mu_p: float) -> int:
     return body
 
 
+def _connect():
+    """A DIRECT PyBullet client; its C library prints `argv[0]=` on stdout when it connects (which would break
+    `--json`), so file descriptor 1 points at /dev/null meanwhile."""
+    import os
+    import sys
+
+    import pybullet
+    from pybullet_utils.bullet_client import BulletClient
+
+    sys.stdout.flush()
+    saved, null = os.dup(1), os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(null, 1)
+        return BulletClient(connection_mode=pybullet.DIRECT)
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+        os.close(null)
+
+
 def replay(outline, init_poses, starts, directions, distances, speed: float, mu_p: float = 0.25,
            tip_radius: float = 0.00475, mu_s: float = MU_S_STEEL_ABS, progress=None) -> np.ndarray:
     """Final poses (N, 3) (world frame, m, rad) of N pushes simulated in PyBullet.
@@ -124,14 +144,11 @@ def replay(outline, init_poses, starts, directions, distances, speed: float, mu_
     m); init_poses (N, 3); starts (N, 2) tip centres clear of the outline; directions (N,) rad; distances
     (N,) m; speed (m/s); mu_p, mu_s friction coefficients; tip_radius (m).
     """
-    import pybullet
-    from pybullet_utils.bullet_client import BulletClient
-
     if not (np.isfinite(speed) and speed > 0):
         raise PushlabError(f"the stroke speed must be a positive number of m/s, got {speed}")
     shape = Polygon(np.asarray(outline, float), name="replayed")
     mass = steel_mass(shape)
-    p = BulletClient(connection_mode=pybullet.DIRECT)
+    p = _connect()
     try:
         p.setGravity(0, 0, -9.81)
         p.setPhysicsEngineParameter(fixedTimeStep=TIME_STEP, numSolverIterations=SOLVER_ITERATIONS,
