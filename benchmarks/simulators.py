@@ -14,7 +14,8 @@ and prints (1) the fitted pressure against the files' poly4 on the test half, pe
 the gain in per cent, (2) the engines against the real pushes on their sample, and writes the page with one
 table per shape (`--out`).
 
-    python benchmarks/simulators.py --models models.json --engines engines.json [--calibrated calibrated.json]
+    python benchmarks/simulators.py --models models.json --engines engines.json [engines-v20.json ...]
+        [--calibrated calibrated.json]
         [--calibration mujoco.json pybullet.json] [--out docs/simulators.md]
 """
 
@@ -31,8 +32,9 @@ NAMES = {"file-baseline-quadratic": "dataset's quadratic fit", POLY4: "dataset's
 ENGINES = ("mujoco", "pybullet")
 
 
-def _rows(path):
-    return json.loads(Path(path).read_text())["rows"] if path else []
+def _rows(paths):
+    """The rows of every `evaluate --json` file in `paths`, in order."""
+    return [r for path in paths for r in json.loads(Path(path).read_text())["rows"]]
 
 
 def _cell(r):
@@ -114,12 +116,14 @@ def calibration_lines(paths) -> list[str]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--models", required=True, help="evaluate --fit --json with limit-surface-pressure")
-    ap.add_argument("--engines", required=True, help="evaluate --fit --json with mujoco,pybullet")
-    ap.add_argument("--calibrated", help="evaluate --fit --json of the engines with their calibrated materials")
+    ap.add_argument("--engines", required=True, nargs="+", help="evaluate --fit --json with mujoco,pybullet (a file "
+                    "per speed)")
+    ap.add_argument("--calibrated", nargs="*", default=[],
+                    help="evaluate --fit --json of the engines with their calibrated materials")
     ap.add_argument("--calibration", nargs="*", default=[], help="material files pushlab calibrate wrote")
     ap.add_argument("--out", help="write the page here (Markdown)")
     args = ap.parse_args()
-    models, engines, calibrated = _rows(args.models), _rows(args.engines), _rows(args.calibrated)
+    models, engines, calibrated = _rows([args.models]), _rows(args.engines), _rows(args.calibrated)
     summary, engine_lines, cal = pressure_summary(models), engine_summary(engines, calibrated), \
         calibration_lines(args.calibration)
     print("\n".join(summary + [""] + engine_lines + [""] + cal))
