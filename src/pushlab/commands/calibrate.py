@@ -24,23 +24,23 @@ def add_arguments(p) -> None:
 
 
 def run(args) -> int:
-    from pathlib import Path
-
+    from pushlab.limits import MAX_MUJOCO_PUSHES, check_count
+    from pushlab.outputs import check_output_file, write_atomically
     from pushlab.realdata.calibrate import calibrate, format_calibration, write_calibrated
 
-    if not args.out.endswith(".json"):
-        raise PushlabError(f"--out must name a .json file, got {args.out}")
-    if not Path(args.out).resolve().parent.is_dir():
-        raise PushlabError(f"--out: folder {Path(args.out).parent} does not exist")
+    out = check_output_file(args.out, "--out", suffix=".json")  # before the work, not after it
     if args.seed < 0:
         raise PushlabError(f"--seed must be an integer >= 0, got {args.seed}")
+    check_count(args.train_sample, "--train-sample", 1, MAX_MUJOCO_PUSHES)
+    check_count(args.test_sample, "--test-sample", 1, MAX_MUJOCO_PUSHES)
     log = None if args.json else (lambda line: print(line, file=sys.stderr, flush=True))
     record = calibrate(args.data, args.engine, args.speed, args.seed, args.train_sample, args.test_sample, log=log)
-    write_calibrated(record, args.out)
+    with write_atomically(out) as temp:
+        write_calibrated(record, temp)
     if args.json:
         json.dump(record, sys.stdout)
         print()
     else:
         print(format_calibration(record))
-        print(f"wrote {args.out}")
+        print(f"wrote {out}")
     return 0

@@ -8,11 +8,13 @@ import sys
 
 import numpy as np
 
+from pushlab import __version__
 from pushlab.commands.loop_args import add_loop_arguments
 from pushlab.commands.shape_args import add_shape_arguments
-from pushlab.control.stop_and_look import PushRecord, run_experiment
+from pushlab.control.stop_and_look import PushRecord, pose_list, run_experiment
 from pushlab.errors import PushlabError
 from pushlab.estimation import FilterConfig, ParticleFilter
+from pushlab.experiments import mcap_log
 from pushlab.experiments.config import (
     DEFAULT_SHAPE,
     GOAL_TEXT,
@@ -24,8 +26,9 @@ from pushlab.experiments.config import (
 from pushlab.experiments.log_figure import plot_demo
 from pushlab.experiments.trial import start_pose
 from pushlab.geometry import Pose, pose_distance
+from pushlab.limits import MAX_THREADS
 from pushlab.models.fitted import read_fitted_for
-from pushlab.outputs import check_output_folder
+from pushlab.outputs import UNITS, check_output_file, check_output_folder, staged_folder
 from pushlab.params import ParamPrior
 from pushlab.planning.planner import LOOKAHEADS, Planner, PlannerConfig
 from pushlab.planning.planner import METHODS as PLANNER_METHODS
@@ -33,7 +36,7 @@ from pushlab.planning.prior import planning_prior_and_model
 from pushlab.push import check_calibration_offset
 from pushlab.shapes import parse_shape
 from pushlab.world.arm.safety import ArmSafetyFilter
-from pushlab.world.materials import MATERIALS
+from pushlab.world.materials import MATERIALS, get_material
 from pushlab.world.world import World, video_available
 
 HELP = "Run one experiment (thesis Chapter 4) in the MuJoCo world and draw its log."
@@ -58,7 +61,8 @@ def _print_row(i: int, rec: PushRecord, goal: Pose, order: int) -> None:
 def add_arguments(p) -> None:
     p.add_argument("--out", default="./pushlab-demo", help="output folder (default ./pushlab-demo)")
     p.add_argument("--seed", type=int, default=0, help="seed of the start pose, samples and noise (default 0)")
-    p.add_argument("--threads", default="1", help="threads for the planner's rollouts (default 1; same plan for any)")
+    p.add_argument("--threads", default="1",
+                   help=f"threads for the planner's rollouts, 1 to {MAX_THREADS} (default 1; same plan for any)")
     p.add_argument("--material", default="paper",
                    help=f"bottom: {', '.join(MATERIALS)} or a material file (.json; pushlab calibrate) (default paper)")
     add_shape_arguments(p, default=DEFAULT_SHAPE)
@@ -68,6 +72,8 @@ def add_arguments(p) -> None:
                    help=f"goal pose (m, m, degrees; default {GOAL_TEXT}); {WORKSPACE_TEXT}")
     p.add_argument("--pusher", default="tip", choices=("tip", "panda"), help="kinematic tip or the Panda arm")
     p.add_argument("--video", action="store_true", help="also write experiment.gif (needs MUJOCO_GL=egl)")
+    p.add_argument("--mcap", default=None, metavar="FILE",
+                   help="also write the run as MCAP with Foxglove's schemas (poses, the tip, the belief, scans)")
     p.add_argument("--method", default="sampling", choices=PLANNER_METHODS,
                    help="sampling: parameter samples from the prior (thesis 3.2.3); mean: the prior's mean; "
                         "belief: joint samples of the posterior, needs --estimator filter (default sampling)")
@@ -89,8 +95,14 @@ def run(args) -> int:
         raise PushlabError("--arm-safe needs --pusher panda: the kinematic tip has no arm to check")
     calibration = check_calibration_offset(parse_cof_offset(args.calibration_offset or "0,0", "--calibration-offset"))
     model = planning_model(args.model, args.estimator)
-    fitted = read_fitted_for(args.params, [args.shape or DEFAULT_SHAPE]) if args.params else None
-    out = check_output_folder(args.out)  # before the experiment, not after it
+    fitted = read_fitted_for(args.params, [args.shape]) if args.params else None
+    shape = parse_shape(args.shape, args.shapes_file)
+    goal = parse_goal(GOAL_TEXT if args.goal is None else args.goal)
+    get_material(args.material)
+    mcap_path = check_output_file(args.mcap, "--mcap") if args.mcap is not None else None
+    if mcap_path is not None:
+        mcap_log.require()
+    out = check_output_folder(args.out)  # before the experiment, not after it; created only to write
     can_render, render_note = video_available()
     video = args.video and can_render
     if args.video and not can_render:
@@ -98,8 +110,6 @@ def run(args) -> int:
     root = np.random.SeedSequence(args.seed)
     start_seq, plan_seq, world_seq, filter_seq = root.spawn(4)
     start = start_pose(np.random.default_rng(start_seq))
-    shape = parse_shape(args.shape or DEFAULT_SHAPE, args.shapes_file)
-    goal = parse_goal(args.goal or GOAL_TEXT)
     world = World(material=args.material, seed=int(world_seq.generate_state(1)[0]), start_pose=start,
                   perception="laser", actuation_noise=True, pusher=args.pusher, video=video, goal_marker=goal,
                   calibration_offset=calibration, shape=shape)
@@ -118,26 +128,51 @@ def run(args) -> int:
           f"model {model}, method {args.method}, estimator {args.estimator}")
     print(_HEADER)
     order = world.shape.symmetry_order
-    record = run_experiment(world, planner, goal, mean_params=prior.mean(), estimator=estimator,
-                            on_push=lambda i, rec: _print_row(i, rec, goal, order), state_model=planning)
-    out.mkdir(parents=True, exist_ok=True)
+    log = mcap_log.McapLog(mcap_path, world.shape, goal, height=world.config.box_size[2]) if mcap_path else None
+
+    def on_push(i: int, rec: PushRecord) -> None:
+        _print_row(i, rec, goal, order)
+        if log is not None:
+            t_ns = round(world.sim.data.time * 1e9)
+            if i == 1:
+                log.start(0, Pose(*rec.true_before), Pose(*rec.before))
+            log.push(t_ns, rec.push, Pose(*rec.true), Pose(*rec.perceived), Pose(*rec.predicted),
+                     scan=np.concatenate(world.last_scans) if world.last_scans else None,
+                     particles=estimator.poses if estimator is not None else None)
+
+    try:
+        record = run_experiment(world, planner, goal, mean_params=prior.mean(), estimator=estimator,
+                                on_push=on_push, state_model=planning)
+    finally:
+        if log is not None:
+            log.close()
     result = record.to_dict()
-    (out / "experiment.json").write_text(json.dumps(result, indent=1))
+    config = {"material": args.material, "method": args.method, "cost": "distance", "model": model,
+              "estimator": args.estimator, "shape": args.shape,
+              "outline": world.shape.vertices.tolist(), "pusher": args.pusher, "lookahead": args.lookahead,
+              "seed": args.seed, "goal": pose_list(goal), "calibration_offset": list(calibration),
+              "params_file": args.params, "world": "mujoco", "perception": "laser"}
+    document = {"pushlab": __version__, "units": UNITS, "config": config, **result}
     verdict = "reached the goal" if record.reached else f"stopped ({record.fault or 'push limit'})"
-    plot_demo(result, world.shape, out / "experiment.png",
-              title=f"{args.material} box, {args.pusher}, seed {args.seed}: {verdict} after {len(record.pushes)} "
-                    f"pushes (distance to the goal: {'believed' if estimator else 'perceived'} "
-                    f"{record.final_perceived_distance:.3f}, "
-                    f"true {record.final_true_distance:.3f})",
-              views=(start_view, world.render_top()) if can_render else None,
-              note=f"No rendered view: {render_note}.")
+    with staged_folder(out) as stage:  # all the files or none
+        (stage / "experiment.json").write_text(json.dumps(document, indent=1))
+        plot_demo(result, world.shape, stage / "experiment.png",
+                  title=f"{args.material} box, {args.pusher}, seed {args.seed}: {verdict} after "
+                        f"{len(record.pushes)} pushes (distance to the goal: "
+                        f"{'believed' if estimator else 'perceived'} {record.final_perceived_distance:.3f}, "
+                        f"true {record.final_true_distance:.3f})",
+                  views=(start_view, world.render_top()) if can_render else None,
+                  note=f"No rendered view: {render_note}.")
+        if video:
+            world.save_gif(stage / "experiment.gif")
     print(f"{verdict} after {len(record.pushes)} pushes ({record.termination_rule}): estimated distance "
           f"{record.final_perceived_distance:.3f}, true distance {record.final_true_distance:.3f}")
     if estimator is not None:
         b = estimator.summary()["params"]
         print("final belief: " + ", ".join(f"{k} {v:.3f}" for k, v in b.items()))
     print(f"wrote {out / 'experiment.json'} and {out / 'experiment.png'}")
+    if log is not None:
+        print(f"wrote {mcap_path} (open it in Foxglove)")
     if video:
-        world.save_gif(out / "experiment.gif")
         print(f"wrote {out / 'experiment.gif'}")
     return 0

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
-from pushlab.errors import PushlabError
+from pushlab.limits import MAX_SEED, MAX_TRAIN_PUSHES, check_count
 from pushlab.models import MODEL_NAMES
+from pushlab.outputs import check_output_file, write_text_atomically
 from pushlab.realdata.fit import DEFAULT_TRAIN_PUSHES
 
 HELP = "Fit one object's push model (pusher friction, torque ratio, centre of friction) to real pushes."
@@ -18,7 +18,8 @@ def add_arguments(p) -> None:
     p.add_argument("--model", default="limit-surface",
                    help=f"one of {', '.join(MODEL_NAMES)} (default limit-surface)")
     p.add_argument("--pushes", type=int, default=DEFAULT_TRAIN_PUSHES,
-                   help=f"training pushes, a seeded choice of the group's (default {DEFAULT_TRAIN_PUSHES}); "
+                   help=f"training pushes, a seeded choice of the group's, 1 to {MAX_TRAIN_PUSHES} "
+                        f"(default {DEFAULT_TRAIN_PUSHES}); "
                         "the rest measure fit_error")
     p.add_argument("--surface", help="the surface (default: the only one in the data)")
     p.add_argument("--vel", type=int, default=10, help="push speed in mm/s (default 10)")
@@ -30,11 +31,11 @@ def add_arguments(p) -> None:
 def run(args) -> int:
     from pushlab.realdata.fit import fit_object
 
-    out = Path(args.out)
-    if not out.parent.is_dir():
-        raise PushlabError(f"--out {args.out}: the folder {out.parent} does not exist")
+    check_count(args.pushes, "--pushes", 1, MAX_TRAIN_PUSHES)
+    check_count(args.seed, "--seed", 0, MAX_SEED)
+    out = check_output_file(args.out, suffix=".json")  # before the fit, not after it
     doc = fit_object(args.data, args.shape, args.model, args.pushes, args.surface, args.vel, args.seed)
-    out.write_text(json.dumps(doc, indent=1) + "\n")
+    write_text_atomically(out, json.dumps(doc, indent=1) + "\n")
     if args.json:
         print(json.dumps(doc))
     else:
