@@ -141,7 +141,7 @@ def calibrate(data_dir, engine: str, speed: int = 10, seed: int = 0, train_sampl
             best = (best[0], m)
     best_p, best_s = best
     before = _score(engine, test_items, default_mu_p, MU_S_STEEL_ABS)
-    after = _score(engine, test_items, best_p, best_s)
+    after = before if best == (default_mu_p, MU_S_STEEL_ABS) else _score(engine, test_items, best_p, best_s)
     exact = replay_model(EXACT_MODEL)
     pos, ang = zip(*(errors(predict(exact, rep, {}, idx), rep.group.final_pose[idx]) for rep, _, idx in test_items),
                    strict=True)
