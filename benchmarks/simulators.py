@@ -5,7 +5,7 @@ test half, the models the whole test half):
 
     pushlab evaluate --data DATA --fit --model limit-surface-pressure,limit-surface-exact --json > models.json
     pushlab evaluate --data DATA --fit --model limit-surface-exact,mujoco,pybullet --speed 10 \
-        --mujoco-sample 10 --json > engines.json
+        --mujoco-sample 10 --json > engines-v10.json                   # and --speed 20 > engines-v20.json
     pushlab calibrate --data DATA --engine mujoco --out mujoco.json      # and --engine pybullet
     pushlab evaluate --data DATA --fit --model mujoco,pybullet --speed 10 --mujoco-sample 10 \
         --material mujoco.json --material pybullet.json --json > calibrated.json
@@ -16,6 +16,13 @@ table per shape (`--out`).
 
     python benchmarks/simulators.py --models models.json --engines engines.json [engines-v20.json ...]
         [--calibrated calibrated.json]
+
+The runs behind docs/simulators.md are kept in benchmarks/simulators-runs/ (models.json, engines-v10.json,
+engines-v20.json, calibrated-mujoco.json):
+
+    python benchmarks/simulators.py --models benchmarks/simulators-runs/models.json \
+        --engines benchmarks/simulators-runs/engines-v10.json benchmarks/simulators-runs/engines-v20.json \
+        --calibration benchmarks/simulators-runs/calibrated-mujoco.json --out docs/simulators.md
         [--calibration mujoco.json pybullet.json] [--out docs/simulators.md]
 """
 
@@ -135,7 +142,8 @@ def main() -> None:
                 "only the training half and is measured on the test half. The engines are slow (a few seconds a "
                 "push on a busy 2-core machine), so they replay a seeded sample of 10 test-half pushes per shape "
                 "(`evaluate --mujoco-sample 10`), and every other predictor is also reported on that sample.",
-                "", "Written by `benchmarks/simulators.py` from the JSON of the commands in its docstring.", "",
+                "", "Written by `benchmarks/simulators.py` from the JSON of the commands in its docstring (kept in "
+                "`benchmarks/simulators-runs/`); run with the other sessions' work on the same 2 cores.", "",
                 "## The fitted pressure grid against the dataset's poly4 (test half, all shapes)", "",
                 "One procedure for every shape and speed (`pushlab.realdata.pressure_fit`): the exact limit surface "
                 "of a non-negative 5 x 5 grid of pressure over the outline and the pusher friction, fitted on 100 "
