@@ -16,7 +16,7 @@ from importlib.metadata import version
 
 from pushlab.errors import EXIT_BAD_INPUT, EXIT_FAULT, PushlabError, PushlabFault
 
-COMMANDS = ("demo", "predict", "campaign", "report", "evaluate", "fit", "track", "bench")
+COMMANDS = ("demo", "predict", "campaign", "report", "evaluate", "fit", "calibrate", "track", "bench")
 
 
 class _Parser(argparse.ArgumentParser):

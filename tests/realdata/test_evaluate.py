@@ -204,18 +204,6 @@ def test_mujoco_sample_is_seeded_sorted_and_capped():
     assert len(mujoco_sample(7, 50, 0, "k")) == 7
 
 
-def test_mujoco_replay_takes_boxes_only():
-    from pushlab.errors import PushlabError
-    from pushlab.realdata.mit_replay import box_size_of
-
-    assert box_size_of(SQUARE) == pytest.approx((0.09, 0.09))
-    tri = np.array([[0.045, 0.045], [-0.1315, 0.045], [0.045, -0.08061]])
-    with pytest.raises(PushlabError, match="boxes only"):
-        box_size_of(tri)
-    with pytest.raises(PushlabError, match="boxes only"):
-        box_size_of(SQUARE + [0.01, 0.0])  # not centred on the object frame
-
-
 def test_mujoco_replay_of_a_centre_push_moves_the_box_straight_by_the_push_after_contact():
     from pushlab.realdata.mit_replay import replay
 
@@ -229,6 +217,18 @@ def test_mujoco_replay_of_a_centre_push_moves_the_box_straight_by_the_push_after
     along = moved @ [c, s]
     assert along == pytest.approx(0.025, abs=0.002)
     assert abs(moved @ [-s, c]) < 0.001 and abs(out[0, 2] - pose[2]) < np.radians(1.0)
+
+
+def test_mujoco_replays_any_outline_a_five_vertex_square_as_its_box():
+    from pushlab.realdata.mit_replay import replay
+
+    pentagon = np.array([[0.045, 0.045], [-0.045, 0.045], [-0.045, 0.0], [-0.045, -0.045], [0.045, -0.045]])
+    start = [[-0.045 - MIT_TIP_RADIUS - 0.003, 0.03]]
+    box = replay(SQUARE, np.zeros((1, 3)), start, [0.0], [0.03], 0.02)
+    mesh = replay(pentagon, np.zeros((1, 3)), start, [0.0], [0.03], 0.02)
+    assert box[0, 2] < -np.radians(5)  # it does turn
+    np.testing.assert_allclose(mesh[0, :2], box[0, :2], atol=1e-3)
+    assert mesh[0, 2] == pytest.approx(box[0, 2], abs=np.radians(1))
 
 
 @needs_data
