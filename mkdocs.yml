@@ -57,13 +57,11 @@ nav:
       - Gymnasium environments: guides/gym.md
       - Loading results (pandas): guides/results.md
       - A ROS robot (rosbridge) and Foxglove: guides/ros.md
-  # ---- MERGE POINT (lead): the other helpers' pages. mkdocs --strict refuses a nav entry whose file is
-  # absent, so they are wired at merge; uncomment each line once its page is on the branch:
   - Beyond the thesis:
-  #     - Continuous control (issue 19): control.md
-  #     - Obstacles (issue 20): obstacles.md
+      - Continuous control: control.md
+      - Obstacles and walls: obstacles.md
       - Limits and reliability: limits.md
-  #     - Other simulators (issue 23): simulators.md
+      - Simulators against real pushes: simulators.md
   - Examples: examples.md
   - Command line: commands.md
   - Results:
