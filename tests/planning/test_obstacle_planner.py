@@ -2,6 +2,7 @@
 "no plan" (a fault the loop reports, not a crash)."""
 
 import math
+import time
 
 import numpy as np
 import pytest
@@ -56,9 +57,14 @@ def test_every_state_of_a_plan_keeps_the_margin_and_every_push_the_tip_margin(ta
         assert tip[0] >= TIP_MARGIN
 
 
-def test_a_layout_with_no_way_through_gives_no_plan_within_the_time_limit():
+@pytest.mark.parametrize("search", ["best-first", "rrt", "kpiece"])
+def test_a_layout_with_no_way_through_gives_no_plan_within_the_time_limit(search):
     # A wall across the whole scanned workspace between the start and the goal.
     closed = Layout([wall((0.14, -0.40), (0.14, 0.40))])
-    planner = _planner(closed, time_limit=1.0)
+    planner = _planner(closed, time_limit=1.0, planner=search)
+    t0 = time.process_time()
     with pytest.raises(NoPlan, match="no plan around the obstacles within 1 s"):
         planner.plan(Pose(0.0, 0.0, 0.0), Pose(0.25, 0.0, 0.0))
+    # Every search counts this process's CPU time (a busy machine does not shorten it).
+    cpu = time.process_time() - t0
+    assert (search == "best-first" or cpu >= 0.95) and cpu <= 1.5

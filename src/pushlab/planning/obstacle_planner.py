@@ -86,8 +86,8 @@ _OUT = 1e3  # m: where a rejected propagation lands (outside the bounds, so inva
 @dataclass(frozen=True)
 class ObstaclePlannerConfig:
     """search_time: s of (OMPL) search after which the shortest solution found is taken; time_limit: s after
-    which "no plan" is declared (the best-first search counts this process's CPU time, so a busy machine
-    does not shorten it; OMPL counts wall time); planner: "best-first" | "rrt" | "kpiece" (module docstring, step 3);
+    which "no plan" is declared (every search counts this process's CPU time, so a busy machine does not
+    shorten it); planner: "best-first" | "rrt" | "kpiece" (module docstring, step 3);
     goal_region: pose distance (m) at which the search hands over to the thesis planner; margin_max (m)."""
 
     search_time: float = 0.5
@@ -406,7 +406,8 @@ class ObstaclePlanner:
         if self.config.planner == "rrt":
             planner.setGoalBias(0.05)
         setup.setPlanner(planner)
-        setup.solve(float(time_left))
+        t0 = time.process_time()
+        setup.solve(ob.PlannerTerminationCondition(lambda: time.process_time() - t0 >= time_left))
         if not setup.haveExactSolutionPath():
             return None
         path = setup.getSolutionPath()
