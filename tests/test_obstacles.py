@@ -117,3 +117,17 @@ def test_layouts_off_the_table_or_over_the_start_or_goal_are_refused():
     with pytest.raises(PushlabError, match="inside obstacle"):
         check_layout(Layout([parse_obstacle("cylinder:0.2,0,0.02")]), box, (0, 0, 0), (0.01, 0.02), (0.2, 0, 0))
     check_layout(Layout([parse_obstacle("cylinder:0.12,0.2,0.02")]), box, (0, 0, 0), (0.01, 0.02), (0.2, 0, 0))
+
+
+def test_moved_clear_takes_the_shortest_way_out_of_an_obstacle():
+    box = Polygon.box(0.10, 0.15)
+    layout = Layout([wall((-0.2, -0.10), (0.4, -0.10))])  # face at y = -0.09 m
+    clear = np.array([0.1, -0.01, 0.0])  # 0.5 cm from the face
+    assert np.array_equal(layout.moved_clear(box, clear), clear)
+    into = np.array([0.1, -0.02, 0.0])  # 0.5 cm into the wall: out along +y, by 5-6 mm, heading kept
+    out = layout.moved_clear(box, into)
+    assert out[0] == pytest.approx(0.1, abs=1e-9) and out[2] == 0.0
+    assert 0.005 < out[1] + 0.02 <= 0.006 + 1e-9
+    assert layout.outline_clearance(box, out)[0] > 0.0
+    buried = Layout([Obstacle("box", (0.0, 0.0), (0.5, 0.5), 0.0, 0.05)])  # no way out within 10 cm
+    assert np.array_equal(buried.moved_clear(box, clear), clear)

@@ -148,6 +148,11 @@ def _pair(v) -> tuple[float, float]:
     return float(x), float(y)
 
 
+PUSH_OUT_DIRECTIONS = 32  # Layout.moved_clear's search: directions, step (m), reach (m)
+PUSH_OUT_STEP = 0.001
+PUSH_OUT_REACH = 0.1
+
+
 class Layout:
     """The obstacles on the table (a tuple of `Obstacle`), and clearance checks against all of them."""
 
@@ -221,6 +226,20 @@ class Layout:
             inside = _inside_each(centre[None], world)[:, 0]
             out = np.minimum(out, np.where(inside, 0.0, np.maximum(dist - radius, 0.0)))
         return out
+
+    def moved_clear(self, shape: Polygon, pose) -> np.ndarray:
+        """`pose` (3,; world) when `shape`'s outline there overlaps no obstacle; else the pose moved by the
+        shortest translation (PUSH_OUT_DIRECTIONS directions, steps of PUSH_OUT_STEP up to PUSH_OUT_REACH m)
+        after which it clears every obstacle, heading kept; `pose` unchanged when none within reach does."""
+        pose = np.asarray(pose, float).reshape(3)
+        if self.outline_clearance(shape, pose)[0] > 0.0:
+            return pose
+        angles = np.linspace(0.0, 2 * np.pi, PUSH_OUT_DIRECTIONS, endpoint=False)
+        steps = np.arange(1, int(round(PUSH_OUT_REACH / PUSH_OUT_STEP)) + 1) * PUSH_OUT_STEP
+        shift = (steps[:, None, None] * np.stack([np.cos(angles), np.sin(angles)], axis=1)[None]).reshape(-1, 2)
+        moved = np.column_stack([pose[:2] + shift, np.full(len(shift), pose[2])])
+        clear = np.flatnonzero(self.outline_clearance(shape, moved) > 0.0)  # ordered by the step's length
+        return moved[clear[0]] if len(clear) else pose
 
     def path_clearance(self, start, end, radius: float) -> np.ndarray:
         """The smallest distance (m) from a disc of `radius` swept from `start` to `end` (N, 2 each; world)

@@ -30,10 +30,15 @@ times as fine, down to `tol` (m). The likelihood is a compiled (numba) loop over
 beams near the outline. `observe` averages the fits of several scans (5 in thesis 4.2);
 with too few points it keeps the last estimate.
 
-Among obstacles (`keep_out`, their footprints) the world first drops the beams that may have hit one
-(`pushlab.perception.obstacle_beams`); as no beam then speaks against a pose that reaches into an
-obstacle, such poses are penalised by KEEP_OUT_NATS per m^2 of overlap (the object cannot be there), so
-a fit beside a wall does not drift into it (tests/perception/test_obstacle_beams.py).
+Among obstacles (`obstacles`, a `pushlab.obstacles.Layout`) the world first drops the beams that may have
+hit one (`pushlab.perception.obstacle_beams`), and each scan is fitted as on the empty table. The object
+cannot be inside an obstacle: when the average of an observation's fits puts its outline into one, the
+average is moved out by the shortest translation (`Layout.moved_clear`). The constraint is applied to the
+average, not to each fit: a fit penalised for reaching into a wall (the previous rule) was pushed away from
+it and lost its heading against the penalty (beside the `wall` preset's wall, the tracker started 5 cm
+behind: heading error sd 14-16 deg, max 40, y +0.8 to +1.2 cm away from the wall; each fit free and the
+average moved clear: 3-4 deg, y 0.6-0.8 cm towards it, as the wall's dropped beams leave that side's edge
+unseen; tests/perception/test_obstacle_beams.py).
 
 Measured error (tests/world/test_world.py, 100 random box poses in x in [-0.05, 0.30],
 y in [-0.10, 0.10] m, any heading, tracker started 1 cm / 3 deg off, scanner defaults:
@@ -53,7 +58,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import shapely
 from numba import njit
 
 from pushlab.geometry import DISC_ORDER, Polygon, Pose, angle_difference, wrap_angle
@@ -68,10 +72,6 @@ MEASURED = ("mean translation error 0.0149 m (max 0.035), mean rotation error 2.
 # box in view gains 180-370 nats, top-height table hits (3 cm range noise) with the box out of view lose.
 SEEN_NATS = 50.0
 _NO_BOX = np.array([10.0, 10.0, 0.0])  # m: the box moved far away, every beam on the table
-# nats per m^2 of the outline inside an obstacle: 1 cm^2 costs 50 nats, more than a fit's usual margins,
-# while a 1 mm contact along a 15 cm side (MuJoCo's penetration) costs 7.5.
-KEEP_OUT_NATS = 5e5
-_KEEP_OUT_REACH = 0.1  # m beyond the face's reach from the fit's start: the fit moves less than this
 
 
 class TopFaceTracker:
@@ -88,7 +88,7 @@ class TopFaceTracker:
                  range_noise: float = 0.03, band: float = 0.02, gate: float = 0.06,
                  search: float = math.radians(30.0), step: float = math.radians(5.0), blur: float = 0.004,
                  outlier: float = 0.05, acquire: float = 0.5,
-                 tol: float = 0.001, max_moves: int = 12, simplify: float = 0.0005, keep_out=None):
+                 tol: float = 0.001, max_moves: int = 12, simplify: float = 0.0005, obstacles=None):
         self.shape = shape
         self.outline = shape.simplified(simplify) if len(shape) > 8 else shape
         self.edges = polygon_edges(np.ascontiguousarray(self.outline.vertices, dtype=float))
@@ -103,10 +103,7 @@ class TopFaceTracker:
         self.acquire = float(acquire)
         self.tol, self.max_moves = float(tol), int(max_moves)
         self.offsets = np.zeros(1) if self.disc else np.arange(-search, search + step / 2, step)
-        self.keep_out = None if keep_out is None or shapely.is_empty(keep_out) else keep_out
-        self._near_keep_out = False
-        if self.keep_out is not None:
-            shapely.prepare(self.keep_out)
+        self.obstacles = obstacles if obstacles else None
 
     def _poses_at(self, centres: np.ndarray, thetas: np.ndarray) -> np.ndarray:
         """Poses (K, 3) whose outline centroid lies at `centres` (K, 2; world, m) with headings `thetas` (K,)."""
@@ -137,9 +134,6 @@ class TopFaceTracker:
         beams = self._beams(pts, centre)
         if beams is None:
             return None
-        # Poses are checked against the obstacles only when one is within the face's reach of the start.
-        self._near_keep_out = self.keep_out is not None and shapely.distance(
-            shapely.Point(centre), self.keep_out) < self.reach + _KEEP_OUT_REACH
         # The top points' median lies nearer the scanner than the centre (denser lines there, side hits):
         # slide the start along the line of sight first, then sweep the heading there.
         sight = (centre - self.origin[:2]) / np.hypot(*(centre - self.origin[:2]))
@@ -198,25 +192,21 @@ class TopFaceTracker:
     def _nll(self, poses: np.ndarray, beams) -> np.ndarray:
         """Negative log-likelihood of the beams' ranges for each of K poses (K, 3): (K,)."""
         q, e, r, rho, table, run, drop = beams
-        nll = _nll_kernel(np.ascontiguousarray(poses, dtype=np.float64), q, e, r, rho, table, run, drop,
-                          *self.edges, self.height, self.sigma, self.blur, self.outlier)
-        if not self._near_keep_out:
-            return nll
-        c, s = np.cos(poses[:, 2])[:, None], np.sin(poses[:, 2])[:, None]
-        x, y = self.outline.vertices[None, :, 0], self.outline.vertices[None, :, 1]
-        rings = np.stack([poses[:, :1] + c * x - s * y, poses[:, 1:2] + s * x + c * y], axis=-1)
-        overlap = shapely.area(shapely.intersection(shapely.polygons(rings), self.keep_out))
-        return nll + KEEP_OUT_NATS * overlap
+        return _nll_kernel(np.ascontiguousarray(poses, dtype=np.float64), q, e, r, rho, table, run, drop,
+                           *self.edges, self.height, self.sigma, self.blur, self.outlier)
 
     def average(self, fits: list[Pose], last: Pose) -> Pose:
         """Mean of several fits, headings averaged on the circle as differences from `last` modulo the
-        outline's symmetry; `last` when there are none."""
+        outline's symmetry, moved clear of the obstacles (module docstring); `last` when there are none."""
         if not fits:
             return last
         arr = np.array([f.as_array() for f in fits])
         d = angle_difference(arr[:, 2] - last.theta, self.order)
         theta = last.theta + math.atan2(np.sin(d).mean(), np.cos(d).mean())
-        return Pose(float(arr[:, 0].mean()), float(arr[:, 1].mean()), float(wrap_angle(theta)))
+        mean = Pose(float(arr[:, 0].mean()), float(arr[:, 1].mean()), float(wrap_angle(theta)))
+        if self.obstacles is None:
+            return mean
+        return Pose.from_array(self.obstacles.moved_clear(self.shape, mean.as_array()))
 
 
 # The 3 x 3 x 3 grid of pose offsets (in units of the round's step) and the least-squares fit of a

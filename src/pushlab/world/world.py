@@ -113,7 +113,7 @@ class World:
         self.pusher.bind(self.sim)
         self.scanner = LaserScanner(range_noise)
         self.tracker = TopFaceTracker(self.shape, self.config.box_size[2], origin=self.scanner.position,
-                                      range_noise=range_noise, keep_out=self.obstacles.union() if obstacles else None)
+                                      range_noise=range_noise, obstacles=self.obstacles)
         self.frames: list[np.ndarray] = []
         self.pushes = 0  # pushes executed, shown over the video frames
         self._renderer = None
