@@ -60,8 +60,8 @@ def test_an_obstacle_like_the_object_beside_it_does_not_pull_the_fit(drop):
 def test_beside_a_wall_the_tracker_keeps_its_heading_and_is_not_pushed_off_the_wall():
     """The `wall` preset's box 5 mm from the wall, the tracker started 5 cm behind and 8 deg off (as after
     a push along the wall). Fits free as on the empty table, the observation moved clear of the wall: the
-    heading errs by 3-4 deg (sd), y by +0.1 cm on average (measured over 30 poses). The previous rule, each
-    fit penalised for reaching into the wall, erred by 16 deg (sd, up to 35) and +1.2 cm away from it."""
+    heading errs by 3.7 deg (sd), y by +0.07 cm on average (benchmarks/tracker_wall.py, 30 poses). The
+    previous rule, each fit penalised for reaching into the wall: 15.8 deg (up to 35), +1.15 cm away."""
     from pushlab.experiments.obstacle_tasks import OBSTACLE_TASKS
 
     layout = OBSTACLE_TASKS["wall"].layout

@@ -35,10 +35,10 @@ hit one (`pushlab.perception.obstacle_beams`), and each scan is fitted as on the
 cannot be inside an obstacle: when the average of an observation's fits puts its outline into one, the
 average is moved out by the shortest translation (`Layout.moved_clear`). The constraint is applied to the
 average, not to each fit: a fit penalised for reaching into a wall (the previous rule) was pushed away from
-it and lost its heading against the penalty (beside the `wall` preset's wall, the tracker started 5 cm
-behind: heading error sd 14-16 deg, max 40, y +0.8 to +1.2 cm away from the wall; each fit free and the
-average moved clear: 3-4 deg, y 0.6-0.8 cm towards it, as the wall's dropped beams leave that side's edge
-unseen; tests/perception/test_obstacle_beams.py).
+it and lost its heading against the penalty. Beside the `wall` preset's wall, 0.5 and 1.5 cm from it, the
+tracker started 5 cm behind (benchmarks/tracker_wall.py, 30 poses each; benchmarks/obstacle-runs/):
+heading error sd 3.7 and 2.7 deg (max 7.3), y +0.07 and -0.30 cm on average; with the previous rule
+15.8 and 12.0 deg (max 35), y +1.15 and +0.96 cm away from the wall (tests/perception/test_obstacle_beams.py).
 
 Measured error (tests/world/test_world.py, 100 random box poses in x in [-0.05, 0.30],
 y in [-0.10, 0.10] m, any heading, tracker started 1 cm / 3 deg off, scanner defaults:
