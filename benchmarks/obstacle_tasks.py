@@ -4,11 +4,14 @@ for pushes to goal, and any scene files given (a layout not tuned on).
 
     MUJOCO_GL=egl nice -n 10 .venv/bin/python benchmarks/obstacle_tasks.py --trials 5 --workers 2 \\
         --out obstacles.json [--scene NAME=FILE.json ...] [--tasks around,gap,wall,corner,thesis]
+    .venv/bin/python benchmarks/obstacle_tasks.py --table A.json [B.json ...] [--markdown OUT.md]
 
 Per task: truly within 0.03 (share of trials), contact-free (no contact of object or pusher with an obstacle),
 contact events and their peak force (N), pushes (mean; of the trials that reached), faults, and the planning
 time per push (median, p95, max; s of the worker's CPU, one core, and wall clock, which a busy machine
-stretches). Stores go to a temporary folder; the JSON is printed and written to --out.
+stretches); below the table, the four presets' pushes pooled (planning time, pushes to goal against the empty
+table). Stores go to a temporary folder; the JSON is printed and written to --out; --table renders the table of
+one or more --out files (their tasks in order), --markdown writes it to a file (docs/obstacles.md includes it).
 """
 
 from __future__ import annotations
@@ -65,6 +68,8 @@ def summarise(trials: list[dict]) -> dict:
         "plan_cpu_s_median": float(np.median(cpu)) if cpu else None,
         "plan_cpu_s_p95": float(np.percentile(cpu, 95)) if cpu else None,
         "plan_cpu_s_max": float(max(cpu)) if cpu else None,
+        "plan_cpu_s_all": [round(c, 4) for c in cpu],
+        "plan_s_all": [round(t, 4) for t in times],
         "final_true_distances": [round(r["final_true_distance"], 4) for r in recs],
         "faults": faults,
     }
@@ -85,10 +90,18 @@ def main() -> None:
     p.add_argument("--scene", action="append", default=[], metavar="NAME=FILE.json[@X,Y,DEG]")
     p.add_argument("--out", default=None)
     p.add_argument("--stores", default=None, help="keep each task's store (NAME.sqlite) in this folder")
-    p.add_argument("--table", default=None, metavar="OUT.json", help="only print the table of an --out file")
+    p.add_argument("--table", nargs="+", default=None, metavar="OUT.json",
+                   help="only render the table of --out files")
+    p.add_argument("--markdown", default=None, metavar="OUT.md", help="write the table here too")
     args = p.parse_args()
     if args.table:
-        print(markdown(json.loads(Path(args.table).read_text())))
+        out = {}
+        for path in args.table:
+            try:
+                out.update(json.loads(Path(path).read_text()))
+            except (OSError, json.JSONDecodeError) as exc:
+                p.error(f"--table {path}: not an --out file ({type(exc).__name__})")
+        write_table(out, args.markdown)
         return
     jobs = [(name, task_config(name, args.trials)) for name in args.tasks.split(",") if name]
     for item in args.scene:
@@ -111,9 +124,18 @@ def main() -> None:
             out[name] = summarise(store.trials())
             store.close()
             print(name, json.dumps(out[name]), flush=True)
-    print(markdown(out))
     if args.out:
-        Path(args.out).write_text(json.dumps(out, indent=1))
+        Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.out).write_text(json.dumps(out, indent=1) + "\n")
+    write_table(out, args.markdown)
+
+
+def write_table(out: dict, path: str | None) -> None:
+    table = markdown(out)
+    print(table)
+    if path:
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+        Path(path).write_text(table + "\n")
 
 
 def markdown(out: dict) -> str:
@@ -130,7 +152,21 @@ def markdown(out: dict) -> str:
         rows.append(f"| {name} | {r['trials']} | {r['truly_within_0.03']:.0%} | {r['contact_free']:.0%} | "
                     f"{r['contact_events']} ({bodies.get('box', 0)}, {tip}) | {r['peak_force_max_N']:.1f} / "
                     f"{r['peak_force_median_N']:.1f} | {r['pushes_mean']:.1f} | {plan} | {faults} |")
+    presets = [name for name in PRESETS if name in out]
+    cpu = [c for name in presets for c in out[name]["plan_cpu_s_all"]]
+    wall = [t for name in presets for t in out[name]["plan_s_all"]]
+    if cpu:
+        rows.append("")
+        pushes = ", ".join(f"{out[name]['pushes_mean']:.1f} ({name})" for name in presets)
+        empty = f" against {out['thesis']['pushes_mean']:.1f} on the empty table" if "thesis" in out else ""
+        rows.append(f"Over the {len(presets)} presets' {len(cpu)} pushes: planning median {np.median(cpu):.2f} s, "
+                    f"p95 {np.percentile(cpu, 95):.2f} s, max {max(cpu):.2f} s of CPU (wall clock: "
+                    f"{np.median(wall):.2f} s, {np.percentile(wall, 95):.2f} s, {max(wall):.2f} s). "
+                    f"Pushes to the goal: {pushes}{empty}.")
     return "\n".join(rows)
+
+
+PRESETS = ("around", "gap", "wall", "corner")
 
 
 if __name__ == "__main__":
