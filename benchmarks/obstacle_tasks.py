@@ -3,7 +3,8 @@ filter, limit-surface model, method belief), tip pusher, MuJoCo world; plus the 
 for pushes to goal, and any scene files given (a layout not tuned on).
 
     MUJOCO_GL=egl nice -n 10 .venv/bin/python benchmarks/obstacle_tasks.py --trials 5 --workers 2 \\
-        --out obstacles.json [--scene NAME=FILE.json ...] [--tasks around,gap,wall,corner,thesis]
+        --out obstacles.json [--scene NAME=FILE.json ...] [--tasks around,gap,wall,corner,thesis] \\
+        [--pusher tip|panda] [--materials paper,...]
     .venv/bin/python benchmarks/obstacle_tasks.py --table A.json [B.json ...] [--markdown OUT.md]
 
 Per task: truly within 0.03 (share of trials), contact-free (no contact of object or pusher with an obstacle),
@@ -31,9 +32,10 @@ from pushlab.experiments.store import ResultStore
 from pushlab.obstacles import Layout
 
 
-def task_config(name: str, trials: int, scene_file: str | None = None, goal=None) -> CampaignConfig:
-    common = dict(materials=MATERIALS, methods=("belief",), costs=("distance",), trials=trials,
-                  estimator="filter", model="limit-surface")
+def task_config(name: str, trials: int, scene_file: str | None = None, goal=None, pusher: str = "tip",
+                materials: tuple[str, ...] = MATERIALS) -> CampaignConfig:
+    common = dict(materials=materials, methods=("belief",), costs=("distance",), trials=trials,
+                  estimator="filter", model="limit-surface", pusher=pusher)
     if scene_file is not None:
         return CampaignConfig(**common, scene=Layout.read(scene_file).to_json(), goal=goal or TASKS["thesis"])
     if name in OBSTACLE_TASKS:
@@ -88,6 +90,8 @@ def main() -> None:
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--tasks", default="around,gap,wall,corner,thesis")
     p.add_argument("--scene", action="append", default=[], metavar="NAME=FILE.json[@X,Y,DEG]")
+    p.add_argument("--pusher", default="tip", choices=("tip", "panda"))
+    p.add_argument("--materials", default=",".join(MATERIALS), help="comma-separated (default all four)")
     p.add_argument("--out", default=None)
     p.add_argument("--stores", default=None, help="keep each task's store (NAME.sqlite) in this folder")
     p.add_argument("--table", nargs="+", default=None, metavar="OUT.json",
@@ -103,7 +107,12 @@ def main() -> None:
                 p.error(f"--table {path}: not an --out file ({type(exc).__name__})")
         write_table(out, args.markdown)
         return
-    jobs = [(name, task_config(name, args.trials)) for name in args.tasks.split(",") if name]
+    materials = tuple(m for m in args.materials.split(",") if m)
+    if not materials or set(materials) - set(MATERIALS):
+        p.error(f"--materials {args.materials!r}: allowed {', '.join(MATERIALS)}")
+    suffix = "" if args.pusher == "tip" else f" ({args.pusher})"
+    jobs = [(name + suffix, task_config(name, args.trials, pusher=args.pusher, materials=materials))
+            for name in args.tasks.split(",") if name]
     for item in args.scene:
         name, _, rest = item.partition("=")
         path, _, goal = rest.partition("@")
@@ -111,14 +120,14 @@ def main() -> None:
         if goal:
             x, y, deg = (float(v) for v in goal.split(","))
             g = (x, y, float(np.radians(deg)))
-        jobs.append((name, task_config(name, args.trials, path, g)))
+        jobs.append((name + suffix, task_config(name, args.trials, path, g, args.pusher, materials)))
     out = {}
     print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores", flush=True)
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(args.stores or tmp)
         folder.mkdir(parents=True, exist_ok=True)
         for name, config in jobs:
-            store = ResultStore.create(folder / f"{name}.sqlite", resume=False)
+            store = ResultStore.create(folder / f"{name.replace(' ', '-')}.sqlite", resume=False)
             store.claim_campaign(config.__dict__)
             run_campaign(config, store, workers=args.workers, progress=False)
             out[name] = summarise(store.trials())
@@ -143,7 +152,8 @@ def markdown(out: dict) -> str:
     rows = ["| task | trials | truly within 0.03 | contact-free trials | contact events (object, pusher) | peak force "
             "max / median (N) | pushes (mean) | plan CPU s median / p95 / max | plan wall s median / p95 | faults |",
             "|---|---|---|---|---|---|---|---|---|---|"]
-    for name, r in out.items():
+    for name in [n for n in PRESETS if n in out] + [n for n in out if n not in PRESETS]:  # the presets first
+        r = out[name]
         bodies = r["contact_bodies"]
         tip = sum(v for k, v in bodies.items() if k != "box")
         plan = (f"{r['plan_cpu_s_median']:.2f} / {r['plan_cpu_s_p95']:.2f} / {r['plan_cpu_s_max']:.2f} | "
