@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 import shapely
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from pushlab.errors import PushlabError
@@ -25,7 +25,10 @@ def outlines(draw):
     if np.min(np.diff(np.concatenate([angles, [angles[0] + 2 * math.pi]]))) < 0.05:
         angles = np.linspace(0, 2 * math.pi, n, endpoint=False)
     radii = np.array(draw(st.lists(st.floats(0.01, 0.1), min_size=n, max_size=n)))
-    return Polygon(np.column_stack([radii * np.cos(angles), radii * np.sin(angles)]))
+    try:
+        return Polygon(np.column_stack([radii * np.cos(angles), radii * np.sin(angles)]))
+    except PushlabError:  # an outline pushlab refuses (under 1 cm^2, or crossing itself): not a case
+        assume(False)
 
 
 @st.composite
@@ -58,7 +61,9 @@ def test_outline_clearance_matches_shapely(shape, obstacle, data):
 @given(obstacles(), coord, coord, coord, coord, st.floats(0.001, 0.03))
 def test_path_clearance_matches_shapely(obstacle, x0, y0, x1, y1, radius):
     got = Layout([obstacle]).path_clearance([[x0, y0]], [[x1, y1]], radius)[0]
-    segment = shapely.LineString([(x0, y0), (x1, y1)]) if (x0, y0) != (x1, y1) else shapely.Point(x0, y0)
+    # A segment shorter than 1e-12 m is a point (shapely's distance to a LineString of 1e-291 m is inf).
+    point = math.hypot(x1 - x0, y1 - y0) <= 1e-12
+    segment = shapely.Point(x0, y0) if point else shapely.LineString([(x0, y0), (x1, y1)])
     if obstacle.kind == "box":
         want = max(shapely.distance(segment, obstacle.footprint()) - radius, 0.0)
     else:
