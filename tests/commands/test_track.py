@@ -1,4 +1,4 @@
-"""`pushlab track`: bad input is one line, exit code 2, nothing written."""
+"""`pushlab track`: bad input is one line, exit code 2, nothing written; a run writes into a new folder."""
 
 import pytest
 
@@ -22,3 +22,10 @@ def test_bad_input_is_one_line_exit_2_and_nothing_written(tmp_path, capsys, argv
     err = capsys.readouterr().err
     assert needle in err and len(err.strip().splitlines()) == 1, err
     assert not out.exists()
+
+
+def test_a_short_line_writes_track_json_and_png_into_a_new_folder(tmp_path, capsys):
+    out = tmp_path / "new" / "run"
+    assert main(["track", "--path", "line:0.02", "--speed", "0.05", "--out", str(out), "--json"]) == 0
+    assert (out / "track.json").is_file() and (out / "track.png").is_file()
+    assert "pos_err_mean_mm" in capsys.readouterr().out

@@ -74,11 +74,14 @@ def run(args) -> int:
     record, summary, reference = run_track(config)
     data = {"summary": summary, "units": "SI: m, rad, s; poses [x, y, theta_rad] in the world frame",
             "series": asdict(record), "version": _version()}
+    out.mkdir(parents=True, exist_ok=True)
     tmp = out / "track.json.tmp"
     tmp.write_text(json.dumps(data))
     tmp.replace(out / "track.json")
-    title = (f"{config.path} at {config.speed} m/s, {config.shape}, {config.material}, {config.perception}, "
-             f"{config.controller}: mean {summary['pos_err_mean_mm']:.1f} mm, max {summary['pos_err_max_mm']:.1f} mm")
+    title = f"{config.path} at {config.speed} m/s, {config.shape}, {config.material}, {config.perception}, " \
+        f"{config.controller}"
+    if summary["pos_err_mean_mm"] is not None:  # None: a run shorter than the first second errors skip
+        title += f": mean {summary['pos_err_mean_mm']:.1f} mm, max {summary['pos_err_max_mm']:.1f} mm"
     plot_track(record, shape, out / "track.png.tmp.png", title)
     Path(out / "track.png.tmp.png").replace(out / "track.png")
     if args.json:
