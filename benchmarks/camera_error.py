@@ -54,6 +54,19 @@ def measure(shape_text: str, n: int, seed: int) -> dict:
             "frame_ms_median": 1000 * float(np.median(seconds))}
 
 
+HEADER = ("| shape | x mm mean / sd | y mm mean / sd | theta deg mean / sd | translation mm mean (max) | found | "
+          "ms a frame |\n|---|---|---|---|---|---|---|")
+
+
+def row(r: dict) -> str:
+    """One Markdown row of `measure`'s result `r`."""
+    m, s = r["mean_mm_deg"], r["sd_mm_deg"]
+    label = "square:0.09" if r["shape"].startswith("polygon:-0.045") else r["shape"]
+    return (f"| {label} | {m[0]:+.2f} / {s[0]:.2f} | {m[1]:+.2f} / {s[1]:.2f} | {m[2]:+.2f} / {s[2]:.2f} | "
+            f"{r['translation_mm_mean']:.2f} ({r['translation_mm_max']:.2f}) | {100 * r['found']:.0f} % | "
+            f"{r['frame_ms_median']:.0f} |")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=100)
@@ -62,19 +75,10 @@ def main() -> None:
     ap.add_argument("shapes", nargs="*", default=list(SHAPES))
     args = ap.parse_args()
     if not args.json:
-        print("| shape | x mm mean / sd | y mm mean / sd | theta deg mean / sd | translation mm mean (max) | found | "
-              "ms a frame |")
-        print("|---|---|---|---|---|---|---|")
+        print(HEADER)
     for name in args.shapes:
         r = measure(name, args.n, args.seed)
-        if args.json:
-            print(json.dumps(r), flush=True)
-            continue
-        m, s = r["mean_mm_deg"], r["sd_mm_deg"]
-        label = "square:0.09" if name.startswith("polygon:-0.045") else name
-        print(f"| {label} | {m[0]:+.2f} / {s[0]:.2f} | {m[1]:+.2f} / {s[1]:.2f} | {m[2]:+.2f} / {s[2]:.2f} | "
-              f"{r['translation_mm_mean']:.2f} ({r['translation_mm_max']:.2f}) | {100 * r['found']:.0f} % | "
-              f"{r['frame_ms_median']:.0f} |", flush=True)
+        print(json.dumps(r) if args.json else row(r), flush=True)
 
 
 if __name__ == "__main__":

@@ -9,8 +9,8 @@ model, the laser and tracker, 4 cm pushes) from the same start. Simulated time: 
 goal (its run time when not reached); the stop-and-look loop's MuJoCo time (pushes, approaches, settling) plus
 one second for each laser sweep (five a look), which the world does not step.
 
-Prints per (task, shape, material) the share of trials truly within 0.03 (pose distance of 4.3.2) and within
-0.01 m in position, and the mean simulated time of each loop with their ratio.
+Prints per (task, shape, material; and over all materials) the share of trials truly within 0.03 (pose distance of
+4.3.2) and within 0.01 m in position, and the mean simulated time of each loop with their ratio.
 
     MUJOCO_GL=egl python benchmarks/goal_tasks.py --seeds 5 [--materials paper,...] [--stop-and-look N]
         [--out goal_tasks.jsonl]
@@ -77,6 +77,32 @@ def stop_and_look(config: TrackConfig) -> dict:
             "pushes": len(record.pushes)}
 
 
+def table(rows: list[dict]) -> str:
+    """The Markdown table of the trials `rows` (module docstring)."""
+    lines = ["| task | shape | material | trials | within 0.03 | within 0.01 m | continuous s | stop-and-look s "
+             "(within 0.03; its trials) | ratio on its starts |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    groups: dict[tuple, list] = {}
+    for r in rows:
+        for material in (r["material"], "all"):
+            groups.setdefault((r["task"], r["shape"], material), []).append(r)
+    for (task, shape, material), rs in sorted(groups.items(), key=lambda g: (*g[0][:2], g[0][2] == "all", g[0][2])):
+        if all("refused" in r for r in rs):
+            lines.append(f"| {task} | {shape} | {material} | {len(rs)} | refused: {rs[0]['refused']} |||||")
+            continue
+        cont = np.mean([r["sim_s"] for r in rs])
+        sal = [r["stop_and_look"] for r in rs if "stop_and_look" in r]
+        sal_text, ratio = "-", "-"
+        if sal:
+            s = np.mean([x["sim_s"] for x in sal])
+            sal_text = f"{s:.1f} ({100 * np.mean([x['reached'] for x in sal]):.0f} %; {len(sal)})"
+            ratio = f"{np.mean([r['sim_s'] for r in rs if 'stop_and_look' in r]) / s:.2f}"
+        reached = 100 * np.mean([r["reached"] for r in rs])
+        lines.append(f"| {task} | {shape} | {material} | {len(rs)} | {reached:.0f} % | "
+                     f"{100 * np.mean([r['final_position_error'] < 0.01 for r in rs]):.0f} % | {cont:.2f} | "
+                     f"{sal_text} | {ratio} |")
+    return "\n".join(lines)
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=5)
@@ -114,27 +140,7 @@ def main() -> None:
                     with args.out.open("a") as f:
                         f.write(json.dumps(row) + "\n")
                     print(json.dumps(row), flush=True)
-    print("\n| task | shape | material | trials | within 0.03 | within 0.01 m | continuous s | stop-and-look s "
-          "(within 0.03; its trials) | ratio on its starts |")
-    print("|---|---|---|---|---|---|---|---|---|")
-    groups: dict[tuple, list] = {}
-    for r in rows:
-        groups.setdefault((r["task"], r["shape"], r["material"]), []).append(r)
-    for (task, shape, material), rs in groups.items():
-        if all("refused" in r for r in rs):
-            print(f"| {task} | {shape} | {material} | {len(rs)} | refused: {rs[0]['refused']} |||||")
-            continue
-        cont = np.mean([r["sim_s"] for r in rs])
-        sal = [r["stop_and_look"] for r in rs if "stop_and_look" in r]
-        sal_text, ratio = "-", "-"
-        if sal:
-            s = np.mean([x["sim_s"] for x in sal])
-            sal_text = f"{s:.1f} ({100 * np.mean([x['reached'] for x in sal]):.0f} %; {len(sal)})"
-            ratio = f"{np.mean([r['sim_s'] for r in rs if 'stop_and_look' in r]) / s:.2f}"
-        print(f"| {task} | {shape} | {material} | {len(rs)} | {100 * np.mean([r['reached'] for r in rs]):.0f} % | "
-              f"{100 * np.mean([r['final_position_error'] < 0.01 for r in rs]):.0f} % | {cont:.2f} | {sal_text} | "
-              f"{ratio} |")
-
+    print("\n" + table(rows))
 
 if __name__ == "__main__":
     main()

@@ -11,10 +11,10 @@ mocap model of the camera's measured error for seeds 1-4. Parts:
   half a lap; the time back within 5 mm (for good) must be at most 3 s.
 
 Each run is one JSON line in --out (appended; a run already there is not run again), then the tables are
-printed from that file: per (part, shape, controller, material) the mean over seeds of the mean position error,
-the worst max, the mean heading error, the longest contact loss and the controller's step time (median and p99
-over every step; wall clock on this machine, shared, so an upper bound), and the share of runs meeting the
-issue's bounds.
+printed from that file: per (part, shape, controller, material; and over all materials) the mean over seeds of
+the mean position error, the worst max, the mean heading error, the longest contact loss and the controller's
+step time (median and p99 over every step; wall clock on this machine, shared, so an upper bound), and the share
+of runs meeting the issue's bounds.
 
     MUJOCO_GL=egl python benchmarks/track_matrix.py --out track_matrix.jsonl [--parts circle,eight,shove]
         [--seeds 5] [--perception camera|mocap|both] [--table-only]
@@ -95,28 +95,34 @@ def _meets(row: dict) -> bool:
     return ok
 
 
-def table(out: Path) -> None:
+def table(out: Path) -> str:
+    """The Markdown tables of the runs stored in `out` (module docstring)."""
     rows = [json.loads(line) for line in out.read_text().splitlines() if line.strip()]
     groups: dict[tuple, list] = {}
     for r in rows:
-        groups.setdefault((r["part"], r["shape"], r["controller"], r["material"]), []).append(r)
-    print("| part | shape | controller | material | runs | pos err mean mm | max mm | heading deg | "
-          "contact lost max s | shove back s (max) | step ms median / p99 | meets |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
-    for (part, shape, controller, material), rs in sorted(groups.items()):
+        for material in (r["material"], "all"):
+            groups.setdefault((r["part"], r["shape"], r["controller"], material), []).append(r)
+    lines = ["| part | shape | controller | material | runs (camera) | pos err mean mm | max mm | heading deg | "
+             "contact lost max s | shove back s (max) | step ms median / p99 | meets |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    order = sorted(groups.items(), key=lambda g: (*g[0][:3], g[0][3] == "all", g[0][3]))  # "all" last
+    for (part, shape, controller, material), rs in order:
         solve = np.concatenate([r["solve_ms"] for r in rs])
         back = [r["shove_recovery_s"] for r in rs] if part == "shove" else []
         back_text = ("-" if not back else "never" if any(b is None for b in back) else f"{max(back):.2f}")
         step = "-" if controller != "mpc" else f"{np.median(solve):.1f} / {np.percentile(solve, 99):.1f}"
-        print(f"| {part} | {shape} | {controller} | {material} | {len(rs)} | "
-              f"{np.mean([r['pos_err_mean_mm'] for r in rs]):.2f} | {max(r['pos_err_max_mm'] for r in rs):.2f} | "
-              f"{np.mean([r['heading_err_mean_deg'] for r in rs]):.2f} | "
-              f"{max(r['contact_lost_max_s'] for r in rs):.2f} | {back_text} | {step} | "
-              f"{sum(_meets(r) for r in rs)}/{len(rs)} |")
+        camera = sum(r["perception"] == "camera" for r in rs)
+        worst = max(r["pos_err_max_mm"] for r in rs)
+        lines.append(f"| {part} | {shape} | {controller} | {material} | {len(rs)} ({camera}) | "
+                     f"{np.mean([r['pos_err_mean_mm'] for r in rs]):.2f} | {worst:.2f} | "
+                     f"{np.mean([r['heading_err_mean_deg'] for r in rs]):.2f} | "
+                     f"{max(r['contact_lost_max_s'] for r in rs):.2f} | {back_text} | {step} | "
+                     f"{sum(_meets(r) for r in rs)}/{len(rs)} |")
     mpc = np.concatenate([r["solve_ms"] for r in rows if r["controller"] == "mpc"] or [np.zeros(0)])
     if len(mpc):
-        print(f"\nMPC step over all runs: median {np.median(mpc):.1f} ms, p99 {np.percentile(mpc, 99):.1f} ms "
-              f"against a 20 ms period ({len(mpc)} steps)")
+        lines.append(f"\nMPC step over all runs: median {np.median(mpc):.1f} ms, p99 {np.percentile(mpc, 99):.1f} ms "
+                     f"(wall clock) against a 20 ms period ({len(mpc)} steps)")
+    return "\n".join(lines)
 
 
 def main() -> None:
@@ -129,7 +135,7 @@ def main() -> None:
     args = ap.parse_args()
     if not args.table_only:
         measure(args.out, set(args.parts.split(",")), args.seeds, args.perception)
-    table(args.out)
+    print(table(args.out))
 
 
 if __name__ == "__main__":

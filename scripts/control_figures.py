@@ -1,0 +1,143 @@
+"""docs/control.md's figures, from the stored runs in benchmarks/control-runs/.
+
+    python scripts/control_figures.py mpc        # time the MPC step on one core: benchmarks/control-runs/mpc_ms.json
+    python scripts/control_figures.py render     # write the tables between the markers in docs/control.md
+
+The runs themselves are the benchmarks' (their JSON lines kept in benchmarks/control-runs/):
+
+    python benchmarks/track_matrix.py --out benchmarks/control-runs/track_matrix.jsonl
+    python benchmarks/goal_tasks.py --stop-and-look 1 --out benchmarks/control-runs/goal_tasks.jsonl
+    python benchmarks/camera_error.py --n 30 --json > benchmarks/control-runs/camera_error.jsonl
+
+`render` writes only what those files hold (a missing file leaves its table out and says so), so a number on
+the page is one a stored run printed; tests/test_docs.py checks the committed page is the rendering.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import json
+import os
+import sys
+import time
+from datetime import UTC, datetime
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+RUNS = ROOT / "benchmarks" / "control-runs"
+PAGE = ROOT / "docs" / "control.md"
+BEGIN = "<!-- figures: written by scripts/control_figures.py from benchmarks/control-runs/; do not edit -->"
+END = "<!-- end of figures -->"
+MPC_STEPS = 1000
+
+
+def _benchmark(name: str):
+    spec = importlib.util.spec_from_file_location(f"control_{name}", ROOT / "benchmarks" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _lines(path: Path) -> list[dict]:
+    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+
+
+def measure_mpc() -> Path:
+    """`pushlab bench`'s `mpc_ms` over MPC_STEPS steps, pinned to one core, with the machine and its load."""
+    from pushlab.experiments.bench import machine, mpc_step_ms, pin_one_core, unpin
+
+    pin_one_core()
+    t0 = time.perf_counter()
+    result = mpc_step_ms(steps=MPC_STEPS)
+    result.update(steps=MPC_STEPS, wall_s=time.perf_counter() - t0, machine=machine(),
+                  load_average=list(os.getloadavg()), date=datetime.now(UTC).isoformat(timespec="seconds"))
+    unpin()
+    out = RUNS / "mpc_ms.json"
+    out.write_text(json.dumps(result, indent=1) + "\n")
+    return out
+
+
+def figures() -> str:
+    """The Markdown of the figures section from the stored runs."""
+    from pushlab.perception.stream_sensors import CAMERA_RATE
+
+    parts = []
+    matrix = RUNS / "track_matrix.jsonl"
+    if matrix.exists():
+        rows = _lines(matrix)
+        seeds = sorted({r["seed"] for r in rows})
+        parts += ["### Paths: circle, eight, shove",
+                  f"`benchmarks/control-runs/track_matrix.jsonl`: {len(rows)} runs, seeds {seeds}; runs (camera) "
+                  "counts the runs and those of them with the rendered camera (the rest mocap). Errors after the "
+                  "first second, against the true pose; *meets* counts the runs within the issue's bounds (circle: "
+                  "mean <= 3 mm, max <= 10 mm, heading <= 3 deg, contact lost <= 0.2 s; eight: mean <= 5 mm, max "
+                  "<= 15 mm; shove: back within 5 mm in <= 3 s). Step times are wall clock on the shared machine.",
+                  "", _benchmark("track_matrix").table(matrix)]
+    else:
+        parts.append("(no stored track matrix)")
+    goals = RUNS / "goal_tasks.jsonl"
+    if goals.exists():
+        rows = _lines(goals)
+        parts += ["", "### Goals: Chapter 4's task and the turn task",
+                  f"`benchmarks/control-runs/goal_tasks.jsonl`: {len(rows)} trials (mocap), seeds "
+                  f"{sorted({r['seed'] for r in rows})}; the stop-and-look column is the belief loop on the starts "
+                  f"of seeds {sorted({r['seed'] for r in rows if 'stop_and_look' in r})} only, and the ratio is "
+                  "over those starts. Simulated seconds.", "", _benchmark("goal_tasks").table(rows)]
+    else:
+        parts.append("\n(no stored goal tasks)")
+    mpc = RUNS / "mpc_ms.json"
+    if mpc.exists():
+        m = json.loads(mpc.read_text())
+        load = ", ".join(f"{v:.1f}" for v in m["load_average"])
+        parts += ["", "### The controller's step on one core",
+                  f"`pushlab bench`'s `mpc_ms` ({m['steps']} steps, pinned to core {m['machine']['pinned_to_core']} "
+                  f"of {m['machine']['cores']}, {m['machine']['cpu']}, load average {load}):", "",
+                  "| clock | median ms | p99 ms | period ms | median / period | p99 < period |",
+                  "|---|---|---|---|---|---|"]
+        for clock, key in (("thread CPU time", "cpu_"), ("wall clock", "")):
+            med, p99 = m[f"{key}median"], m[f"{key}p99"]
+            parts.append(f"| {clock} | {med:.2f} | {p99:.2f} | {m['period']:.0f} | {100 * med / m['period']:.0f} % | "
+                         f"{'yes' if p99 < m['period'] else 'no'} |")
+    else:
+        parts.append("\n(no stored MPC timing)")
+    camera = RUNS / "camera_error.jsonl"
+    if camera.exists():
+        rows = _lines(camera)
+        cam = _benchmark("camera_error")
+        parts += ["", "### The camera's error per shape",
+                  f"`benchmarks/control-runs/camera_error.jsonl`: {rows[0]['n']} frames a shape at random poses; the "
+                  f"latency is one frame at {CAMERA_RATE:.0f} Hz ({1000 / CAMERA_RATE:.0f} ms) for every shape, by "
+                  "construction. *ms a frame* is the wall time to render and detect on the shared machine.", "",
+                  cam.HEADER, *(cam.row(r) for r in rows)]
+    else:
+        parts.append("\n(no stored camera error)")
+    return "\n".join(parts)
+
+
+def render(page: Path = PAGE) -> str:
+    """`page`'s text with the figures between BEGIN and END (the placeholder line TABLES the first time)."""
+    text = page.read_text()
+    section = f"{BEGIN}\n{figures()}\n{END}"
+    if BEGIN in text:
+        head, rest = text.split(BEGIN, 1)
+        return head + section + rest.split(END, 1)[1]
+    if "\nTABLES\n" not in text:
+        raise SystemExit(f"{page}: neither the markers nor the TABLES line")
+    return text.replace("\nTABLES\n", f"\n{section}\n", 1)
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("what", choices=("mpc", "render"))
+    args = ap.parse_args()
+    if args.what == "mpc":
+        print(f"wrote {measure_mpc()}")
+    else:
+        PAGE.write_text(render())
+        print(f"wrote {PAGE}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
