@@ -73,3 +73,12 @@ def test_the_generated_pages_are_the_rendering_of_the_stored_runs(tmp_path):
     for path in written:
         committed = DOCS / path.relative_to(tmp_path)
         assert committed.read_text() == path.read_text(), f"{committed} differs from its rendering: `make docs`"
+
+
+def test_the_control_figures_are_the_rendering_of_the_stored_runs():
+    spec = importlib.util.spec_from_file_location("control_figures", ROOT / "scripts" / "control_figures.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    page = DOCS / "control.md"
+    assert script.BEGIN in page.read_text(), "docs/control.md has no figures: scripts/control_figures.py render"
+    assert page.read_text() == script.render(page), "docs/control.md differs: scripts/control_figures.py render"

@@ -31,6 +31,22 @@ def test_jacobians_match_central_differences(z, u):
     np.testing.assert_allclose(b, fd_b, atol=1e-6)
 
 
+
+def test_the_batched_linearisation_is_the_one_point_methods_at_every_point():
+    rng = np.random.default_rng(3)
+    slider = PusherSlider.for_edge(BOX, 0, ParamPrior.for_shape(BOX).mean())  # another edge: n, t, foot differ
+    for model in (SLIDER, slider):
+        z = np.column_stack([rng.uniform(-1, 1, (9, 2)), rng.uniform(-math.pi, math.pi, 9),
+                             rng.uniform(-0.06, 0.06, 9)])
+        u = np.column_stack([rng.uniform(0, 0.1, 9), rng.uniform(-0.05, 0.05, (9, 2))])
+        f, a, b, g = model.linearised(z, u)
+        for k in range(9):
+            np.testing.assert_allclose(f[k], model.dynamics(z[k], u[k]), rtol=1e-12, atol=1e-15)
+            one_a, one_b = model.jacobians(z[k], u[k])
+            np.testing.assert_allclose(a[k], one_a, rtol=1e-12, atol=1e-15)
+            np.testing.assert_allclose(b[k], one_b, rtol=1e-12, atol=1e-15)
+            np.testing.assert_allclose(g[k], model.tip_velocity_map(z[k]), rtol=1e-12, atol=1e-15)
+
 def test_a_push_through_the_centre_of_friction_goes_straight_without_turning():
     z = np.array([0.0, 0.0, 0.3, 0.0])  # contact at the COF's foot
     dz = SLIDER.dynamics(z, np.array([0.05, 0.0, 0.0]))

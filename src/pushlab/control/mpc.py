@@ -34,7 +34,6 @@ from pushlab.control.pusher_slider import (
     SLIDE_LEFT,
     SLIDE_RIGHT,
     STATE_SIZE,
-    STICK,
     PusherSlider,
 )
 from pushlab.control.references import Reference
@@ -141,53 +140,39 @@ class MPC:
     def _linearise(self, z_ref: np.ndarray, u_ref: np.ndarray):
         """Ad (N, 4, 4), Bd (N, 4, 3), residual d (N, 4), tip maps G (N, 2, 3) along the reference."""
         h, n = self.config.period, self.config.horizon
-        ad, bd, d, g = (np.empty((n, STATE_SIZE, STATE_SIZE)), np.empty((n, STATE_SIZE, INPUT_SIZE)),
-                        np.empty((n, STATE_SIZE)), np.empty((n, 2, INPUT_SIZE)))
-        for k in range(n):
-            a, b = self.slider.jacobians(z_ref[k], u_ref[k])
-            ad[k], bd[k] = np.eye(STATE_SIZE) + h * a, h * b
-            d[k] = z_ref[k] + h * self.slider.dynamics(z_ref[k], u_ref[k]) - z_ref[k + 1]
-            g[k] = self.slider.tip_velocity_map(z_ref[k])
-        return ad, bd, d, g
+        f, a, b, g = self.slider.linearised(z_ref[:n], u_ref)
+        return np.eye(STATE_SIZE) + h * a, h * b, z_ref[:n] + h * f - z_ref[1:n + 1], g
 
     def _values(self, ad, bd, g) -> np.ndarray:
         mu = self.slider.mu
-        vals = []
-        for k in range(self.config.horizon):
-            vals.extend([1.0] * STATE_SIZE)
-            if k > 0:
-                vals.extend((-ad[k]).ravel())
-            vals.extend((-bd[k]).ravel())
+        n = self.config.horizon
+        ones = np.ones((n, STATE_SIZE))  # in `_pattern`'s order: step 0 has no -Ad block
+        steps = np.concatenate([ones[1:], -ad[1:].reshape(n - 1, -1), -bd[1:].reshape(n - 1, -1)], axis=1)
         friction = np.array([[1.0, 0.0, 0.0], [-mu, 1.0, 0.0], [mu, 1.0, 0.0], [0.0, 0.0, 1.0]])
-        for k in range(self.config.horizon):
-            vals.extend(np.vstack([friction, g[k]]).ravel())
-        vals.extend([1.0] * self.config.horizon)
-        return (np.asarray(vals, float) * self._scale[self._cols])[self._order]
+        rows = np.concatenate([np.broadcast_to(friction.ravel(), (n, friction.size)), g.reshape(n, -1)], axis=1)
+        vals = np.concatenate([ones[0], -bd[0].ravel(), steps.ravel(), rows.ravel(), np.ones(n)])
+        return (vals * self._scale[self._cols])[self._order]
 
     def _bounds(self, family: str, dz0, ad, d, z_ref, u_ref, g) -> tuple[np.ndarray, np.ndarray]:
         n, mu = self.config.horizon, self.slider.mu
         eq = d.copy()
         eq[0] += ad[0] @ dz0
         lows, highs = [eq.ravel()], [eq.ravel()]
+        fn, ft, slip = u_ref[:, 0], u_ref[:, 1], u_ref[:, 2]
+        in_mode = np.arange(n) < self.config.mode_steps  # the family's mode, then sticking
+        left, right = in_mode & (family == SLIDE_LEFT), in_mode & (family == SLIDE_RIGHT)
+        minus, plus = ft - mu * fn, ft + mu * fn  # the reference's f_t -+ mu f_n
         lo_u, hi_u = np.empty((n, _ROWS_PER_STEP)), np.empty((n, _ROWS_PER_STEP))
+        lo_u[:, 0], hi_u[:, 0] = -fn, F_MAX - fn
+        lo_u[:, 1] = np.where(left, -minus, -INF)  # f_t - mu f_n: = 0 sliding left, <= 0 sticking
+        hi_u[:, 1] = np.where(right, INF, -minus)
+        lo_u[:, 2] = np.where(left, -INF, -plus)  # f_t + mu f_n: = 0 sliding right, >= 0 sticking
+        hi_u[:, 2] = np.where(right, -plus, INF)
+        lo_u[:, 3] = np.where(right, -SLIP_MAX - slip, -slip)  # the slip: 0 sticking, of the mode's sign sliding
+        hi_u[:, 3] = np.where(left, SLIP_MAX - slip, -slip)
+        tip = np.einsum("kij,kj->ki", g, u_ref)
         vmax = V_MAX / math.sqrt(2.0)
-        for k in range(n):
-            fn, ft, slip = u_ref[k]
-            mode = family if k < self.config.mode_steps else STICK
-            lo_u[k, 0], hi_u[k, 0] = -fn, F_MAX - fn
-            minus, plus = ft - mu * fn, ft + mu * fn  # the reference's f_t -+ mu f_n
-            lo_u[k, 1], hi_u[k, 1] = (-minus, -minus) if mode == SLIDE_LEFT else (-INF, -minus if mode != SLIDE_RIGHT
-                                                                                   else INF)
-            lo_u[k, 2], hi_u[k, 2] = (-plus, -plus) if mode == SLIDE_RIGHT else (-plus if mode != SLIDE_LEFT
-                                                                                 else -INF, INF)
-            if mode == SLIDE_LEFT:
-                lo_u[k, 3], hi_u[k, 3] = -slip, SLIP_MAX - slip
-            elif mode == SLIDE_RIGHT:
-                lo_u[k, 3], hi_u[k, 3] = -SLIP_MAX - slip, -slip
-            else:
-                lo_u[k, 3] = hi_u[k, 3] = -slip
-            tip = g[k] @ u_ref[k]
-            lo_u[k, 4:], hi_u[k, 4:] = -vmax - tip, vmax - tip
+        lo_u[:, 4:], hi_u[:, 4:] = -vmax - tip, vmax - tip
         lows.append(lo_u.ravel()), highs.append(hi_u.ravel())
         # The contact kept on the edge; a contact already beyond the bound may stay where it is (else no problem
         # would be solvable) while it is brought back.

@@ -146,6 +146,36 @@ class PusherSlider:
         b[3, 0], b[3, 1], b[3, 2] = self.tip_radius * dw_dfn, self.tip_radius * dw_dft, 1.0
         return a, b
 
+    def linearised(self, z, u) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """`dynamics`, `jacobians` and `tip_velocity_map` at N points at once: z (N, 4), u (N, 3) give f (N, 4),
+        df/dz (N, 4, 4), df/du (N, 4, 3) and G (N, 2, 3), the same values as the one-point methods."""
+        z, u = np.asarray(z, float), np.asarray(u, float)
+        k, c2, r = len(z), self.c**2, self.tip_radius
+        cos, sin = np.cos(z[:, 2]), np.sin(z[:, 2])
+        rot = np.stack([np.stack([cos, -sin], -1), np.stack([sin, cos], -1)], -2)
+        drot = np.stack([np.stack([-sin, -cos], -1), np.stack([cos, -sin], -1)], -2)
+        pc = _perp(self.cof)
+        w = -(self.d * u[:, 1] + z[:, 3] * u[:, 0]) / c2
+        v_o = u[:, :1] * self.n + u[:, 1:2] * self.t - w[:, None] * pc
+        f = np.column_stack([np.einsum("kij,kj->ki", rot, v_o), w, u[:, 2] + r * w])
+        a = np.zeros((k, STATE_SIZE, STATE_SIZE))
+        a[:, :2, 2] = np.einsum("kij,kj->ki", drot, v_o)
+        dw_ds = -u[:, 0] / c2
+        a[:, :2, 3] = rot @ -pc * dw_ds[:, None]
+        a[:, 2, 3], a[:, 3, 3] = dw_ds, r * dw_ds
+        b = np.zeros((k, STATE_SIZE, INPUT_SIZE))
+        dw_dfn, dw_dft = -z[:, 3] / c2, -self.d / c2
+        b[:, :2, 0] = np.einsum("kij,kj->ki", rot, self.n - np.outer(dw_dfn, pc))
+        b[:, :2, 1] = rot @ (self.t - pc * dw_dft)
+        b[:, 2, 0], b[:, 2, 1] = dw_dfn, dw_dft
+        b[:, 3, 0], b[:, 3, 1], b[:, 3, 2] = r * dw_dfn, r * dw_dft, 1.0
+        arm = (self.foot - self.cof) + z[:, 3:4] * self.t  # contact point less the COF, then a quarter turn
+        arm = np.column_stack([-arm[:, 1], arm[:, 0]])
+        dw = np.column_stack([-z[:, 3], np.full(k, -self.d), np.zeros(k)]) / c2
+        g = np.zeros((k, 2, INPUT_SIZE))
+        g[:, :, 0], g[:, :, 1], g[:, :, 2] = self.n, self.t, self.t
+        return f, a, b, g + arm[:, :, None] * dw[:, None, :]
+
     def tip_velocity_map(self, z) -> np.ndarray:
         """G (2, 3) with the tip's velocity in the object frame = G u at state z (m/s): the velocity of the object's
         contact point plus the slip along t (the disc translates, so its centre moves as its contact point)."""
