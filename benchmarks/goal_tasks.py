@@ -111,18 +111,25 @@ def main() -> None:
     ap.add_argument("--stop-and-look", type=int, default=0, metavar="N",
                     help="also run the belief loop on the same starts for seeds below N")
     ap.add_argument("--out", type=Path, default=Path("goal_tasks.jsonl"),
-                    help="one JSON line a trial, appended; a trial already there is not run again")
+                    help="one JSON line a trial, appended; a trial already there is not run again (only its belief "
+                         "loop added if --stop-and-look asks for it)")
     args = ap.parse_args()
     rows = [json.loads(line) for line in args.out.read_text().splitlines()] if args.out.exists() else []
-    done = {(r["task"], r["shape"], r["material"], r["seed"]) for r in rows}
+    done = {(r["task"], r["shape"], r["material"], r["seed"]): r for r in rows}
     for task in args.tasks.split(","):
         path, shapes = TASKS[task]
         for shape in shapes:
             for material in args.materials.split(","):
                 for seed in range(args.seeds):
-                    if (task, shape, material, seed) in done:
-                        continue
                     config = TrackConfig(path=path, shape=shape, material=material, perception="mocap", seed=seed)
+                    old = done.get((task, shape, material, seed))
+                    if old is not None:  # run before: only the belief loop may be missing
+                        if seed < args.stop_and_look and "stop_and_look" not in old and "refused" not in old:
+                            old["stop_and_look"] = stop_and_look(config)
+                            args.out.with_suffix(".tmp").write_text("".join(json.dumps(r) + "\n" for r in rows))
+                            args.out.with_suffix(".tmp").replace(args.out)
+                            print(json.dumps(old), flush=True)
+                        continue
                     t0 = time.perf_counter()
                     row = {"task": task, "shape": shape, "material": material, "seed": seed}
                     try:
@@ -141,6 +148,7 @@ def main() -> None:
                         f.write(json.dumps(row) + "\n")
                     print(json.dumps(row), flush=True)
     print("\n" + table(rows))
+
 
 if __name__ == "__main__":
     main()
