@@ -6,8 +6,8 @@
 The runs themselves are the benchmarks' (their JSON lines kept in benchmarks/control-runs/):
 
     python benchmarks/track_matrix.py --out benchmarks/control-runs/track_matrix.jsonl
-    python benchmarks/goal_tasks.py --stop-and-look 1 --out benchmarks/control-runs/goal_tasks.jsonl
-    python benchmarks/camera_error.py --n 30 --json > benchmarks/control-runs/camera_error.jsonl
+    python benchmarks/goal_tasks.py --stop-and-look 5 --out benchmarks/control-runs/goal_tasks.jsonl
+    python benchmarks/camera_error.py --n 30 --seed 0 --json > benchmarks/control-runs/camera_error.jsonl
 
 `render` writes only what those files hold (a missing file leaves its table out and says so), so a number on
 the page is one a stored run printed; tests/test_docs.py checks the committed page is the rendering.
