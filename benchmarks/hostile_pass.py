@@ -254,9 +254,6 @@ def api_cases() -> list[tuple[str, str, object]]:
             return env.step(a)
         add(f"env.step({str(action)[:30]})", "action", step)
 
-    def render():
-        return gymnasium.make(env_id).unwrapped.render()
-
     def step_after_end():
         env = gymnasium.make(env_id, max_pushes=1, tolerance=1e-9).unwrapped
         env.reset(seed=0)
@@ -272,7 +269,9 @@ def api_cases() -> list[tuple[str, str, object]]:
     def step_before_reset():
         return gymnasium.make(env_id).unwrapped.step(np.zeros(3))
 
-    add("env.render()", "render", render)
+    # render() without a render_mode returns None, gymnasium's convention ("no render is computed"); a mode the
+    # environment does not offer is the bad input
+    add("gym.make(render_mode='depth')", "render_mode", lambda: gymnasium.make(env_id, render_mode="depth"))
     add("env.step after the episode's end", "reset", step_after_end)
     add("env.step after close()", "close", step_after_close)
     add("env.step before reset()", "reset", step_before_reset)
