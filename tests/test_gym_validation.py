@@ -1,5 +1,5 @@
 """The Gymnasium environments follow the same rules as the API: wrong actions and settings are refused
-with a message naming them, render() says why there is nothing to render, and step() after the
+with a message naming them, render() without a render_mode warns that it draws nothing, and step() after the
 episode's end or after close() raises gymnasium's error."""
 
 import math
@@ -34,10 +34,16 @@ def test_bad_settings_are_refused(kwargs, needle):
         gymnasium.make(ENV, **kwargs)
 
 
-def test_render_says_there_is_no_render_mode():
+def test_render_without_a_render_mode_says_so_and_draws_nothing():
     env = gymnasium.make(ENV).unwrapped
-    with pytest.raises(NotImplementedError, match="no render mode"):
-        env.render()
+    env.reset(seed=0)
+    with pytest.warns(UserWarning, match="without a render_mode"):
+        assert env.render() is None
+
+
+def test_a_render_mode_the_environment_does_not_offer_is_refused_naming_it():
+    with pytest.raises(PushlabError, match="render_mode 'depth': allowed None or 'rgb_array'"):
+        gymnasium.make(ENV, render_mode="depth")
 
 
 def test_step_after_truncation_and_after_close_raises_gymnasiums_error():

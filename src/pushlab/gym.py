@@ -32,7 +32,7 @@ Both are the feedback loop of thesis Chapter 4 with the planner replaced by the 
   generator, so a seed gives the same episode;
 - `render()` with render_mode "rgb_array": an (H, W, 3) uint8 image, the MuJoCo world's top view
   (needs an offscreen renderer, MUJOCO_GL=egl) or, for the ModelWorld, a matplotlib drawing of the
-  true pose, the perceived pose, the goal and the last push.
+  true pose, the perceived pose, the goal and the last push; without a render_mode, None and a warning.
 """
 
 from __future__ import annotations
@@ -187,8 +187,13 @@ class PushEnv(gymnasium.Env):
         return self._perceived
 
     def render(self):
-        """The scene as an (H, W, 3) uint8 image with render_mode "rgb_array", else None."""
-        if self.render_mode != "rgb_array" or self.world is None:
+        """The scene as an (H, W, 3) uint8 image with render_mode "rgb_array", else None (gymnasium's rule: no
+        render_mode, nothing drawn; a warning says so, as gymnasium's own environments do)."""
+        if self.render_mode is None:
+            gymnasium.logger.warn("render() draws nothing: the environment was made without a render_mode "
+                                  "(make it with render_mode='rgb_array' for an image)")
+            return None
+        if self.world is None:
             return None
         if hasattr(self.world, "render_top"):
             return self.world.render_top()
