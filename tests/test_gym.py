@@ -49,7 +49,8 @@ def test_render_returns_an_image_of_the_scene(env_id):
     assert image.std() > 5 and not np.array_equal(first, image)  # a picture, and the push moved something
     plain = gymnasium.make(env_id).unwrapped
     plain.reset(seed=2)
-    assert plain.render() is None  # no render_mode: nothing drawn
+    with pytest.warns(UserWarning, match="without a render_mode"):
+        assert plain.render() is None  # no render_mode: nothing drawn
 
 
 def test_options_set_the_shape_goal_and_start():
