@@ -58,9 +58,17 @@ COMMANDS = [(page.relative_to(ROOT), m[1], m[2]) for page in PAGES
 
 
 @pytest.mark.parametrize("page, command, shown", COMMANDS, ids=lambda v: str(v)[:40])
-def test_command_prints_what_the_docs_show(page, command, shown, capsys):
-    assert main(shlex.split(command)) == 0
-    printed = capsys.readouterr().out.strip()
+def test_command_prints_what_the_docs_show(page, command, shown, capsys, tmp_path, monkeypatch):
+    """A command shown with its output prints it; one shown with `pushlab CMD: error: ...` under it is
+    refused with that one line on stderr, exit code 2 and nothing written."""
+    monkeypatch.chdir(tmp_path)
+    refused = shown.startswith("pushlab ") and ": error: " in shown
+    assert main(shlex.split(command)) == (2 if refused else 0)
+    captured = capsys.readouterr()
+    if refused:
+        assert captured.err.strip() == shown and not any(tmp_path.iterdir())
+        return
+    printed = captured.out.strip()
     assert (json.loads(printed) == json.loads(shown)) if shown.startswith("{") else printed == shown
 
 

@@ -1,5 +1,5 @@
 """The Gymnasium environments follow the same rules as the API: wrong actions and settings are refused
-with a message naming them, render() says why there is nothing to render, and step() after the
+with a message naming them, an unknown render mode is refused, and step() after the
 episode's end or after close() raises gymnasium's error."""
 
 import math
@@ -34,10 +34,9 @@ def test_bad_settings_are_refused(kwargs, needle):
         gymnasium.make(ENV, **kwargs)
 
 
-def test_render_says_there_is_no_render_mode():
-    env = gymnasium.make(ENV).unwrapped
-    with pytest.raises(NotImplementedError, match="no render mode"):
-        env.render()
+def test_an_unknown_render_mode_is_refused():
+    with pytest.raises(PushlabError, match="render_mode 'ansi': allowed None or 'rgb_array'"):
+        gymnasium.make(ENV, render_mode="ansi")
 
 
 def test_step_after_truncation_and_after_close_raises_gymnasiums_error():

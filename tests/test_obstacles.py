@@ -19,12 +19,15 @@ size = st.floats(0.005, 0.2)
 
 @st.composite
 def outlines(draw):
-    """A random simple outline: a star-shaped polygon of 3-9 vertices about the origin (convex or not)."""
+    """A random simple outline: a star-shaped polygon of 3-9 vertices about the origin (convex or not), of at
+    least geometry.MIN_AREA: every gap between vertex angles under 0.9 pi (so the origin sees every edge and
+    the outline cannot cross itself) and radii of 2 cm or more."""
     n = draw(st.integers(3, 9))
     angles = np.sort(np.array(draw(st.lists(st.floats(0, 2 * math.pi), min_size=n, max_size=n, unique=True))))
-    if np.min(np.diff(np.concatenate([angles, [angles[0] + 2 * math.pi]]))) < 0.05:
+    gaps = np.diff(np.concatenate([angles, [angles[0] + 2 * math.pi]]))
+    if np.min(gaps) < 0.05 or np.max(gaps) > 0.9 * math.pi:
         angles = np.linspace(0, 2 * math.pi, n, endpoint=False)
-    radii = np.array(draw(st.lists(st.floats(0.01, 0.1), min_size=n, max_size=n)))
+    radii = np.array(draw(st.lists(st.floats(0.02, 0.1), min_size=n, max_size=n)))
     return Polygon(np.column_stack([radii * np.cos(angles), radii * np.sin(angles)]))
 
 

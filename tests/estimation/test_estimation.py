@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import stats
 
-from pushlab.control.stop_and_look import GOAL, run_experiment
+from pushlab.control.stop_and_look import GOAL, run_experiment, without_timings
 from pushlab.errors import PushlabError
 from pushlab.estimation.particle_filter import (
     STATE_NAMES,
@@ -190,8 +190,8 @@ def test_degenerate_belief_plans_as_the_prior_samples_do():
 
 
 def test_same_seed_same_belief():
-    a = _belief_trial(3)[2].to_dict()
-    b = _belief_trial(3)[2].to_dict()
+    a = without_timings(_belief_trial(3)[2].to_dict())
+    b = without_timings(_belief_trial(3)[2].to_dict())
     assert a == b
 
 
