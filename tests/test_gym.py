@@ -1,5 +1,5 @@
-"""The Gymnasium environments: registered on import, pass gymnasium's checker, seeded episodes repeat,
-and the planner as the policy reaches the goal."""
+"""The Gymnasium environments (the push-at-a-time ones and the continuous one): registered on import, pass
+gymnasium's checker, seeded episodes repeat, and the planner as the policy reaches the goal."""
 
 import math
 import warnings
@@ -128,3 +128,60 @@ def test_the_planner_as_policy_reaches_the_goal(env_id):
     assert info["pushes"] == len(rewards) <= 15
     # The rewards add up to the distance covered.
     assert sum(rewards) == pytest.approx(start_distance - info["perceived_distance"], abs=1e-12)
+
+
+STREAM = "pushlab/PushStream-v0"
+
+
+@pytest.mark.parametrize("options", ["defaults", "shape-goal-render"])
+def test_the_continuous_environment_passes_check_env(options):
+    env = gymnasium.make(STREAM, **OPTION_SETS[options])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env.unwrapped, skip_render_check="render_mode" not in OPTION_SETS[options])
+    env.close()
+
+
+def test_the_continuous_environment_pushes_the_object_along_the_tip():
+    """The tip starts 1 cm behind the box on the goal's line; driven straight at the goal for 1 s at 0.1 m/s it
+    carries the box about 10 cm less the gap and the acceleration ramp, and the rewards add up to the distance
+    covered."""
+    env = gymnasium.make(STREAM, goal=(0.20, 0.0, 0.0)).unwrapped
+    obs, info = env.reset(seed=3, options={"start": (0.0, 0.0, 0.0)})
+    assert obs["observation"][3:] == pytest.approx((-0.05 - 0.005 - 0.01, 0.0), abs=0.003)  # tip, object frame
+    start_distance, rewards = info["perceived_distance"], []
+    for _ in range(50):
+        obs, reward, terminated, truncated, info = env.step(np.array([0.5, 0.0]))
+        rewards.append(reward)
+    moved = env.world.true_pose()
+    assert info["time_s"] == pytest.approx(0.04 + 50 * 0.02)
+    assert 0.08 < moved.x < 0.10 and abs(moved.y) < 0.01  # 0.1 m of tip travel less the 1 cm gap and the ramp
+    assert sum(rewards) == pytest.approx(start_distance - info["perceived_distance"], abs=1e-12)
+    assert not terminated and not truncated
+
+
+def test_the_continuous_environment_repeats_a_seed_and_refuses_bad_actions():
+    env = gymnasium.make(STREAM, goal=TURN, max_steps=40).unwrapped
+    actions = np.random.default_rng(0).uniform(-1, 1, (40, 2))
+    a, b = _episode(env, 5, actions), _episode(env, 5, actions)
+    assert repr(a) == repr(b) and a[-1][3]  # the same episode, truncated after max_steps
+    assert not np.array_equal(a[0]["achieved_goal"], _episode(env, 6, actions)[0]["achieved_goal"])
+    with pytest.raises(gymnasium.error.ResetNeeded, match="the episode has ended"):
+        env.step(np.zeros(2))
+    env.reset(seed=0)
+    for bad in (np.array([np.nan, 0.0]), np.zeros(3), np.array([1j, 0])):
+        with pytest.raises(ValueError, match="action must be 2 finite real numbers"):
+            env.step(bad)
+    with pytest.raises(PushlabError, match="max_steps"):
+        gymnasium.make(STREAM, max_steps=0)
+
+
+def test_the_continuous_environment_renders_the_scene():
+    env = gymnasium.make(STREAM, render_mode="rgb_array")
+    env.reset(seed=2)
+    first = env.render()
+    for _ in range(40):
+        env.step(np.array([0.5, 0.0]))
+    image = env.render()
+    assert image.dtype == np.uint8 and image.shape == first.shape and image.shape[2] == 3
+    assert image.std() > 5 and not np.array_equal(first, image)

@@ -1,13 +1,15 @@
-"""Gymnasium environments of the pushing task: `import pushlab.gym` registers two of them.
+"""Gymnasium environments of the pushing task: `import pushlab.gym` registers three of them.
 
 - ``pushlab/Push-v0``: the MuJoCo world (kinematic tip, laser scanner and tracker, actuation noise).
 - ``pushlab/PushModel-v0``: the ModelWorld (the thesis model with hidden true parameters as the truth,
   Gaussian perception noise), fast.
+- ``pushlab/PushStream-v0``: pushing without stopping, the tip's velocity every 20 ms; the options and
+  spaces below, with the differences `PushStreamEnv`'s docstring lists.
 
     env = gymnasium.make("pushlab/PushModel-v0", shape="tri1", goal=(0.10, 0.10, math.pi / 2),
                          material="rubber", render_mode="rgb_array")
 
-Both are the feedback loop of thesis Chapter 4 with the planner replaced by the agent:
+The first two are the feedback loop of thesis Chapter 4 with the planner replaced by the agent:
 
 - options (keyword arguments of `gymnasium.make`): `shape`, a shape string as `--shape` takes it
   (`box:WxL`, `polygon:...`, an MIT name with `shapes_file`), a `Polygon`, or a sequence of them to draw
@@ -49,16 +51,21 @@ from pushlab.experiments.config import DEFAULT_SHAPE, MATERIALS, WORLDS, Cell, c
 from pushlab.experiments.trial import start_pose
 from pushlab.experiments.worlds import make_world
 from pushlab.geometry import Polygon, Pose, pose_distance, wrap_angle
-from pushlab.limits import MAX_EPISODE_PUSHES, check_count
+from pushlab.limits import MAX_EPISODE_PUSHES, MAX_EPISODE_STEPS, check_count
 from pushlab.planning.planner import EdgePush
 from pushlab.push import DEFAULT_TIP_RADIUS, Push
 from pushlab.shapes import parse_shape
+from pushlab.world.stream import V_MAX
 
 MAX_ANGLE = math.radians(36.0)  # rad: the planner's candidate angles (4.1.3)
 DISTANCE_RANGE = (0.01, 0.10)  # m pushed after contact
 OBS_RANGE = 1.0  # m: observed offsets are clipped to this
 RANDOM_GOALS = ((0.05, 0.30), 0.15)  # m: x range and |y| bound of goal="random" (inside the workspace)
 RENDER_SIZE = (240, 320)  # pixels (height, width) of render()
+CONTROL_PERIOD = 0.02  # s: PushStream-v0's control step (50 Hz, the continuous loop's rate)
+MAX_STREAM_STEPS = 1_500  # PushStream-v0's default max_steps: 30 s of simulated time
+TIP_RANGE = 0.5  # m: PushStream-v0's observed tip position (object frame) is clipped to this
+TIP_CLEARANCE = 0.01  # m between the tip and the outline at reset
 
 
 def _pose_space() -> gymnasium.spaces.Box:
@@ -129,13 +136,20 @@ class PushEnv(gymnasium.Env):
             (x_lo, x_hi), y_max = RANDOM_GOALS
             self.goal = Pose(rng.uniform(x_lo, x_hi), rng.uniform(-y_max, y_max), rng.uniform(-math.pi, math.pi))
         start = Pose(*(float(v) for v in options["start"])) if "start" in options else start_pose(rng)
-        cell = Cell(material=self.material, method="sampling", cost="distance", world=self.world_kind,
-                    shape=self.shape.name or "polygon", outline=tuple(map(tuple, self.shape.vertices.tolist())))
-        self.world, _ = make_world(cell, start, int(rng.integers(2**31)))
-        self._perceived = self.world.observe()
         self._last_push = None
         self._pushes = 0
+        self._perceived = self._start_world(start, int(rng.integers(2**31)))
         return self._observation(), self._info(None)
+
+    def _cell(self) -> Cell:
+        """The campaign cell of this episode's world (material, shape, world kind)."""
+        return Cell(material=self.material, method="sampling", cost="distance", world=self.world_kind,
+                    shape=self.shape.name or "polygon", outline=tuple(map(tuple, self.shape.vertices.tolist())))
+
+    def _start_world(self, start: Pose, seed: int) -> Pose:
+        """Build this episode's world with the object at `start`; the first perceived pose."""
+        self.world, _ = make_world(self._cell(), start, seed)
+        return self.world.observe()
 
     def step(self, action):
         if self._closed:
@@ -215,5 +229,98 @@ class PushEnv(gymnasium.Env):
                 "true_distance": self._distance(self.world.true_pose())}
 
 
+class PushStreamEnv(PushEnv):
+    """Push without stopping: the tip's velocity set every CONTROL_PERIOD s, the pose seen by a camera model.
+
+    The world is `pushlab.world.stream.ContinuousModelWorld` (the limit-surface model with the material's true
+    parameters, `pushlab.experiments.worlds.true_params`; the tip's speed and acceleration limited to V_MAX
+    and A_MAX), perceived by `pushlab.perception.stream_sensors.MocapSensor` (the overhead camera's measured
+    noise, 30 Hz, one frame late). Options as `PushEnv`'s, with `max_steps` for `max_pushes`; then:
+
+    - action: the tip's velocity (2,), world frame, in [-1, 1] times V_MAX (m/s), held for one period;
+    - observation: as `PushEnv`'s, "observation" with two more numbers: the tip's position in the
+      perceived object's frame (m, within +-TIP_RANGE);
+    - reward: the decrease of the perceived pose distance to the goal over the step (m);
+    - terminated: the perceived distance is below the tolerance; truncated: after `max_steps` steps;
+    - at reset the tip waits, at rest, 1 cm behind the object on the side away from the goal until the
+      camera's first frame arrives.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": round(1 / CONTROL_PERIOD)}
+
+    def __init__(self, material: str = "paper", max_steps: int = MAX_STREAM_STEPS, tolerance: float = GOAL_TOLERANCE,
+                 shape=DEFAULT_SHAPE, goal=None, render_mode: str | None = None, shapes_file=None):
+        super().__init__("model", material, MAX_PUSHES, tolerance, shape, goal, render_mode, shapes_file)
+        self.max_steps = check_count(max_steps, "max_steps", 1, MAX_EPISODE_STEPS)
+        self.action_space = gymnasium.spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float64)
+        low, high = _pose_space().low, _pose_space().high
+        self.observation_space = gymnasium.spaces.Dict(
+            {"observation": gymnasium.spaces.Box(np.append(low, [-TIP_RANGE] * 2), np.append(high, [TIP_RANGE] * 2),
+                                                 dtype=np.float64),
+             "achieved_goal": _pose_space(), "desired_goal": _pose_space()})
+        self.sensor = None
+
+    def _start_world(self, start: Pose, seed: int) -> Pose:
+        from pushlab.experiments.worlds import true_params
+        from pushlab.perception.stream_sensors import MocapSensor
+        from pushlab.world.stream import ContinuousModelWorld
+
+        self.world = ContinuousModelWorld(self.shape, start, true_params(self._cell()))
+        self.world.place_tip(self._tip_start(start))
+        self.sensor = MocapSensor(np.random.default_rng(seed))
+        while (seen := self.sensor.poll(self.world)) is None:  # the first frame, one frame late
+            self.world.command(np.zeros(2), CONTROL_PERIOD)
+        return seen.pose
+
+    def _tip_start(self, start: Pose) -> np.ndarray:
+        """The tip's place at reset (world m): TIP_CLEARANCE behind the outline at `start`, on the line from
+        the goal through the object's centroid."""
+        centre = start.to_world(self.shape.centroid[None])[0]
+        away = centre - self.goal.as_array()[:2]
+        away = away / np.hypot(*away) if np.hypot(*away) > 1e-9 else np.array([-1.0, 0.0])
+        reach = float(np.max((start.to_world(self.shape.vertices) - centre) @ away))
+        return centre + away * (reach + DEFAULT_TIP_RADIUS + TIP_CLEARANCE)
+
+    def step(self, action):
+        if self._closed:
+            raise gymnasium.error.ClosedEnvironmentError("step() after close(): make a new environment")
+        if self.world is None:
+            raise gymnasium.error.ResetNeeded("call reset() before step()")
+        if self._ended:
+            raise gymnasium.error.ResetNeeded("the episode has ended (terminated or truncated): call reset()")
+        a = np.asarray(action)
+        if a.dtype.kind not in "iuf" or a.size != 2 or not np.all(np.isfinite(a)):
+            raise ValueError(f"action must be 2 finite real numbers in [-1, 1], got {action!r}")
+        before = self._distance(self._perceived)
+        self.world.command(np.clip(a.astype(float).reshape(2), -1.0, 1.0) * V_MAX, CONTROL_PERIOD)
+        self._perceived = self.sensor.poll(self.world).pose
+        self._pushes += 1
+        after = self._distance(self._perceived)
+        terminated = after < self.tolerance
+        truncated = not terminated and self._pushes >= self.max_steps
+        self._ended = terminated or truncated
+        return self._observation(), before - after, terminated, truncated, self._info(None)
+
+    def render(self):
+        """The scene as an (H, W, 3) uint8 image with render_mode "rgb_array" (the tip's last 0.2 s drawn as
+        its push), else None."""
+        if self.render_mode != "rgb_array" or self.world is None:
+            return None
+        from pushlab.experiments.log_figure import draw_model_world  # matplotlib, only when drawing
+
+        tip, v = self.world.tip_position(), self.world.velocity
+        trail = Push(tuple(tip - 0.2 * v), math.atan2(v[1], v[0]), 0.2 * float(np.hypot(*v)))
+        return draw_model_world(self.shape, self.world.true_pose(), self._perceived, self.goal, trail, RENDER_SIZE)
+
+    def _observation(self) -> dict:
+        obs = super()._observation()
+        tip = np.clip(self._perceived.to_object(self.world.tip_position()), -TIP_RANGE, TIP_RANGE)
+        return {**obs, "observation": np.append(obs["observation"], tip)}
+
+    def _info(self, fault: str | None) -> dict:
+        return {**super()._info(fault), "time_s": self.world.time}
+
+
 gymnasium.register(id="pushlab/Push-v0", entry_point="pushlab.gym:PushEnv", kwargs={"world": "mujoco"})
 gymnasium.register(id="pushlab/PushModel-v0", entry_point="pushlab.gym:PushEnv", kwargs={"world": "model"})
+gymnasium.register(id="pushlab/PushStream-v0", entry_point="pushlab.gym:PushStreamEnv")

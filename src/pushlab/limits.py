@@ -23,6 +23,7 @@ MAX_REPEATS = 1_000  # bench --repeats
 MAX_MUJOCO_PUSHES = 10_000  # bench --mujoco-pushes, evaluate --mujoco-sample (MuJoCo pushes, 12-18 a second)
 MAX_TRAIN_PUSHES = 100_000  # fit --pushes
 MAX_EPISODE_PUSHES = 1_000  # pushes of one experiment or episode (max_pushes)
+MAX_EPISODE_STEPS = 1_000_000  # control steps of one continuous episode (PushStream-v0 max_steps; 20 ms each)
 MAX_SEED = 2**63 - 1  # --seed: numpy's seed sequence takes any integer >= 0; this keeps it one word
 MAX_THREADS = 256  # --threads: threads for one process's batches
 MAX_TRIALS = 10_000  # campaign --trials (per cell): the campaign's trial list is sized by it

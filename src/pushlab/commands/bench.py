@@ -17,7 +17,8 @@ from pushlab.limits import MAX_MUJOCO_PUSHES, MAX_REPEATS, MAX_THREADS, check_co
 GYM_TURN = {"shape": "polygon:-0.05,-0.06,0.05,-0.06,0.05,-0.01,0,-0.01,0,0.06,-0.05,0.06",
             "goal": (0.10, 0.10, math.pi / 2)}
 GYM_ROWS = (("pushlab/PushModel-v0", "defaults", {}), ("pushlab/PushModel-v0", "L shape, turning goal", GYM_TURN),
-            ("pushlab/Push-v0", "defaults", {}), ("pushlab/Push-v0", "L shape, turning goal", GYM_TURN))
+            ("pushlab/Push-v0", "defaults", {}), ("pushlab/Push-v0", "L shape, turning goal", GYM_TURN),
+            ("pushlab/PushStream-v0", "defaults (20 ms steps)", {}))
 GYM_VECTOR_ENVS = 4
 
 HELP = ("Measure planning speed (101 candidates x 100 samples, one core) per model, rollouts/s of the models, "
@@ -41,7 +42,7 @@ def steps_per_s(env, seconds: float, n_envs: int = 1) -> tuple[float, int, int]:
     """(steps/s, episodes ended, steps) of seeded random actions for about `seconds` of wall time, after a
     15-step warm-up (compiled kernels, the first world); resets count in the time, as in training."""
     rng = np.random.default_rng(0)
-    shape = (n_envs, 3) if n_envs > 1 else (3,)
+    shape = env.action_space.shape  # a vector environment's is batched: (n_envs, ...)
 
     def step() -> int:
         """One step of every copy, a single environment reset when its episode ended; episodes ended."""

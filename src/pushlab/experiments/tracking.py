@@ -106,12 +106,11 @@ def _world_and_sensor(config: TrackConfig, shape: Polygon, start: Pose, rng: np.
 
     if config.world == "model":
         from pushlab.experiments.config import Cell
-        from pushlab.experiments.worlds import world_truth
+        from pushlab.experiments.worlds import true_params
         from pushlab.world.stream import ContinuousModelWorld
 
-        t = world_truth(Cell(material=config.material, method="mean", cost="distance", shape=config.shape,
-                             outline=tuple(map(tuple, shape.vertices)), world="model"))
-        truth = PhysicalParams(t["mu_s"], t["mu_p"], t["tau"], t["mass"], t["cof_x"], t["cof_y"])
+        truth = true_params(Cell(material=config.material, method="mean", cost="distance", shape=config.shape,
+                                 outline=tuple(map(tuple, shape.vertices)), world="model"))
         world = ContinuousModelWorld(shape, start, truth)
     else:
         from pushlab.world import World

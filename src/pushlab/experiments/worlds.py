@@ -38,6 +38,14 @@ def world_truth(cell: Cell) -> dict:
             "offset_x": cell.calibration_offset[0], "offset_y": cell.calibration_offset[1]}
 
 
+def true_params(cell: Cell):
+    """`world_truth`'s six physical parameters as scalar `PhysicalParams` (the model worlds' truth)."""
+    from pushlab.params import PhysicalParams
+
+    t = world_truth(cell)
+    return PhysicalParams(t["mu_s"], t["mu_p"], t["tau"], t["mass"], t["cof_x"], t["cof_y"])
+
+
 def check_cells_buildable(cells) -> None:
     """Refuse (PushlabError, naming the value) a MuJoCo cell whose world cannot be built, before any trial
     runs: a centre-of-friction offset beyond a quarter of the object's sides or one that no support
@@ -66,12 +74,10 @@ def make_world(cell: Cell, start: Pose, seed: int):
 
 
 def _model_world(cell: Cell, start: Pose, seed: int):
-    from pushlab.params import PhysicalParams
     from pushlab.world.model_world import ModelWorld
 
-    t = world_truth(cell)
     shape = cell.polygon()
-    truth = PhysicalParams(t["mu_s"], t["mu_p"], t["tau"], t["mass"], t["cof_x"], t["cof_y"])
+    truth = true_params(cell)
     sigma_xy, sigma_theta = MODEL_WORLD_NOISE if cell.perception == "laser" else (0.0, 0.0)
     world = ModelWorld(shape, start, truth, np.random.default_rng(seed), sigma_xy=sigma_xy, sigma_theta=sigma_theta,
                        calibration_offset=tuple(cell.calibration_offset))
