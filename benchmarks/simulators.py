@@ -1,29 +1,29 @@
 """Which simulator pushes like the real world: the page docs/simulators.md and its summary tables.
 
-Reads the JSON that these commands print (run them first; the engines take a seeded sample of each shape's
-test half, the models the whole test half):
+Reads the JSON that these commands print or write (run them first; the engines take a seeded sample of each
+shape's test half, the models the whole test half; calibrate measures before/after on the same sample):
 
     pushlab evaluate --data DATA --fit --model limit-surface-pressure,limit-surface-exact --json > models.json
     pushlab evaluate --data DATA --fit --model limit-surface-exact,mujoco,pybullet --speed 10 \
         --mujoco-sample 10 --json > engines-v10.json                   # and --speed 20 > engines-v20.json
-    pushlab calibrate --data DATA --engine mujoco --out mujoco.json      # and --engine pybullet
+    pushlab calibrate --data DATA --engine mujoco --out mujoco.json      # and --engine pybullet --out pybullet.json
     pushlab evaluate --data DATA --fit --model mujoco,pybullet --speed 10 --mujoco-sample 10 \
         --material mujoco.json --material pybullet.json --json > calibrated.json
 
 and prints (1) the fitted pressure against the files' poly4 on the test half, per speed, all shapes, with
-the gain in per cent, (2) the engines against the real pushes on their sample, and writes the page with one
-table per shape (`--out`).
+the gain in per cent, (2) the engines against the real pushes on their sample, (3) the calibrations, (4)
+which engine is closer, and writes the page with one table per shape (`--out`):
 
-    python benchmarks/simulators.py --models models.json --engines engines.json [engines-v20.json ...]
-        [--calibrated calibrated.json]
+    python benchmarks/simulators.py --models models.json --engines engines-v10.json [engines-v20.json ...]
+        [--calibration mujoco.json pybullet.json] [--calibrated calibrated.json] [--out PAGE.md]
 
 The runs behind docs/simulators.md are kept in benchmarks/simulators-runs/ (models.json, engines-v10.json,
-engines-v20.json, calibrated-mujoco.json):
+engines-v20.json, the material files mujoco.json and pybullet.json, calibrated.json):
 
     python benchmarks/simulators.py --models benchmarks/simulators-runs/models.json \
         --engines benchmarks/simulators-runs/engines-v10.json benchmarks/simulators-runs/engines-v20.json \
-        --calibration benchmarks/simulators-runs/calibrated-mujoco.json --out docs/simulators.md
-        [--calibration mujoco.json pybullet.json] [--out docs/simulators.md]
+        --calibration benchmarks/simulators-runs/mujoco.json benchmarks/simulators-runs/pybullet.json \
+        --calibrated benchmarks/simulators-runs/calibrated.json --out docs/simulators.md
 """
 
 from __future__ import annotations
@@ -106,6 +106,30 @@ def shape_tables(models, engines, calibrated) -> list[str]:
     return out
 
 
+def closer_engine(engines, calibrated) -> list[str]:
+    """Markdown lines: which engine is closer to the real pushes per (surface, speed) on the engine sample,
+    by how much (the other's error over its error), and on how many shapes it has both errors lower."""
+    out = []
+    for label, rows in (("default settings", engines), ("calibrated materials", calibrated)):
+        alls = {(r["model"], r["surface"], r["vel"]): r for r in rows if r["shape"] == "all"}
+        for surface, vel in dict.fromkeys((s, v) for m, s, v in alls if m in ENGINES):
+            pair = [alls.get((m, surface, vel)) for m in ENGINES]
+            if None in pair:
+                continue
+            best, other = sorted(pair, key=lambda r: r["pos_mm"] + r["angle_deg"])
+            by_shape = {(r["model"], r["shape"]): r for r in rows if (r["surface"], r["vel"]) == (surface, vel)}
+            shapes = [s for m, s in by_shape if m == best["model"] and s != "all" and (other["model"], s) in by_shape]
+            wins = sum(by_shape[(best["model"], s)]["pos_mm"] < by_shape[(other["model"], s)]["pos_mm"]
+                       and by_shape[(best["model"], s)]["angle_deg"] < by_shape[(other["model"], s)]["angle_deg"]
+                       for s in shapes)
+            out.append(f"- {surface}, {vel} mm/s, {label}: {NAMES[best['model']]} is closer to the real pushes, "
+                       f"{_cell(best)} against {NAMES[other['model']]}'s {_cell(other)} mm / deg "
+                       f"({other['pos_mm'] / best['pos_mm']:.2f} x its position error, "
+                       f"{other['angle_deg'] / best['angle_deg']:.2f} x its angle error); lower in both on "
+                       f"{wins} of {len(shapes)} shapes")
+    return out
+
+
 def calibration_lines(paths) -> list[str]:
     out = []
     for path in paths:
@@ -133,7 +157,8 @@ def main() -> None:
     models, engines, calibrated = _rows([args.models]), _rows(args.engines), _rows(args.calibrated)
     summary, engine_lines, cal = pressure_summary(models), engine_summary(engines, calibrated), \
         calibration_lines(args.calibration)
-    print("\n".join(summary + [""] + engine_lines + [""] + cal))
+    closer = closer_engine(engines, calibrated)
+    print("\n".join(summary + [""] + engine_lines + [""] + cal + [""] + closer))
     if args.out:
         page = ["# Which simulator pushes like the real world", "",
                 "Real pushes: the MIT push dataset's held-out files (abs surface, 11 steel shapes, a 4.75 mm steel "
@@ -154,7 +179,9 @@ def main() -> None:
                 "1/240 s step, implicit cone friction, soft floor contacts).", "", *engine_lines, ""]
         if cal:
             page += ["## Calibrated worlds (`pushlab calibrate`)", "", *cal, ""]
-        page += ["## Per shape", "", *shape_tables(models, engines, calibrated)]
+        page += ["## Which engine is closer", "", "Mean position plus angle error on the engine sample (the "
+                 "settings: the engines' defaults above, the calibrated materials listed above).", "", *closer, "",
+                 "## Per shape", "", *shape_tables(models, engines, calibrated)]
         Path(args.out).write_text("\n".join(page))
 
 
