@@ -32,6 +32,8 @@ import argparse
 import json
 from pathlib import Path
 
+from pushlab.realdata.calibrate import SIGNIFICANCE
+
 POLY4, PRESSURE, EXACT = "file-baseline-poly4", "limit-surface-pressure", "limit-surface-exact"
 NAMES = {"file-baseline-quadratic": "dataset's quadratic fit", POLY4: "dataset's poly4 fit",
          EXACT: "exact limit surface, uniform pressure (unfitted)", PRESSURE: "fitted pressure grid (ours)",
@@ -134,11 +136,15 @@ def calibration_lines(paths) -> list[str]:
     out = []
     for path in paths:
         c = json.loads(Path(path).read_text())["calibration"]
+        low = min(c["search"], key=lambda s: s["pos_mm"] + s["angle_deg"])
         out.append(f"- {c['engine']} on {c['surface']} at {c['speed']} mm/s: mu_p {c['mu_p']:.2f}, "
                    f"mu_s {c['mu_s']:.2f} "
                    f"(defaults {c['default_mu_p']:.2f}, {c['default_mu_s']:.2f}), searched on {c['train_pushes']} "
-                   f"training pushes; held-out {c['test_pushes']} pushes: before {_cell(c['before'])}, after "
-                   f"{_cell(c['after'])}, exact limit surface {_cell(c['exact'])} mm / deg (after / exact: "
+                   f"training pushes over {len(c['search'])} settings (lowest training error: mu_p "
+                   f"{low['mu_p']:.2f}, mu_s {low['mu_s']:.2f} at {_cell(low)} mm / deg; a setting replaces the "
+                   f"best so far only if it gains {SIGNIFICANCE:g} paired standard errors); held-out "
+                   f"{c['test_pushes']} pushes: before {_cell(c['before'])}, after {_cell(c['after'])}, "
+                   f"exact limit surface {_cell(c['exact'])} mm / deg (after / exact: "
                    f"{c['after']['pos_mm'] / c['exact']['pos_mm']:.2f} x, "
                    f"{c['after']['angle_deg'] / c['exact']['angle_deg']:.2f} x)")
     return out
