@@ -58,9 +58,17 @@ COMMANDS = [(page.relative_to(ROOT), m[1], m[2]) for page in PAGES
 
 
 @pytest.mark.parametrize("page, command, shown", COMMANDS, ids=lambda v: str(v)[:40])
-def test_command_prints_what_the_docs_show(page, command, shown, capsys):
-    assert main(shlex.split(command)) == 0
-    printed = capsys.readouterr().out.strip()
+def test_command_prints_what_the_docs_show(page, command, shown, capsys, tmp_path, monkeypatch):
+    """A command shown with its output prints it; one shown with `pushlab CMD: error: ...` under it is
+    refused with that one line on stderr, exit code 2 and nothing written."""
+    monkeypatch.chdir(tmp_path)
+    refused = shown.startswith("pushlab ") and ": error: " in shown
+    assert main(shlex.split(command)) == (2 if refused else 0)
+    captured = capsys.readouterr()
+    if refused:
+        assert captured.err.strip() == shown and not any(tmp_path.iterdir())
+        return
+    printed = captured.out.strip()
     assert (json.loads(printed) == json.loads(shown)) if shown.startswith("{") else printed == shown
 
 
@@ -73,3 +81,12 @@ def test_the_generated_pages_are_the_rendering_of_the_stored_runs(tmp_path):
     for path in written:
         committed = DOCS / path.relative_to(tmp_path)
         assert committed.read_text() == path.read_text(), f"{committed} differs from its rendering: `make docs`"
+
+
+def test_the_control_figures_are_the_rendering_of_the_stored_runs():
+    spec = importlib.util.spec_from_file_location("control_figures", ROOT / "scripts" / "control_figures.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    page = DOCS / "control.md"
+    assert script.BEGIN in page.read_text(), "docs/control.md has no figures: scripts/control_figures.py render"
+    assert page.read_text() == script.render(page), "docs/control.md differs: scripts/control_figures.py render"
