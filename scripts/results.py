@@ -64,6 +64,11 @@ SPECS = {
              "`make demo`'s experiment (paper box, seed 0) drawn into docs/images/demo/experiment.png for the "
              "README and the home page.",
              [["demo", "--out", "{images}/demo"]]),
+    "obstacles-demo": ("The obstacle demo's figure",
+                       "The around preset's demo (belief loop, paper box, seed 0) drawn into "
+                       "docs/images/obstacles/experiment.png for docs/obstacles.md.",
+                       [["demo", "--task", "around", "--method", "belief", "--estimator", "filter", "--out",
+                         "{images}/obstacles"]]),
     "filter": ("The loop that learns",
                "The thesis's loop against the belief filter (`--estimator filter`), with the thesis model and the "
                "limit surface, planning on the prior's samples (`sampling`) or on the posterior's (`belief`): one "
