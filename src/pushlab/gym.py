@@ -152,12 +152,7 @@ class PushEnv(gymnasium.Env):
         return self.world.observe()
 
     def step(self, action):
-        if self._closed:
-            raise gymnasium.error.ClosedEnvironmentError("step() after close(): make a new environment")
-        if self.world is None:
-            raise gymnasium.error.ResetNeeded("call reset() before step()")
-        if self._ended:
-            raise gymnasium.error.ResetNeeded("the episode has ended (terminated or truncated): call reset()")
+        self._check_can_step()
         push = self.edge_push(action).to_world(self.shape, self._perceived, DEFAULT_TIP_RADIUS)
         before = self._distance(self._perceived)
         fault = self.world.execute(push)
@@ -172,6 +167,15 @@ class PushEnv(gymnasium.Env):
         truncated = not terminated and self._pushes >= self.max_pushes
         self._ended = terminated or truncated
         return self._observation(), before - after, terminated, truncated, self._info(fault)
+
+    def _check_can_step(self) -> None:
+        """gymnasium's errors for a step after close(), before reset() or after the episode's end."""
+        if self._closed:
+            raise gymnasium.error.ClosedEnvironmentError("step() after close(): make a new environment")
+        if self.world is None:
+            raise gymnasium.error.ResetNeeded("call reset() before step()")
+        if self._ended:
+            raise gymnasium.error.ResetNeeded("the episode has ended (terminated or truncated): call reset()")
 
     def edge_push(self, action) -> EdgePush:
         """The push an action names, in the object frame (see the module docstring)."""
@@ -282,12 +286,7 @@ class PushStreamEnv(PushEnv):
         return centre + away * (reach + DEFAULT_TIP_RADIUS + TIP_CLEARANCE)
 
     def step(self, action):
-        if self._closed:
-            raise gymnasium.error.ClosedEnvironmentError("step() after close(): make a new environment")
-        if self.world is None:
-            raise gymnasium.error.ResetNeeded("call reset() before step()")
-        if self._ended:
-            raise gymnasium.error.ResetNeeded("the episode has ended (terminated or truncated): call reset()")
+        self._check_can_step()
         a = np.asarray(action)
         if a.dtype.kind not in "iuf" or a.size != 2 or not np.all(np.isfinite(a)):
             raise ValueError(f"action must be 2 finite real numbers in [-1, 1], got {action!r}")
