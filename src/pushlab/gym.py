@@ -49,13 +49,14 @@ from pushlab.control.stop_and_look import GOAL, GOAL_TOLERANCE, MAX_PUSHES, OBJE
 from pushlab.errors import PushlabError
 from pushlab.experiments.config import DEFAULT_SHAPE, MATERIALS, WORLDS, Cell, check_goal
 from pushlab.experiments.trial import start_pose
-from pushlab.experiments.worlds import make_world
+from pushlab.experiments.worlds import make_world, true_params
 from pushlab.geometry import Polygon, Pose, pose_distance, wrap_angle
 from pushlab.limits import MAX_EPISODE_PUSHES, MAX_EPISODE_STEPS, check_count
+from pushlab.perception.stream_sensors import MocapSensor
 from pushlab.planning.planner import EdgePush
 from pushlab.push import DEFAULT_TIP_RADIUS, Push
 from pushlab.shapes import parse_shape
-from pushlab.world.stream import V_MAX
+from pushlab.world.stream import V_MAX, ContinuousModelWorld
 
 MAX_ANGLE = math.radians(36.0)  # rad: the planner's candidate angles (4.1.3)
 DISTANCE_RANGE = (0.01, 0.10)  # m pushed after contact
@@ -265,10 +266,6 @@ class PushStreamEnv(PushEnv):
         self.sensor = None
 
     def _start_world(self, start: Pose, seed: int) -> Pose:
-        from pushlab.experiments.worlds import true_params
-        from pushlab.perception.stream_sensors import MocapSensor
-        from pushlab.world.stream import ContinuousModelWorld
-
         self.world = ContinuousModelWorld(self.shape, start, true_params(self._cell()))
         self.world.place_tip(self._tip_start(start))
         self.sensor = MocapSensor(np.random.default_rng(seed))
@@ -281,7 +278,8 @@ class PushStreamEnv(PushEnv):
         the goal through the object's centroid."""
         centre = start.to_world(self.shape.centroid[None])[0]
         away = centre - self.goal.as_array()[:2]
-        away = away / np.hypot(*away) if np.hypot(*away) > 1e-9 else np.array([-1.0, 0.0])
+        length = float(np.hypot(*away))
+        away = away / length if length > 1e-9 else np.array([-1.0, 0.0])  # at the goal already: from -x
         reach = float(np.max((start.to_world(self.shape.vertices) - centre) @ away))
         return centre + away * (reach + DEFAULT_TIP_RADIUS + TIP_CLEARANCE)
 
