@@ -5,13 +5,17 @@ bring its latest frame forward to now through the pusher-slider model with the i
 (the frame is one camera frame old); read the contact place s and the gap from the tip's known position
 against that pose; ask the controller for an input; send its tip velocity to the world for one period. A tip
 that has lost the edge (gap > 0) is sent back towards it along the edge's normal at `GAP_GAIN` times the gap
-per second, on top of the controller's velocity.
+per second, on top of the controller's velocity; a tip that has slid past an end of the edge is brought back
+onto it instead (`back_to_edge`), and its frames do not update the torque-ratio estimate.
 
 Controllers: `MPC` (`pushlab.control.mpc`) or `OpenLoop`, which plays the reference's own tip velocity and never
 looks. The loop starts with the tip put down `START_GAP` behind the perceived edge at the reference's contact
 place, and records every step (`TrackRecord`). A shove (`Shove`) is applied by the world at its time.
 A goal path ends when the reference has ended and the perceived pose is within `GOAL_REACHED` (pose distance
-of 4.3.2) of the goal, or `GOAL_EXTRA_S` after the reference's end.
+of 4.3.2) of the goal, or `GOAL_EXTRA_S` after the reference's end. The MPC's goal path is planned again from
+the perceived pose (the same goal, the same edge) when the estimated torque ratio makes it turn tighter than the
+edge can follow (an object that resists turning needs a wider path), or when the object is off it by more than
+`REPLAN_OFF` and the new plan is not a long detour (`_new_path`).
 """
 
 from __future__ import annotations
@@ -23,7 +27,7 @@ import numpy as np
 from pushlab.control.mpc import Step
 from pushlab.control.pusher_slider import PusherSlider
 from pushlab.control.ratio_estimator import RatioEstimator
-from pushlab.control.references import Reference
+from pushlab.control.references import Reference, make_reference, min_radius
 from pushlab.geometry import Pose, angle_difference, pose_distance
 
 GAP_GAIN = 5.0  # 1/s
@@ -31,6 +35,13 @@ START_GAP = 0.002  # m between the tip's surface and the perceived edge at the s
 CONTACT_TOL = 0.001  # m: a tip further than this from the true outline has lost contact
 GOAL_REACHED = 0.005  # pose distance (m) at which a goal path stops once its reference has ended
 GOAL_EXTRA_S = 3.0  # s allowed after a goal reference's end
+REAPPROACH_GAP = 0.003  # m between the tip and the edge's line while it slides back onto the edge
+REAPPROACH_INSET = 0.2  # the fraction of the edge's length from its end at which a slid-off tip comes back
+REPLAN_OFF = 0.02  # m: a goal path is planned again when the object is further than this from it
+REPLAN_TIGHTER = 1.1  # a goal path is planned again when it turns this much tighter than the edge can follow
+REPLAN_DETOUR = 0.05  # m: a goal path's new plan may be this much longer than what is left of the current one
+REPLAN_EVERY = 0.5  # s, the least time between two plans of a goal path
+GOAL_TIME_LIMIT = 30.0  # s, the longest a goal run lasts, its new plans included
 RETARGET = 0.01  # the controller takes a new torque ratio when it differs by more than this fraction
 
 
@@ -59,7 +70,8 @@ class Shove:
 class TrackRecord:
     """The time series of one run (world frame; m, rad, s): time, reference pose, tip position, true and perceived
     pose, perceived contact place s, the mode family applied and the solve time (s) of each step; `contact`
-    whether the tip truly touched the object; `ratio` the torque ratio c (m) the controller used."""
+    whether the tip truly touched the object; `ratio` the torque ratio c (m) the controller used; `replans` the
+    times (s) a goal path was planned again."""
 
     time: list = field(default_factory=list)
     reference: list = field(default_factory=list)
@@ -73,6 +85,7 @@ class TrackRecord:
     ratio: list = field(default_factory=list)
     shove_time: float | None = None
     goal_time: float | None = None
+    replans: list = field(default_factory=list)
 
     def arrays(self) -> dict[str, np.ndarray]:
         return {k: np.asarray(getattr(self, k), float) for k in ("time", "reference", "tip", "true", "perceived",
@@ -102,13 +115,49 @@ def _tip_at(history: list, when: float, now: float, now_tip: np.ndarray) -> np.n
     return np.array([np.interp(when, times, tips[:, k]) for k in range(2)])
 
 
+def on_edge(slider: PusherSlider, s: float) -> bool:
+    """Whether contact place s (m) is on the pushed edge, its ends included."""
+    lo, hi = slider.s_range
+    return lo <= s <= hi
+
+
+def back_to_edge(slider: PusherSlider, pose: Pose, s: float, gap: float) -> np.ndarray:
+    """The tip's world velocity (m/s) that brings a tip slid past an end of the edge (place s m, gap m) back
+    onto it: along the edge towards the usable place nearest it at `GAP_GAIN` times the distance, while held
+    `REAPPROACH_GAP` off the edge's line (past the end it may be beside the neighbouring face: pushing in there
+    would shove the object sideways)."""
+    lo, hi = slider.s_range
+    inset = REAPPROACH_INSET * (hi - lo)
+    target = min(max(s, lo + inset), hi - inset)
+    rot = pose.rotation()
+    return GAP_GAIN * ((target - s) * (rot @ slider.t) + (gap - REAPPROACH_GAP) * (rot @ slider.n))
+
+
+def _new_path(slider: PusherSlider, reference: Reference, pose: Pose, at: float) -> Reference | None:
+    """A new plan of a goal path from `pose` (world) at the current path's time `at` (s), or None to keep the
+    current one. A path that turns more than `REPLAN_TIGHTER` times tighter than this edge can follow with the
+    torque ratio now estimated is always planned again; one the object is more than `REPLAN_OFF` off only when
+    the new plan is at most `REPLAN_DETOUR` longer than what is left of it (near the goal, a wide-turning object's
+    new plan would loop round: the controller brings it back onto the current one instead)."""
+    if float(np.max(np.abs(reference.kappa))) * min_radius(slider) > REPLAN_TIGHTER:
+        return make_reference(reference.text, slider, pose, reference.speed)
+    off = float(np.hypot(*(reference.pose_at(at).as_array()[:2] - [pose.x, pose.y])))
+    if off <= REPLAN_OFF:
+        return None
+    new = make_reference(reference.text, slider, pose, reference.speed)
+    left = max(reference.length - reference.speed * at, 0.0)
+    return new if new.length <= left + REPLAN_DETOUR else None
+
+
 def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, controller, period: float,
                  duration: float | None = None, shove: Shove | None = None,
-                 estimator: RatioEstimator | None = None) -> TrackRecord:
+                 estimator: RatioEstimator | None = None, replan: bool = False) -> TrackRecord:
     """Run the loop (module docstring) for `duration` s (default the reference's, plus GOAL_EXTRA_S for a goal
     path) from the world's current state; the reference's time 0 is the loop's start. With an `estimator`
     (`RatioEstimator`, for the MPC) every new frame updates the torque ratio c, and the controller and the
-    loop's model follow it (`record.ratio`)."""
+    loop's model follow it (`record.ratio`). With `replan` (the MPC's), a goal path is planned again from the
+    perceived pose when `_new_path` gives a new plan, at most every `REPLAN_EVERY` s; the run then lasts to the new
+    path's end plus GOAL_EXTRA_S, at most `GOAL_TIME_LIMIT` s (`record.replans` the loop times it did)."""
     record = TrackRecord()
     z_ref, _ = reference.states([0.0])
     start_tip = slider.tip_position(z_ref[0]) - START_GAP * Pose(0, 0, float(z_ref[0, 2])).rotation() @ slider.n
@@ -117,9 +166,11 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
     total = duration if duration is not None else reference.duration + (GOAL_EXTRA_S if reference.goal else 0.0)
     history: list = []
     shoved = False
-    steps = int(round(total / period))
-    for k in range(steps):
+    path_start = 0.0  # loop time (s) of the current reference's time 0
+    k = 0
+    while k * period < total - 1e-9:
         now = k * period
+        k += 1
         if shove is not None and not shoved and now >= shove.time:
             world.shove(shove.dx, shove.dy, shove.dtheta)
             record.shove_time, shoved = now, True
@@ -128,7 +179,7 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
         if estimator is not None and seen is not None:
             when = seen.stamp - t0
             place, gap = slider.place_of(seen.pose, _tip_at(history, when, now, tip))
-            if estimator.observe(when, seen.pose, place, gap <= CONTACT_TOL) and \
+            if estimator.observe(when, seen.pose, place, gap <= CONTACT_TOL and on_edge(slider, place)) and \
                     abs(estimator.c - slider.c) > RETARGET * slider.c:
                 slider = replace(slider, c=estimator.c)
                 reference = reference.for_slider(slider)  # the same path; its heading has the new lean
@@ -136,18 +187,30 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
         record.ratio.append(slider.c)
         pose = (reference.pose_at(0.0) if seen is None
                 else _predict_forward(slider, seen.pose, history, seen.stamp - t0))
+        if (replan and reference.goal is not None and seen is not None
+                and now - max(path_start, record.replans[-1] if record.replans else 0.0) >= REPLAN_EVERY
+                and (new := _new_path(slider, reference, pose, now - path_start)) is not None):
+            reference = new
+            controller.follow(reference)
+            path_start = now
+            record.replans.append(now)
+            if duration is None:
+                total = min(max(total, now + reference.duration + GOAL_EXTRA_S), GOAL_TIME_LIMIT)
+        at = now - path_start
         s, gap = slider.place_of(pose, tip)
         z = np.array([pose.x, pose.y, pose.theta, s])
-        step = controller.step(now, z)
+        step = controller.step(at, z)
         velocity = step.tip_velocity + (GAP_GAIN * max(gap, 0.0)) * (pose.rotation() @ slider.n)
+        if not on_edge(slider, s):
+            velocity = back_to_edge(slider, pose, s, gap)
         truth = world.true_pose()
         touching = float(world.shape.signed_distance(truth.to_object(tip)[None])[0]) - slider.tip_radius
-        record.time.append(now), record.reference.append(reference.pose_at(now).as_array().tolist())
+        record.time.append(now), record.reference.append(reference.pose_at(at).as_array().tolist())
         record.tip.append(tip.tolist()), record.true.append(truth.as_array().tolist())
         record.perceived.append(pose.as_array().tolist()), record.place.append(s)
         record.mode.append(step.mode), record.solve_s.append(step.solve_s)
         record.contact.append(bool(touching <= CONTACT_TOL))
-        if (reference.goal is not None and now >= reference.duration
+        if (reference.goal is not None and at >= reference.duration
                 and float(pose_distance(pose, reference.goal, world.shape.symmetry_order)) < GOAL_REACHED):
             record.goal_time = now
             break

@@ -107,6 +107,12 @@ class MPC:
         """Use `slider` (the same edge, another torque ratio c) and the reference's places for it from now on."""
         self.slider, self.reference = slider, self.reference.for_slider(slider)
 
+    def follow(self, reference: Reference) -> None:
+        """Track `reference` (a new plan for the same edge and torque ratio) from now on, its time 0 the caller's;
+        the last solutions are dropped (they deviate from another path)."""
+        self.reference = reference
+        self._last.clear()
+
     def _pattern(self) -> None:
         """The constraint matrix's fixed pattern: (rows, cols) of every entry, in the order `_values` fills."""
         n, nz = self.config.horizon, self._nz

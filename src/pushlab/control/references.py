@@ -15,8 +15,9 @@ edge at a finite rate there. The path starts at the object's start pose.
 - line:L -- straight ahead for L m; circle:R -- one lap turning left; eight:R -- a left lap then a right lap of
   radius R (two lobes), the curvature's sign change smoothed at the crossing;
 - goal:X,Y,DEG -- the shortest curvature-bounded (Dubins, OMPL's `DubinsStateSpace`) path of the COF to the
-  pose (X m, Y m, DEG degrees, world frame), its turning radius `GOAL_RADIUS` or the least the edge allows
-  (c^2 / the largest usable s) when larger, then smoothed over `GOAL_RAMP`; the smoothing's small end error is
+  pose (X m, Y m, DEG degrees, world frame), its turning radius `GOAL_RADIUS` or, when larger, the least the
+  edge allows (c^2 / the largest usable s) over `GOAL_REACH` (the feedback's share of the turn), then smoothed
+  over `GOAL_RAMP`; the smoothing's small end error is
   spread linearly along the path so it still ends exactly at the goal.
 
 Past the path's end the reference stands still at its end (zero input).
@@ -37,7 +38,8 @@ STEP = 0.0005  # m of arc length between reference samples
 RAMP = 0.15  # m of arc length over which a curvature jump is smoothed
 EDGE_MARGIN = 0.1  # the fraction of the edge kept clear at each end for the reference contact
 CONE_SHARE = 0.8  # the push's lean stays within this share of the friction cone (tan beta <= 0.8 mu)
-GOAL_RADIUS = 0.08  # m, the least turning radius of a goal path (or the edge's own least, when larger)
+GOAL_RADIUS = 0.08  # m, the least turning radius of a goal path (or the edge's own least / GOAL_REACH, when larger)
+GOAL_REACH = 0.7  # a goal path turns at most this share of the edge's tightest: the rest is the controller's
 GOAL_RAMP = 0.04  # m: a goal path's joints are smoothed over this (its arcs are short)
 MAX_LENGTH = 5.0  # m, the longest path accepted
 PATH_KINDS = ("line", "circle", "eight", "goal")
@@ -123,13 +125,17 @@ def usable_place(slider: PusherSlider) -> tuple[float, float]:
     return lo + margin, hi - margin
 
 
-def min_radius(slider: PusherSlider) -> float:
-    """The least turning radius (m) a sticking push of this edge can follow, both ways: c^2 / max usable |s|."""
+def min_radius(slider: PusherSlider, lean: bool = False) -> float:
+    """The least turning radius (m) a sticking push of this edge can follow, both ways: c^2 / max usable |s|, or
+    with `lean`, c^2 / (d sin(beta) + |s| cos(beta)) at the usable end and the largest lean beta (`_places`)."""
     lo, hi = usable_place(slider)
     reach = min(-lo, hi)
     if reach <= 0:
         raise PushlabError(f"edge {slider.edge} cannot turn the object both ways: its centre of friction's foot "
                            "is too near an end")
+    if lean:
+        cap = math.atan(CONE_SHARE * slider.mu)
+        reach = slider.d * math.sin(cap) + reach * math.cos(cap)
     return slider.c**2 / reach
 
 
@@ -146,8 +152,9 @@ def _profile(kind: str, values, slider: PusherSlider, start: tuple[np.ndarray, f
         return np.zeros(int(round(values[0] / STEP)) + 1), None
     if kind in ("circle", "eight"):
         radius = values[0]
-        if radius < min_radius(slider):
-            raise PushlabError(f"radius {radius} m is below the {min_radius(slider):.3f} m this edge can follow")
+        if radius < min_radius(slider, lean=True):
+            raise PushlabError(f"radius {radius} m is below the {min_radius(slider, lean=True):.3f} m this edge "
+                               "can follow")
         lap = int(round(2 * math.pi * radius / STEP))
         kappa = np.full(lap + 1, 1.0 / radius)
         return (kappa if kind == "circle" else np.concatenate([kappa, -kappa])), None
@@ -160,7 +167,7 @@ def _dubins(values, slider: PusherSlider, start: tuple[np.ndarray, float]):
     goal = Pose(values[0], values[1], math.radians(values[2]))
     goal_cof = goal.to_world(slider.cof)
     goal_phi = goal.theta + slider.heading_offset
-    r = max(min_radius(slider), GOAL_RADIUS)
+    r = max(min_radius(slider) / GOAL_REACH, GOAL_RADIUS)
     space = ob.DubinsStateSpace(r)
     a, b, mid = space.allocState(), space.allocState(), space.allocState()
     (ax, ay), aphi = start
@@ -207,13 +214,14 @@ def make_reference(text: str, slider: PusherSlider, start: Pose, speed: float) -
     kappa = _smooth(raw, RAMP if goal is None else GOAL_RAMP)
     length = (len(kappa) - 1) * STEP if goal is None else goal[3]
     sigma = np.linspace(0.0, length, len(kappa))
-    phi = phi0 + np.concatenate([[0.0], np.cumsum(0.5 * (kappa[1:] + kappa[:-1]) * np.diff(sigma))])
+    s, s_slope, beta = _places(slider, sigma, kappa)
+    # A path that starts with a lean starts that far off the edge's normal, so its first heading is the object's.
+    phi = phi0 + beta[0] + np.concatenate([[0.0], np.cumsum(0.5 * (kappa[1:] + kappa[:-1]) * np.diff(sigma))])
     heading = np.stack([np.cos(phi), np.sin(phi)], axis=1)
     steps = 0.5 * (heading[1:] + heading[:-1]) * np.diff(sigma)[:, None]
     cof = cof0 + np.concatenate([[[0.0, 0.0]], np.cumsum(steps, axis=0)])
     if goal is not None:
         goal_cof = goal[1]
         cof = cof + (sigma / max(sigma[-1], STEP))[:, None] * (goal_cof - cof[-1])
-    s, s_slope, beta = _places(slider, sigma, kappa)
     return Reference(text, slider, float(speed), sigma, cof, phi, kappa, s, s_slope, beta,
                      None if goal is None else goal[0])

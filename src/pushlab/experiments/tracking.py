@@ -25,7 +25,7 @@ from pushlab.control.continuous import OpenLoop, Shove, TrackRecord, run_trackin
 from pushlab.control.mpc import MPC, MPCConfig
 from pushlab.control.pusher_slider import PusherSlider
 from pushlab.control.ratio_estimator import RatioEstimator
-from pushlab.control.references import Reference, make_reference, min_radius, parse_path
+from pushlab.control.references import Reference, make_reference, parse_path
 from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon, Pose
 from pushlab.params import ParamPrior, PhysicalParams
@@ -80,8 +80,6 @@ def choose_edge(shape: Polygon, mean: PhysicalParams, path: str, start: Pose,
     for edge in range(len(shape)):
         try:
             slider = PusherSlider.for_edge(shape, edge, mean)
-            if kind in ("circle", "eight") and values[0] < min_radius(slider):
-                continue
             ref = make_reference(path, slider, start, speed)
         except PushlabError:
             continue
@@ -154,7 +152,7 @@ def run(config: TrackConfig, mpc_config: MPCConfig | None = None) -> tuple[Track
         controller, estimator = OpenLoop(slider, reference), None
     shove = None if config.shove is None else Shove(*config.shove)
     record = run_tracking(world, sensor, slider, reference, controller, mpc_config.period, shove=shove,
-                          estimator=estimator)
+                          estimator=estimator, replan=config.controller == "mpc")
     out = summary(record, reference, shape.symmetry_order)
     out.update(config=asdict(config), edge=slider.edge, shove_recovery_s=shove_recovery(record, shove))
     return record, out, reference
