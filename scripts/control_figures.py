@@ -8,6 +8,7 @@ The runs themselves are the benchmarks' (their JSON lines kept in benchmarks/con
     python benchmarks/track_matrix.py --out benchmarks/control-runs/track_matrix.jsonl
     python benchmarks/goal_tasks.py --stop-and-look 5 --out benchmarks/control-runs/goal_tasks.jsonl
     python benchmarks/camera_error.py --n 30 --seed 0 --json > benchmarks/control-runs/camera_error.jsonl
+    python benchmarks/turning_authority.py --out benchmarks/control-runs/turning_authority.jsonl
 
 `render` writes only what those files hold (a missing file leaves its table out and says so), so a number on
 the page is one a stored run printed; tests/test_docs.py checks the committed page is the rendering.
@@ -86,6 +87,16 @@ def figures() -> str:
                   "over those starts. Simulated seconds.", "", _benchmark("goal_tasks").table(rows)]
     else:
         parts.append("\n(no stored goal tasks)")
+    authority = RUNS / "turning_authority.jsonl"
+    if authority.exists():
+        parts += ["", "### How tightly each box can be turned",
+                  "`benchmarks/control-runs/turning_authority.jsonl`: the box's long edge pushed open loop at "
+                  "0.05 m/s in the MuJoCo world, from the reference's largest usable place and from the edge's "
+                  "end, straight and leaning by the reference's largest lean (0.8 of the true friction cone); the "
+                  "curvature of the centre of friction's path after the first second, and the place the tip "
+                  "held. The last column is the share of the largest curvature circle:0.10 needs: what is left "
+                  "is all the feedback has to correct with.", "",
+                  _benchmark("turning_authority").table(_lines(authority))]
     mpc = RUNS / "mpc_ms.json"
     if mpc.exists():
         m = json.loads(mpc.read_text())
