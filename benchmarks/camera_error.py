@@ -7,6 +7,7 @@ symmetric, so headings compare in full). Prints one Markdown row per shape: mean
 frame. The latency is the sensor's, by construction: one frame (33 ms at 30 Hz).
 
     MUJOCO_GL=egl python benchmarks/camera_error.py --n 100 --seed 0 [SHAPE ...]
+    python benchmarks/camera_error.py --noise-model benchmarks/control-runs/camera_error.jsonl  # the mocap model
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import argparse
 import json
 import math
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -67,13 +69,43 @@ def row(r: dict) -> str:
             f"{r['frame_ms_median']:.0f} |")
 
 
+NOISE_MODULE = Path(__file__).resolve().parents[1] / "src" / "pushlab" / "perception" / "camera_noise.py"
+
+
+def noise_module(rows: list[dict], source: str) -> str:
+    """The text of `pushlab.perception.camera_noise`: each measured shape's tag side (m) and sd of x, y (m) and
+    theta (rad), sorted by the side, from `measure`'s results `rows` (stored in the file named `source`)."""
+    from pushlab.perception.tag import tag_side
+
+    lines = ['"""The overhead camera\'s measured noise against the tag\'s side, for the `mocap` sensor\'s model.',
+             "",
+             "Written by `python benchmarks/camera_error.py --noise-model FILE` from the stored run in",
+             f"{source} ({rows[0]['n']} frames a shape at random poses); do not edit.",
+             'Each row: a shape, its tag\'s side (m), the sd of one frame\'s x, y (m) and theta (rad)."""', "",
+             "MEASURED = ("]
+    table = sorted(((tag_side(parse_shape(r["shape"])), r) for r in rows), key=lambda pair: pair[0])
+    for side, r in table:
+        sd = r["sd_mm_deg"]
+        label = "square:0.09" if r["shape"].startswith("polygon:-0.045") else r["shape"]
+        lines.append(f'    ("{label}", {side:.5f}, {sd[0] / 1000:.3e}, {sd[1] / 1000:.3e}, '
+                     f"{math.radians(sd[2]):.3e}),")
+    return "\n".join(lines + [")", ""])
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=100)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", action="store_true", help="one JSON object per shape instead of the table")
+    ap.add_argument("--noise-model", metavar="JSONL",
+                    help="write pushlab/perception/camera_noise.py from this stored --json run, measure nothing")
     ap.add_argument("shapes", nargs="*", default=list(SHAPES))
     args = ap.parse_args()
+    if args.noise_model:
+        rows = [json.loads(line) for line in Path(args.noise_model).read_text().splitlines() if line.strip()]
+        NOISE_MODULE.write_text(noise_module(rows, args.noise_model))
+        print(f"wrote {NOISE_MODULE}")
+        return
     if not args.json:
         print(HEADER)
     for name in args.shapes:

@@ -13,7 +13,7 @@ Prints per (task, shape, material; and over all materials) the share of trials t
 4.3.2) and within 0.01 m in position, and the mean simulated time of each loop with their ratio.
 
     MUJOCO_GL=egl python benchmarks/goal_tasks.py --seeds 5 [--materials paper,...] [--stop-and-look N]
-        [--out goal_tasks.jsonl]
+        [--rerun-continuous] [--out goal_tasks.jsonl]
 """
 
 from __future__ import annotations
@@ -103,6 +103,23 @@ def table(rows: list[dict]) -> str:
                      f"{sal_text} | {ratio} |")
     return "\n".join(lines)
 
+def continuous(config: TrackConfig) -> dict:
+    """The continuous run's fields of a trial: reached, final position error (m), simulated time (s); or why the
+    outline was refused."""
+    try:
+        _, summary, _ = run(config)
+    except PushlabError as exc:  # an outline without an edge the pusher-slider can steer
+        return {"refused": str(exc), "reached": False, "final_position_error": float("inf"), "sim_s": float("nan")}
+    return {"reached": summary["reached"], "final_position_error": summary["final_position_error"],
+            "sim_s": summary["time_to_goal_s"] or summary["duration_s"]}
+
+
+def _rewrite(path: Path, rows: list[dict]) -> None:
+    """All rows written again, atomically (an interrupted rewrite leaves the old file)."""
+    path.with_suffix(".tmp").write_text("".join(json.dumps(r) + "\n" for r in rows))
+    path.with_suffix(".tmp").replace(path)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=5)
@@ -113,6 +130,8 @@ def main() -> None:
     ap.add_argument("--out", type=Path, default=Path("goal_tasks.jsonl"),
                     help="one JSON line a trial, appended; a trial already there is not run again (only its belief "
                          "loop added if --stop-and-look asks for it)")
+    ap.add_argument("--rerun-continuous", action="store_true",
+                    help="run the continuous loop again on trials already stored, keeping their belief loop")
     args = ap.parse_args()
     rows = [json.loads(line) for line in args.out.read_text().splitlines()] if args.out.exists() else []
     done = {(r["task"], r["shape"], r["material"], r["seed"]): r for r in rows}
@@ -123,25 +142,24 @@ def main() -> None:
                 for seed in range(args.seeds):
                     config = TrackConfig(path=path, shape=shape, material=material, perception="mocap", seed=seed)
                     old = done.get((task, shape, material, seed))
+                    if old is not None and args.rerun_continuous:
+                        t0 = time.perf_counter()
+                        for key in ("refused", "reached", "final_position_error", "sim_s"):
+                            old.pop(key, None)
+                        old.update(continuous(config), wall_s=time.perf_counter() - t0)
+                        _rewrite(args.out, rows)
+                        print(json.dumps(old), flush=True)
+                        continue
                     if old is not None:  # run before: only the belief loop may be missing
                         if seed < args.stop_and_look and "stop_and_look" not in old and "refused" not in old:
                             old["stop_and_look"] = stop_and_look(config)
-                            args.out.with_suffix(".tmp").write_text("".join(json.dumps(r) + "\n" for r in rows))
-                            args.out.with_suffix(".tmp").replace(args.out)
+                            _rewrite(args.out, rows)
                             print(json.dumps(old), flush=True)
                         continue
                     t0 = time.perf_counter()
-                    row = {"task": task, "shape": shape, "material": material, "seed": seed}
-                    try:
-                        _, summary, _ = run(config)
-                    except PushlabError as exc:  # an outline without an edge the pusher-slider can steer
-                        row.update(refused=str(exc), reached=False, final_position_error=float("inf"),
-                                   sim_s=float("nan"))
-                    else:
-                        row.update(reached=summary["reached"], final_position_error=summary["final_position_error"],
-                                   sim_s=summary["time_to_goal_s"] or summary["duration_s"])
-                        if seed < args.stop_and_look:
-                            row["stop_and_look"] = stop_and_look(config)
+                    row = {"task": task, "shape": shape, "material": material, "seed": seed, **continuous(config)}
+                    if seed < args.stop_and_look and "refused" not in row:
+                        row["stop_and_look"] = stop_and_look(config)
                     row["wall_s"] = time.perf_counter() - t0
                     rows.append(row)
                     with args.out.open("a") as f:

@@ -52,7 +52,7 @@ from pushlab.experiments.trial import start_pose
 from pushlab.experiments.worlds import make_world, true_params
 from pushlab.geometry import Polygon, Pose, pose_distance, wrap_angle
 from pushlab.limits import MAX_EPISODE_PUSHES, MAX_EPISODE_STEPS, check_count
-from pushlab.perception.stream_sensors import MocapSensor
+from pushlab.perception.stream_sensors import MocapSensor, camera_noise
 from pushlab.planning.planner import EdgePush
 from pushlab.push import DEFAULT_TIP_RADIUS, Push
 from pushlab.shapes import parse_shape
@@ -268,7 +268,7 @@ class PushStreamEnv(PushEnv):
     def _start_world(self, start: Pose, seed: int) -> Pose:
         self.world = ContinuousModelWorld(self.shape, start, true_params(self._cell()))
         self.world.place_tip(self._tip_start(start))
-        self.sensor = MocapSensor(np.random.default_rng(seed))
+        self.sensor = MocapSensor(np.random.default_rng(seed), camera_noise(self.shape))
         while (seen := self.sensor.poll(self.world)) is None:  # the first frame, one frame late
             self.world.command(np.zeros(2), CONTROL_PERIOD)
         return seen.pose

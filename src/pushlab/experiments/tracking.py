@@ -100,7 +100,7 @@ def _start(config: TrackConfig) -> Pose:
 
 
 def _world_and_sensor(config: TrackConfig, shape: Polygon, start: Pose, rng: np.random.Generator):
-    from pushlab.perception.stream_sensors import MocapSensor, PerfectSensor
+    from pushlab.perception.stream_sensors import MocapSensor, PerfectSensor, camera_noise
 
     if config.world == "model":
         from pushlab.experiments.config import Cell
@@ -121,7 +121,7 @@ def _world_and_sensor(config: TrackConfig, shape: Polygon, start: Pose, rng: np.
     if config.perception == "perfect":
         return world, PerfectSensor()
     if config.perception == "mocap":
-        return world, MocapSensor(rng)
+        return world, MocapSensor(rng, camera_noise(shape))
     if config.perception == "camera":
         from pushlab.perception.camera import CameraSensor, OverheadCamera
         from pushlab.world.tag_marker import tag_top

@@ -9,26 +9,38 @@ hardware would give: `world.time` and, by the truth-based sensors, `world.true_p
 - `PerfectSensor`: the true pose at every poll, no latency.
 - `LaserSensor`: the laser scanner and tracker, one sweep (1 s) a frame.
 - `MocapSensor`: the true pose plus Gaussian noise (mean and sd per axis, m, m, rad), at the camera's rate and
-  latency; its default noise is the camera's, measured (`CAMERA_NOISE`, benchmarks/camera_error.py), so a
-  campaign can run the camera's error without rendering.
+  latency; `camera_noise(shape)` gives the camera's noise as measured for a tag of that shape's size
+  (benchmarks/camera_error.py), so a campaign can run the camera's error without rendering.
 """
 
 from __future__ import annotations
 
-import math
 from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
 
-from pushlab.geometry import Pose
+from pushlab.geometry import Polygon, Pose
+from pushlab.perception.camera_noise import MEASURED
+from pushlab.perception.tag import tag_side
 
 CAMERA_RATE = 30.0  # Hz of simulated time
-# The camera's error of one frame, mean and sd of (x, y, theta) in m, m, rad: benchmarks/camera_error.py measures
-# (box:0.10x0.15, 30 poses, seed 0) means within 0.05 mm and 0.04 deg, sd 0.25 mm, 0.22 mm and 0.23 deg; the model
-# rounds the sd up (x2 in position) to cover the other shapes (the triangles' heading sd is 1.2 deg: give their
-# runs `noise` of their own row).
-CAMERA_NOISE = ((0.0, 0.0, 0.0), (0.0005, 0.0005, math.radians(0.3)))
+SIDE_TIE = 1e-4  # m: measured tags' sides closer than this count as one side (the largest sd kept)
+
+
+def camera_noise(shape: Polygon) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+    """The camera's error of one frame on `shape`, as `MocapSensor` takes it: zero mean (the measured means are
+    within a tenth of the sd) and the sd of (x, y, theta) in m, m, rad, interpolated over the side of the shape's
+    tag between the shapes measured (`pushlab.perception.camera_noise`; a small tag turns its heading much less
+    surely), the nearest measured side's beyond them."""
+    sides: dict[float, np.ndarray] = {}
+    for _, side, *sd in MEASURED:
+        key = next((k for k in sides if abs(k - side) < SIDE_TIE), side)
+        sides[key] = np.maximum(sides.get(key, 0.0), sd)
+    xs = sorted(sides)
+    side = tag_side(shape)
+    sd = tuple(float(np.interp(side, xs, [sides[x][k] for x in xs])) for k in range(3))
+    return (0.0, 0.0, 0.0), sd
 
 
 @dataclass(frozen=True)
@@ -86,9 +98,10 @@ class PerfectSensor(RateSensor):
 
 
 class MocapSensor(RateSensor):
-    """The true pose plus N(mean, sd) per axis (m, m, rad) from `rng`, at `rate` Hz with `latency_frames`."""
+    """The true pose plus N(mean, sd) per axis (m, m, rad) from `rng`, at `rate` Hz with `latency_frames`;
+    `noise` is (mean, sd), e.g. `camera_noise(shape)`."""
 
-    def __init__(self, rng: np.random.Generator, noise=CAMERA_NOISE, rate: float = CAMERA_RATE,
+    def __init__(self, rng: np.random.Generator, noise, rate: float = CAMERA_RATE,
                  latency_frames: int = 1):
         super().__init__(rate, latency_frames)
         self.rng = rng
