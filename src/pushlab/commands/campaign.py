@@ -15,6 +15,7 @@ from pushlab.commands.scene_args import add_scene_arguments, resolve_scene
 from pushlab.commands.shape_args import add_shape_arguments
 from pushlab.errors import PushlabError, PushlabFault
 from pushlab.experiments.config import (
+    CONTROLLERS,
     COSTS,
     DEFAULT_METHODS,
     DEFAULT_SHAPE,
@@ -61,6 +62,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help=f"subset of {','.join(METHODS)} (default {','.join(DEFAULT_METHODS)}; "
                              "belief needs --estimator filter)")
     parser.add_argument("--costs", default=",".join(COSTS), help=f"subset of {','.join(COSTS)}")
+    parser.add_argument("--controller", default="stop-and-look", choices=CONTROLLERS,
+                        help="stop-and-look: the methods' loop (default); mpc: push without stopping, the continuous "
+                             "MPC (pushlab track's) on the same starts instead; both: the methods and the MPC")
     parser.add_argument("--pusher", default="tip", help=f"one of {', '.join(PUSHERS)} (default tip)")
     parser.add_argument("--cof-offset", action="append", default=None, metavar="DX,DY",
                         help="true centre-of-friction offset in m, box frame (5.2.1); repeat for a grid dimension "
@@ -106,7 +110,7 @@ def config_from_args(args) -> CampaignConfig:
     layout, task_goal, start_range = resolve_scene(args)
     return CampaignConfig(
         materials=parse_names(args.materials, "material", MATERIALS),
-        methods=parse_names(args.methods, "method", METHODS),
+        methods=_methods(args),
         costs=parse_names(args.costs, "cost", COSTS),
         trials=_int(args.trials, "--trials", 1, MAX_TRIALS),
         seed=_int(args.seed, "--seed", 0),
@@ -127,6 +131,16 @@ def config_from_args(args) -> CampaignConfig:
         start_range=start_range,
         prior_centre=tuple(read_fitted_for(args.params, args.shape or [DEFAULT_SHAPE]).items()) if args.params else (),
     )
+
+
+def _methods(args) -> tuple[str, ...]:
+    """--methods with --controller: mpc runs the continuous controller alone, both adds it to the methods."""
+    methods = parse_names(args.methods, "method", METHODS)
+    if args.controller == "mpc":
+        return ("mpc",)
+    if args.controller == "both" and "mpc" not in methods:
+        return (*methods, "mpc")
+    return methods
 
 
 def _goal(args) -> tuple[float, float, float]:

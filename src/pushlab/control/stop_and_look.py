@@ -117,6 +117,10 @@ class ExperimentRecord:
     estimator: str = "none"
     obstacle_contacts: int = 0  # contact events of the object or the pusher with an obstacle
     contacts: list = field(default_factory=list)  # each: obstacle, body, start_time, end_time (s), peak_force (N)
+    sim_time_s: float | None = None  # simulated s from the start to the end, laser sweeps included (None: untimed)
+    controller: str = "stop-and-look"  # or "mpc": pushed without stopping (pushes then empty)
+    final_true: list | None = None  # the final true and perceived poses of a run without pushes (else None: the
+    final_perceived: list | None = None  # last push's)
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -236,4 +240,5 @@ def run_experiment(world: World, planner: PushPlanner, goal: Pose = GOAL, *, mea
         estimator="none" if estimator is None else "filter",
         obstacle_contacts=len(contacts),
         contacts=contacts,
+        sim_time_s=getattr(world, "simulated_time", lambda: None)(),  # worlds that keep time say so
     )

@@ -45,7 +45,8 @@ from pushlab.push import check_calibration_offset
 from pushlab.shapes import parse_shape
 
 MATERIALS = ("paper", "acrylic", "cotton", "rubber")
-METHODS = ("sampling", "mean", "belief", "baseline")
+METHODS = ("sampling", "mean", "belief", "baseline", "mpc")  # mpc: the continuous controller (pushlab.control.mpc)
+CONTROLLERS = ("stop-and-look", "mpc", "both")  # campaign --controller: which loops run the methods
 DEFAULT_METHODS = ("sampling", "mean", "baseline")  # Chapter 4's protocol
 COSTS = ("distance", "safety")
 PUSHERS = ("tip", "panda")
@@ -213,6 +214,9 @@ class CampaignConfig:
         _check_names("perception", (self.perception,), PERCEPTIONS)
         _check_names("model", (self.model,), PLANNING_MODELS)
         _check_names("estimator", (self.estimator,), ESTIMATORS)
+        if "mpc" in self.methods and (self.scene or self.pusher != "tip"):
+            raise PushlabError("the continuous controller (--controller mpc) drives the tip on the empty table: "
+                               "no --scene, obstacle task or --pusher panda with it")
         if "belief" in self.methods and self.estimator != "filter":
             raise PushlabError("method 'belief' plans on the posterior: it needs --estimator filter")
         for off in self.calibration_offsets:
@@ -236,7 +240,8 @@ class CampaignConfig:
                 check_layout(layout, shape, (0.0, 0.0, 0.0), self.start_range, self.goal)
 
     def cells(self) -> list[Cell]:
-        """Every cell of the grid, shape by shape: physics-based cells first, then the baseline."""
+        """Every cell of the grid, shape by shape: physics-based cells first, then the baseline, then the
+        continuous controller's (the same world codes as the others': the same starts)."""
         common = {"pusher": self.pusher, "world": self.world, "perception": self.perception,
                   "samples": self.samples, "max_pushes": self.max_pushes, "seed": self.seed,
                   "model": self.model, "estimator": self.estimator, "goal": tuple(self.goal),
@@ -253,16 +258,17 @@ class CampaignConfig:
             for off in self.cof_offsets:
                 for material in self.materials:
                     for method in self.methods:
-                        if method == "baseline":
+                        if method in ("baseline", "mpc"):
                             continue
                         for cost in self.costs:
                             for ds in self.push_distance_sets:
                                 out.append(Cell(material, method, cost, off, ds, calibration_offset=cal, **common))
-        if "baseline" in self.methods:
-            for cal in self.calibration_offsets:
-                for off in self.cof_offsets:
-                    for material in self.materials:
-                        out.append(Cell(material, "baseline", None, off, (), calibration_offset=cal, **common))
+        for method in ("baseline", "mpc"):  # no cost or push distances: one cell a material
+            if method in self.methods:
+                for cal in self.calibration_offsets:
+                    for off in self.cof_offsets:
+                        for material in self.materials:
+                            out.append(Cell(material, method, None, off, (), calibration_offset=cal, **common))
         return out
 
     def trials_list(self) -> list[tuple[Cell, int]]:

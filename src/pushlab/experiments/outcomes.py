@@ -19,7 +19,9 @@ from pushlab.planning.costs import SAFE_BAND_HALF_WIDTH, safety_cost
 def final_poses(record: dict) -> tuple[list, list]:
     """(perceived, true) final poses; before the faulted push when the trial was manually terminated."""
     pushes = record["pushes"]
-    if not pushes:
+    if not pushes:  # pushed without stopping (the continuous controller), or never pushed
+        if record.get("final_true") is not None:
+            return record["final_perceived"], record["final_true"]
         return record["start_true"], record["start_true"]
     last = pushes[-1]
     if last.get("fault"):

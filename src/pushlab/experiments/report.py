@@ -56,6 +56,9 @@ def build(store_path) -> dict:
     belief = br.parameter_table(trials)
     if belief is not None:
         effects["belief_parameters"] = belief
+    continuous = tb.continuous_table(trials)
+    if continuous is not None:
+        effects["continuous"] = continuous
     effects["cells"] = cells_table(loaded.trials)
     return {"meta": meta, "trials": trials, "overall": tb.overall(trials), "tables": tables, "effects": effects,
             "terminations": tb.termination_table(trials)}

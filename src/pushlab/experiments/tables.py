@@ -7,10 +7,12 @@ against the simulator's true pose), and "thesis" (as printed). Our spreads are
 {"mean", "sd"} (sample standard deviation); the thesis's are {"mean",
 "pm_as_printed"} (they look like variances). Rates are fractions.
 Physics-based tables (4.3-4.17) use the sampling and mean trials only; the
-baseline appears in 4.18 and 4.19.
+baseline appears in 4.18 and 4.19; the continuous controller's trials ("mpc") only in `continuous_table`.
 """
 
 from __future__ import annotations
+
+import numpy as np
 
 from pushlab.experiments import stats
 from pushlab.experiments import thesis_numbers as tn
@@ -34,7 +36,8 @@ def _pm(pair) -> dict | None:
 
 
 def physics(trials):
-    return [t for t in trials if t["cell"]["method"] != "baseline"]
+    """The physics-based stop-and-look trials: neither the baseline nor the continuous controller's."""
+    return [t for t in trials if t["cell"]["method"] not in ("baseline", "mpc")]
 
 
 def baseline(trials):
@@ -219,14 +222,15 @@ def _effect(title, groups):
 def termination_table(trials: list[dict]) -> dict:
     """How each method's trials ended: machine termination, manual termination (fault), push limit."""
     rows = []
-    for method in (*method_order(trials), "baseline"):
+    for method in (*method_order(trials), "baseline", "mpc"):
         ts = [t for t in trials if t["cell"]["method"] == method]
         if ts:
             k = stats.terminations(ts)
             rows.append([method, "ours", len(ts), k["machine"], k["manual"], k["limit"]])
     return {"title": "How the trials ended", "columns": ["group", "source", "trials", "machine", "manual", "limit"],
             "rows": rows, "note": "machine: perceived distance < 0.03 (with the belief filter: posterior "
-                                  "P(distance < 0.03) >= 0.85); manual: a fault (4.1.2); limit: the push limit."}
+                                  "P(distance < 0.03) >= 0.85; mpc: the loop stopped at the goal); manual: a fault "
+                                  "(4.1.2); limit: the push limit (mpc: the run's time)."}
 
 
 def overall(trials: list[dict]) -> dict:
@@ -244,3 +248,55 @@ def overall(trials: list[dict]) -> dict:
         "mean_err_x_cm": a["mean_x"]["mean"], "mean_err_y_cm": a["mean_y"]["mean"],
         "mean_err_theta_deg": a["mean_theta"]["mean"],
     }
+
+
+CONTINUOUS_COLS = ["trials", "rate ≤ 0.03 (true)", "rate ≤ 0.01 m (true)", "sim time (s)", "time / stop-and-look"]
+
+
+def continuous_table(trials: list[dict]) -> dict | None:
+    """Stop-and-look against continuous on the same starts: for each stop-and-look method beside the continuous
+    controller's trials ("mpc"), over the starts both ran (the same cell world and trial index), per material
+    and overall: the share truly within 0.03 (pose distance) and within 0.01 m (position) of the goal, the
+    mean simulated time (s) and the continuous loop's mean time over the method's. None without mpc trials."""
+    from pushlab.experiments.config import Cell
+
+    def start_of(t):
+        return Cell.from_dict(t["cell"]).world_code, t["trial_index"]
+
+    mpc = {start_of(t): t for t in trials if t["cell"]["method"] == "mpc"}
+    if not mpc:
+        return None
+    rows = []
+    for method in method_order(physics(trials)):
+        mine = {start_of(t): t for t in physics(trials) if t["cell"]["method"] == method and start_of(t) in mpc}
+        if not mine:
+            continue
+        for group in ("overall", *MATERIAL_ORDER):
+            starts = [k for k, t in mine.items() if group in ("overall", t["cell"]["material"])]
+            if not starts:
+                continue
+            looks, cont = [mine[k] for k in starts], [mpc[k] for k in starts]
+            t_look, t_cont = _mean_time(looks), _mean_time(cont)
+            rows.append([group, method, *_reach_row(looks), t_look, None])
+            rows.append([group, "mpc", *_reach_row(cont), t_cont,
+                         None if t_look in (None, 0.0) or t_cont is None else t_cont / t_look])
+    return {"title": "Stop-and-look against continuous pushing, on the same starts", "columns":
+            ["group", "source", *CONTINUOUS_COLS], "rows": rows,
+            "note": "Final true pose; simulated time from the start to the end (the stop-and-look loop's laser "
+                    "sweeps included, 1 s each); – where the world keeps no time (the model world)."}
+
+
+def _reach_row(trials: list[dict]) -> list:
+    from pushlab.experiments.outcomes import final_poses
+
+    n = len(trials)
+    within = sum(stats.success([t], "true")["n_003"] for t in trials)
+    close = sum(float(np.hypot(*(np.asarray(final_poses(t["record"])[1][:2]) - t["record"]["goal"][:2]))) <= 0.01
+                for t in trials)
+    return [n, within / n, close / n]
+
+
+def _mean_time(trials: list[dict]) -> float | None:
+    times = [t["record"].get("sim_time_s") for t in trials]
+    return None if any(v is None for v in times) else float(np.mean(times))
+

@@ -139,23 +139,29 @@ def run(config: TrackConfig, mpc_config: MPCConfig | None = None) -> tuple[Track
 
     config.check()
     shape = parse_shape(config.shape)
-    mean = ParamPrior.for_shape(shape).mean()
     start = _start(config)
     rng = np.random.default_rng(np.random.SeedSequence([config.seed, 19]))
     world, sensor = _world_and_sensor(config, shape, start, rng)
-    slider, reference = choose_edge(shape, mean, config.path, start, config.speed)
-    mpc_config = mpc_config or MPCConfig()
-    if config.controller == "mpc":
-        controller, estimator = MPC(slider, reference, mpc_config), (RatioEstimator(slider) if config.estimate
-                                                                     else None)
-    else:
-        controller, estimator = OpenLoop(slider, reference), None
     shove = None if config.shove is None else Shove(*config.shove)
-    record = run_tracking(world, sensor, slider, reference, controller, mpc_config.period, shove=shove,
-                          estimator=estimator, replan=config.controller == "mpc")
-    out = summary(record, reference, shape.symmetry_order)
+    record, out, reference, slider = track(world, sensor, shape, start, config.path, config.speed, config.controller,
+                                           config.estimate, shove, mpc_config)
     out.update(config=asdict(config), edge=slider.edge, shove_recovery_s=shove_recovery(record, shove))
     return record, out, reference
+
+
+def track(world, sensor, shape: Polygon, start: Pose, path: str, speed: float, controller: str = "mpc",
+          estimate: bool = True, shove: Shove | None = None, mpc_config: MPCConfig | None = None):
+    """Push `shape` (at `start`, world frame) along `path` at `speed` m/s in `world` seen by `sensor`, knowing only
+    the prior's mean (module docstring); returns the record, its summary, the reference and the edge's slider."""
+    slider, reference = choose_edge(shape, ParamPrior.for_shape(shape).mean(), path, start, speed)
+    mpc_config = mpc_config or MPCConfig()
+    if controller == "mpc":
+        control, estimator = MPC(slider, reference, mpc_config), (RatioEstimator(slider) if estimate else None)
+    else:
+        control, estimator = OpenLoop(slider, reference), None
+    record = run_tracking(world, sensor, slider, reference, control, mpc_config.period, shove=shove,
+                          estimator=estimator, replan=controller == "mpc")
+    return record, summary(record, reference, shape.symmetry_order), reference, slider
 
 
 def shove_recovery(record: TrackRecord, shove: Shove | None, within: float = 0.005) -> float | None:

@@ -20,6 +20,7 @@ from pushlab import __version__
 from pushlab.control.stop_and_look import GOAL_TOLERANCE, run_experiment
 from pushlab.estimation import FilterConfig, ParticleFilter
 from pushlab.experiments.config import START_HALF_RANGE, Cell
+from pushlab.experiments.continuous_trial import run_continuous
 from pushlab.experiments.worlds import make_world, world_truth
 from pushlab.geometry import Pose
 from pushlab.params import ParamPrior
@@ -68,12 +69,17 @@ def run_trial(cell_dict: dict, index: int) -> dict:
     seq = cell.trial_seed(index)
     start_seq, planner_seq, world_seq, filter_seq = seq.spawn(4)
     start = start_pose(np.random.default_rng(start_seq), cell.start_range)
-    world, shape = make_world(cell, start, int(world_seq.generate_state(1)[0]))
-    prior, model = planning_prior_and_model(ParamPrior.for_shape(shape), cell.model, dict(cell.prior_centre))
-    planner = make_planner(cell, shape, prior, model, np.random.default_rng(planner_seq))
-    estimator = make_estimator(cell, shape, prior, model, np.random.default_rng(filter_seq))
-    record = run_experiment(world, planner, Pose(*cell.goal), mean_params=prior.mean(), max_pushes=cell.max_pushes,
-                            tolerance=GOAL_TOLERANCE, estimator=estimator, state_model=model)
+    if cell.method == "mpc":  # pushed without stopping, in its own world with the velocity-stream tip
+        shape = cell.polygon()
+        record = run_continuous(cell, start, int(world_seq.generate_state(1)[0]), np.random.default_rng(filter_seq))
+    else:
+        world, shape = make_world(cell, start, int(world_seq.generate_state(1)[0]))
+        prior, model = planning_prior_and_model(ParamPrior.for_shape(shape), cell.model, dict(cell.prior_centre))
+        planner = make_planner(cell, shape, prior, model, np.random.default_rng(planner_seq))
+        estimator = make_estimator(cell, shape, prior, model, np.random.default_rng(filter_seq))
+        record = run_experiment(world, planner, Pose(*cell.goal), mean_params=prior.mean(),
+                                max_pushes=cell.max_pushes, tolerance=GOAL_TOLERANCE, estimator=estimator,
+                                state_model=model)
     return {
         "cell_hash": cell.hash,
         "trial_index": int(index),

@@ -30,6 +30,7 @@ from pushlab.world.sim import Sim
 from pushlab.world.video import add_markers, render_top, with_caption
 
 SCANS_PER_OBSERVATION = 5  # thesis 4.2 averages five perceived poses
+SWEEP_SECONDS = 1.0  # s of simulated time one tilting-laser sweep takes (the world does not step during it)
 PERCEPTIONS = ("laser", "perfect")
 ORIGIN = Pose(0.0, 0.0, 0.0)
 
@@ -116,6 +117,7 @@ class World:
                                       range_noise=range_noise, obstacles=self.obstacles)
         self.frames: list[np.ndarray] = []
         self.pushes = 0  # pushes executed, shown over the video frames
+        self._sweeps = 0  # laser sweeps taken (simulated_time)
         self._renderer = None
         if video:
             ok, reason = video_available()
@@ -140,6 +142,11 @@ class World:
         """The box's true planar pose (world frame, m, rad)."""
         return self.sim.box_pose()
 
+    def simulated_time(self) -> float:
+        """Seconds of simulated time since the world was made: the physics' plus `SWEEP_SECONDS` for each laser
+        sweep taken (the physics stands still while the laser sweeps)."""
+        return float(self.sim.time) + self._sweeps * SWEEP_SECONDS
+
     def observe(self) -> Pose:
         """The perceived pose (world frame): 5 tracker fits averaged, or the true pose when perfect."""
         if self.perception == "perfect":
@@ -148,6 +155,7 @@ class World:
         m, d = self.sim.model, self.sim.data
         # the observation's hit points (world frame, m; obstacle beams dropped), kept for logs (demo --mcap)
         self.last_scans = [self._scan(m, d) for _ in range(SCANS_PER_OBSERVATION)]
+        self._sweeps += SCANS_PER_OBSERVATION
         fits = [self.tracker.fit(points, self._estimate) for points in self.last_scans]
         found = [f for f in fits if f is not None]
         self._lost = not found  # no scan saw enough of the top face: out of view, not a pose to fit
