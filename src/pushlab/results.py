@@ -23,7 +23,7 @@ import pandas as pd
 from pushlab.errors import PushlabError
 from pushlab.experiments.store import ResultStore
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2  # 2: the continuous controller's trials (method mpc) and sim_time_s
 
 # name: (pandas dtype, unit, meaning). The configuration columns come from the trial's cell
 # (`pushlab.experiments.config.Cell`) or the demo's configuration.
@@ -31,7 +31,7 @@ TRIAL_COLUMNS = {
     "source": ("string", "", "the store's configuration hash of the trial's cell, or 'demo' for an experiment.json"),
     "trial_index": ("int64", "", "the trial's index within its cell (0 for a demo)"),
     "material": ("string", "", "paper, acrylic, cotton or rubber"),
-    "method": ("string", "", "sampling, mean, belief or baseline"),
+    "method": ("string", "", "sampling, mean, belief, baseline, or mpc (pushed without stopping: no pushes)"),
     "cost": ("string", "", "distance or safety (none for the baseline)"),
     "model": ("string", "", "the planning model: thesis, thesis-literal or limit-surface"),
     "estimator": ("string", "", "none (the thesis's loop) or filter"),
@@ -52,6 +52,8 @@ TRIAL_COLUMNS = {
     "final_true_distance": ("float64", "m", "distance of 4.3.2 from the true final pose to the goal"),
     "final_perceived_distance": ("float64", "m", "the same from the robot's final estimate"),
     "symmetry_order": ("int64", "", "the outline's n-fold rotational symmetry (headings compare modulo it)"),
+    "sim_time_s": ("float64", "s", "simulated time from the start to the end, each laser sweep 1 s; missing where "
+                                   "the world keeps no time (the model world)"),
     "wall_s": ("float64", "s", "the trial's wall time (not part of the outcome; missing for a demo)"),
 }
 PUSH_COLUMNS = {
@@ -143,7 +145,8 @@ def _trial_row(source: str, index: int, config: dict, record: dict, wall_s) -> d
             "fault": record["fault"], "termination_rule": record.get("termination_rule"),
             "pushes": len(record["pushes"]), "final_true_distance": record["final_true_distance"],
             "final_perceived_distance": record["final_perceived_distance"],
-            "symmetry_order": record.get("symmetry_order", 1), "wall_s": wall_s}
+            "symmetry_order": record.get("symmetry_order", 1), "sim_time_s": record.get("sim_time_s"),
+            "wall_s": wall_s}
 
 
 def _push_rows(source: str, index: int, record: dict) -> list[dict]:
