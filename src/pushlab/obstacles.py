@@ -217,9 +217,12 @@ class Layout:
         world = outlines_at(shape, poses)  # (N, V, 2)
         a, b = world, np.roll(world, -1, axis=1)
         for corners in self._corners:
+            # Outlines whose edges do not cross the box's are nearest at a vertex of one to an edge of the other.
             c, d = corners, np.roll(corners, -1, axis=0)
-            dist = _segment_distance(a[:, :, None], b[:, :, None], c[None, None], d[None, None]).min(axis=(1, 2))
-            overlap = _inside(world, corners).any(axis=1) | _inside_each(corners, world).any(axis=1)
+            crossing = _segments_cross(a[:, :, None], b[:, :, None], c[None, None], d[None, None]).any(axis=(1, 2))
+            dist = np.minimum(_point_segment_distance(a[:, :, None], c, d).min(axis=(1, 2)),
+                              _point_segment_distance(c, a[:, :, None], b[:, :, None]).min(axis=(1, 2)))
+            overlap = crossing | _inside(world, corners).any(axis=1) | _inside_each(corners, world).any(axis=1)
             out = np.minimum(out, np.where(overlap, 0.0, dist))
         for centre, radius in zip(self._centres, self._radii, strict=True):
             dist = _point_segment_distance(centre, a, b).min(axis=1)
@@ -275,11 +278,16 @@ def _point_segment_distance(p, a, b):
     return np.linalg.norm(ap - t[..., None] * ab, axis=-1)
 
 
-def _segment_distance(a, b, c, d):
-    """Distance between segments a-b and c-d (broadcast, ..., 2): 0 when they cross or touch."""
+def _segments_cross(a, b, c, d):
+    """Whether segments a-b and c-d (broadcast, ..., 2) cross or touch (not counting collinear ones)."""
     d1, d2 = _cross(b - a, c - a), _cross(b - a, d - a)
     d3, d4 = _cross(d - c, a - c), _cross(d - c, b - c)
-    crossing = (d1 * d2 <= 0) & (d3 * d4 <= 0) & ~((d1 == 0) & (d2 == 0) & (d3 == 0) & (d4 == 0))
+    return (d1 * d2 <= 0) & (d3 * d4 <= 0) & ~((d1 == 0) & (d2 == 0) & (d3 == 0) & (d4 == 0))
+
+
+def _segment_distance(a, b, c, d):
+    """Distance between segments a-b and c-d (broadcast, ..., 2): 0 when they cross or touch."""
+    crossing = _segments_cross(a, b, c, d)
     ends = np.minimum(np.minimum(_point_segment_distance(a, c, d), _point_segment_distance(b, c, d)),
                       np.minimum(_point_segment_distance(c, a, b), _point_segment_distance(d, a, b)))
     return np.where(crossing, 0.0, ends)
