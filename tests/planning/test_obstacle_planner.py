@@ -10,9 +10,12 @@ import pytest
 from pushlab.experiments.obstacle_tasks import OBSTACLE_TASKS
 from pushlab.geometry import Polygon, Pose, pose_distance
 from pushlab.models import get_model
-from pushlab.obstacles import Layout, wall
+from pushlab.obstacles import Layout, Obstacle, wall
 from pushlab.params import ParamPrior
 from pushlab.planning.obstacle_planner import (
+    ERROR_PER_TURN,
+    FULL_PUSH,
+    PUSH_DISTANCES,
     STATE_BOUNDS,
     TIP_MARGIN,
     ObstaclePlanner,
@@ -68,3 +71,36 @@ def test_a_layout_with_no_way_through_gives_no_plan_within_the_time_limit(search
     # Every search counts this process's CPU time (a busy machine does not shorten it).
     cpu = time.process_time() - t0
     assert (search == "best-first" or cpu >= 0.95) and cpu <= 1.5
+
+
+def test_every_push_keeps_more_margin_the_more_it_turns():
+    # A cylinder placed so that a strongly turning 4 cm push (no length extra) passes half-way and ends
+    # margin + half its turn's extra from it: refused, as the push made now and as a later one of a plan;
+    # at margin + 1.5 times the extra it is allowed.
+    start = np.array([0.0, 0.0, 0.0])
+    planner = _planner(Layout([Obstacle("cylinder", (0.5, 0.5), (0.01,))]))
+    four = np.flatnonzero(np.repeat(PUSH_DISTANCES, len(planner.controls)) == FULL_PUSH)
+    control = int(four[np.argmax(np.abs(planner.motions[four, 2]))])
+    turn = abs(planner.motions[control, 2])
+    assert turn > math.radians(10)
+    extra = ERROR_PER_TURN * planner.reach * turn
+    assert planner.extra[control] == pytest.approx(extra) and planner.extra_turn[control] == pytest.approx(extra)
+    margin = 0.01
+    final = planner.propagate(start, control, margin)
+    half = start + (final - start) / 2
+
+    # Beside the final pose, where the push moves the outline most toward it (the start far clearer).
+    def gain(centre):
+        probe = Layout([Obstacle("cylinder", tuple(centre), (0.01,))])
+        clear = probe.outline_clearance(BOX, np.array([start, half, final]))
+        return clear[0] - min(clear[1:]), float(min(clear[1:]))
+
+    centres = [final[:2] + 0.12 * np.array([math.cos(a), math.sin(a)]) for a in np.linspace(0, 2 * math.pi, 36)]
+    centre = max(centres, key=lambda c: gain(c)[0])
+    assert gain(centre)[0] > margin + 2 * extra
+    for share, allowed in ((0.5, False), (1.5, True)):
+        radius = 0.01 + gain(centre)[1] - (margin + share * extra)  # a cylinder's clearance falls as its radius grows
+        planner.layout = Layout([Obstacle("cylinder", tuple(centre), (radius,))])
+        assert planner.clearance(start)[0] > margin + 2 * extra
+        for first in (False, True):
+            assert (planner.propagate(start, control, margin, first=first) is not None) == allowed

@@ -11,14 +11,22 @@ Each plan (`ObstaclePlanner.plan`, world frame, m, rad):
    world (about 1 cm, README), as the plan is re-made after every push. The push about to be made (the
    first of the plan, executed before the next look) keeps ERROR_PER_M per m of its length beyond
    FULL_PUSH more (an 8 cm push's prediction erred by 3-5 cm in the trials): its half-way and final
-   outline keep m + ERROR_PER_M max(d - 4 cm, 0), so long pushes stay away from obstacles. Where the
+   outline keep m + ERROR_PER_M max(d - 4 cm, 0), so long pushes stay away from obstacles. Every push of a
+   plan keeps ERROR_PER_TURN R |dtheta| more, dtheta the object's turn the push is predicted to make (with
+   the prior's mean parameters in the search; the samples' mean turn in step 2): a push's prediction errs
+   the more the more it turns the object (over the `gap` runs' pushes, the outline's error |position error|
+   + R |heading error| fitted by least squares against R |dtheta|: 0.16 for the 4 cm pushes, 0.32 over all;
+   before this rule the box turned in front of the gap's jambs, and its corners met them).
+   The length's extra holds for the push about to be made only, since a later long push can still be made
+   as several short ones; a turn's extra is the same however the turn is split, so it holds at every
+   planned push, and a plan turns the object where there is room for it. Where the
    believed pose is already nearer than m (the object starts 1.5 cm from a wall), m is that clearance:
    no state may come nearer than the object is now. Every push's tip path, from where it descends
    DESCENT_BACK behind its start to its end, keeps TIP_MARGIN (a world-frame path: no belief in it).
 2. When the object's outline, slid straight from the believed pose to the goal (heading turned evenly),
    keeps the margin, the thesis planner (`Planner`) picks the push, with every candidate whose tip path
-   breaks TIP_MARGIN, or whose predicted outcome comes nearer than the margin (or the sample's own start
-   clearance) for more than OUTCOME_SLACK of the samples, rejected.
+   breaks TIP_MARGIN, or whose predicted outcome comes nearer than the margin plus its extra (or the
+   sample's own start clearance) for more than OUTCOME_SLACK of the samples, rejected.
 3. Otherwise a search: states are SE(2) poses of the object inside STATE_BOUNDS (where the scanner sees
    the whole object); a control is (a candidate contact and angle of `Planner`'s whole-outline set, every
    SEARCH_ANGLE_STRIDE-th, the distance after contact of PUSH_DISTANCES); one push moves the object by the
@@ -78,6 +86,7 @@ HEURISTIC_WEIGHT = 3.0
 SEARCH_ANGLE_STRIDE = 2
 ERROR_PER_M = 0.5  # m of model error per m of push beyond FULL_PUSH (8 cm pushes erred by 3-5 cm, measured)
 FULL_PUSH = 0.04  # m after contact: the thesis's push, whose error MODEL_ERROR covers
+ERROR_PER_TURN = 0.2  # m of model error per m of the outline's turn, R |dtheta| (module docstring, step 1)
 SOFT_CLEARANCE = 0.04  # m: a state nearer than this costs up to SOFT_WEIGHT pushes more (linear)
 SOFT_WEIGHT = 1.0
 _OUT = 1e3  # m: where a rejected propagation lands (outside the bounds, so invalid)
@@ -121,9 +130,10 @@ class ObstaclePlanner:
         self.controls = list(local._all_edge_pushes)[::SEARCH_ANGLE_STRIDE]
         self.motions = self._motions()
         self.controls_distance = np.array([c.distance for c in self.controls])
-        # Each control's margin beyond the plan's: the model's error grows with the push's length.
-        beyond = np.maximum(np.asarray(PUSH_DISTANCES) - FULL_PUSH, 0.0)
-        self.extra = np.repeat(ERROR_PER_M * beyond, len(self.controls))
+        # Each control's margin beyond the plan's (step 1): its turn's share in every push of a plan, its
+        # length's too when it is the push about to be made.
+        self.extra_turn = self.push_error(np.zeros(len(self.motions)), self.motions[:, 2])
+        self.extra = self.push_error(np.repeat(PUSH_DISTANCES, len(self.controls)), self.motions[:, 2])
         self.last_solution: list[int] = []  # the rest of the last search's controls
         self.last_margin = 0.0
         local.outcome_filter = self._outcomes_ok
@@ -138,6 +148,13 @@ class ObstaclePlanner:
             spread = TRACKER_SPREAD[0] + self.reach * TRACKER_SPREAD[1]
         m = min(self.config.margin_max, MODEL_ERROR + spread)
         return float(min(m, self.clearance(pose.as_array())[0]))
+
+    def push_error(self, distances, turns) -> np.ndarray:
+        """The extra margins (m) of step 1 of pushes of these distances after contact (m) and predicted turns of
+        the object (rad): ERROR_PER_M per m of distance beyond FULL_PUSH (the push about to be made; a zero
+        distance for a later push) plus ERROR_PER_TURN times the outline's largest radius times the turn."""
+        beyond = np.maximum(np.asarray(distances, float) - FULL_PUSH, 0.0)
+        return ERROR_PER_M * beyond + ERROR_PER_TURN * self.reach * np.abs(np.asarray(turns, float))
 
     def clearance(self, poses) -> np.ndarray:
         """The outline's clearance (m) at poses (N, 3)."""
@@ -165,8 +182,10 @@ class ObstaclePlanner:
         starts, dirs, dists = edge_pushes_to_world(self.shape, pose, cands, self.tip_radius)
         tip = self.tip_clear(starts, dirs, dists)
         n_c, n_s = finals.shape[:2]
-        need = np.minimum(self.last_margin, self.clearance(samples.poses))  # (S,)
-        ok = self.clearance(finals.reshape(-1, 3)).reshape(n_c, n_s) >= need[None] - 1e-9
+        turns = np.mean(finals[:, :, 2] - samples.poses[None, :, 2], axis=1)  # (C,) rad, the mean predicted turn
+        extra = self.push_error([c.distance for c in cands], turns)
+        need = np.minimum(self.last_margin + extra[:, None], self.clearance(samples.poses)[None])  # (C, S)
+        ok = self.clearance(finals.reshape(-1, 3)).reshape(n_c, n_s) >= need - 1e-9
         return tip & (ok.mean(axis=1) >= 1.0 - OUTCOME_SLACK)
 
     # -- one push of the model -------------------------------------------------------------------------
@@ -199,7 +218,7 @@ class ObstaclePlanner:
         c, s = math.cos(pose[2]), math.sin(pose[2])
         final = np.array([pose[0] + c * dx - s * dy, pose[1] + s * dx + c * dy, pose[2] + dtheta])
         half = np.array([pose[0] + (c * dx - s * dy) / 2, pose[1] + (s * dx + c * dy) / 2, pose[2] + dtheta / 2])
-        need = margin + (self.extra[int(control)] if first else 0.0)
+        need = margin + (self.extra if first else self.extra_turn)[int(control)]
         if self.clearance(half)[0] < need - 1e-9 or self.clearance(final)[0] < need - 1e-9:
             return None
         return final
@@ -282,19 +301,23 @@ class ObstaclePlanner:
             return self._best_first(pose, goal, margin, time_left)
         return self._ompl_search(pose, goal, margin, time_left)
 
-    def _children(self, pose: np.ndarray, margin: float, first: bool):
+    def _children(self, pose: np.ndarray, margin: float, first: bool, fresh=None):
         """Every control's resulting pose from `pose` (K * D, 3) and whether it is allowed (tip path, half-way
-        and final outline, bounds): the propagator and validity check for all controls at once."""
-        starts, dirs, dists = edge_pushes_to_world(self.shape, Pose.from_array(pose), self.controls, self.tip_radius)
-        tip = np.concatenate([self.tip_clear(starts, dirs, dists - self.controls_distance + d) for d in PUSH_DISTANCES])
+        and final outline, bounds): the propagator and validity check for all controls at once. `fresh(finals)`
+        (bool (K * D,)), when given, marks the only poses worth checking (the others count as not allowed)."""
         m = self.motions
         c, s = math.cos(pose[2]), math.sin(pose[2])
         step = np.stack([c * m[:, 0] - s * m[:, 1], s * m[:, 0] + c * m[:, 1], m[:, 2]], axis=1)
         finals, halves = pose + step, pose + step / 2
-        ok = tip.copy()
         (x0, x1), (y0, y1) = STATE_BOUNDS
-        ok &= (finals[:, 0] >= x0) & (finals[:, 0] <= x1) & (finals[:, 1] >= y0) & (finals[:, 1] <= y1)
-        need = margin + (self.extra if first else 0.0) - 1e-9 + np.zeros(len(finals))
+        ok = (finals[:, 0] >= x0) & (finals[:, 0] <= x1) & (finals[:, 1] >= y0) & (finals[:, 1] <= y1)
+        if fresh is not None:
+            ok &= fresh(finals)
+        idx = np.flatnonzero(ok)
+        d, k = np.divmod(idx, len(self.controls))  # control = distance index * K + candidate
+        starts, dirs, dists = edge_pushes_to_world(self.shape, Pose.from_array(pose), self.controls, self.tip_radius)
+        ok[idx] = self.tip_clear(starts[k], dirs[k], dists[k] - self.controls_distance[k] + np.take(PUSH_DISTANCES, d))
+        need = margin + (self.extra if first else self.extra_turn) - 1e-9
         clear = np.full(len(finals), np.inf)
         idx = np.flatnonzero(ok)
         clear[idx] = self.clearance(finals[idx])
@@ -337,7 +360,9 @@ class ObstaclePlanner:
                     poses.append(nodes[i][0])
                     i = nodes[i][1]
                 return controls[::-1], [root] + poses[::-1]
-            finals, ok, clear = self._children(here, margin, first=i == 0)
+            # Poses in a cell already reached are not checked (they would be skipped below).
+            finals, ok, clear = self._children(here, margin, i == 0,
+                                               lambda f: np.array([k not in seen for k in keys(f)], bool))
             idx = np.flatnonzero(ok)
             step = 1.0 + SOFT_WEIGHT * np.clip(1.0 - clear[idx] / SOFT_CLEARANCE, 0.0, 1.0)
             for k, kk, hk, sk in zip(idx.tolist(), keys(finals[idx]), h(finals[idx]).tolist(), step.tolist(),
