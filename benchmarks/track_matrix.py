@@ -17,7 +17,7 @@ step time (median and p99 over every step; wall clock on this machine, shared, s
 of runs meeting the issue's bounds.
 
     MUJOCO_GL=egl python benchmarks/track_matrix.py --out track_matrix.jsonl [--parts circle,eight,shove]
-        [--seeds 5] [--perception camera|mocap|both] [--table-only]
+        [--seeds 5] [--perception camera|mocap|both] [--materials paper,acrylic,...] [--table-only]
 """
 
 from __future__ import annotations
@@ -39,12 +39,12 @@ SHOVE = (LAP / 2, 0.0, 0.02, math.radians(10.0))  # at half a lap the path runs 
 BOUNDS = {"circle": (3.0, 10.0), "eight": (5.0, 15.0), "shove": (None, None)}  # mean, max position error (mm)
 
 
-def configs(parts, seeds: int, perception: str):
+def configs(parts, seeds: int, perception: str, materials=MATERIALS):
     for seed in range(seeds):
         seen = "camera" if seed == 0 else "mocap"
         if perception != "both" and seen != perception:
             continue
-        for material in MATERIALS:
+        for material in (m for m in MATERIALS if m in materials):
             common = dict(speed=0.05, material=material, seed=seed)
             if "circle" in parts:
                 for shape in (BOX, SQUARE):
@@ -62,11 +62,11 @@ def key(part: str, config: TrackConfig) -> str:
                        config.seed, config.shove])
 
 
-def measure(out: Path, parts, seeds: int, perception: str) -> None:
+def measure(out: Path, parts, seeds: int, perception: str, materials=MATERIALS) -> None:
     done = set()
     if out.exists():
         done = {json.loads(line)["key"] for line in out.read_text().splitlines() if line.strip()}
-    for part, config in configs(parts, seeds, perception):
+    for part, config in configs(parts, seeds, perception, materials):
         k = key(part, config)
         if k in done:
             continue
@@ -131,10 +131,15 @@ def main() -> None:
     ap.add_argument("--parts", default="circle,eight,shove")
     ap.add_argument("--seeds", type=int, default=5)
     ap.add_argument("--perception", choices=("camera", "mocap", "both"), default="both")
+    ap.add_argument("--materials", default=",".join(MATERIALS), help="a comma-separated subset of the materials")
     ap.add_argument("--table-only", action="store_true")
     args = ap.parse_args()
     if not args.table_only:
-        measure(args.out, set(args.parts.split(",")), args.seeds, args.perception)
+        materials = args.materials.split(",")
+        unknown = sorted(set(materials) - set(MATERIALS))
+        if unknown:
+            ap.error(f"--materials: unknown {', '.join(unknown)} (allowed {', '.join(MATERIALS)})")
+        measure(args.out, set(args.parts.split(",")), args.seeds, args.perception, materials)
     print(table(args.out))
 
 
