@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import osqp
+import scipy.linalg as la
 import scipy.sparse as sp
 
 from pushlab.control.pusher_slider import (
@@ -45,6 +46,7 @@ SLIP_MAX = 0.1  # m/s, the fastest slip along the edge
 INF = np.inf
 STATE_SCALE = (1e-3, 1e-3, 1e-2, 1e-3)  # m, m, rad, m: the solver's unit of each state deviation
 INPUT_SCALE = (1e-2, 1e-2, 1e-2)  # m/s: of each input deviation
+RICCATI_TOL = 0.01  # the terminal cost is solved again when the linearisation moved by this share
 _ROWS_PER_STEP = 6  # f_n, f_t - mu f_n, f_t + mu f_n, v_s, tip velocity along n and t
 
 
@@ -59,6 +61,7 @@ class MPCConfig:
     q: tuple[float, float, float, float] = (3.0e4, 3.0e4, 300.0, 100.0)
     r: tuple[float, float, float] = (1.0, 1.0, 10.0)
     terminal: float = 10.0
+    riccati: bool = True  # the terminal cost from the sticking linearisation's Riccati equation (`MPC.terminal_cost`)
     edge_margin: float = 0.05  # fraction of the edge kept clear at each end
 
     def __post_init__(self):
@@ -92,11 +95,9 @@ class MPC:
         margin = self.config.edge_margin * (hi - lo)
         self._s_bounds = (lo + margin, hi - margin)
         self._pattern()
-        q = np.asarray(self.config.q, float)
-        diag = np.concatenate([np.tile(q, n - 1), q * self.config.terminal, np.tile(self.config.r, n)])
         # The solver works on scaled deviations (mm, 10 mrad, cm/s of order one): better conditioned, fewer iterations.
         self._scale = np.concatenate([np.tile(STATE_SCALE, n), np.tile(INPUT_SCALE, n)])
-        self._p = sp.diags(2.0 * diag * self._scale**2).tocsc()
+        self._cost_pattern()
         self._solvers: dict[str, osqp.OSQP] = {}
         self._last: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # each family's last primal and dual solution
         # Per-step blocks of the variables and the constraints, for shifting a solution one step on.
@@ -106,6 +107,67 @@ class MPC:
     def retarget(self, slider: PusherSlider) -> None:
         """Use `slider` (the same edge, another torque ratio c) and the reference's places for it from now on."""
         self.slider, self.reference = slider, self.reference.for_slider(slider)
+
+    def _cost_pattern(self) -> None:
+        """The cost matrix's fixed upper-triangular pattern: diagonal but for the terminal state's full block."""
+        n, nz = self.config.horizon, self._nz
+        last = STATE_SIZE * (n - 1)
+        pairs = [(i, i) for i in range(last)]
+        pairs += [(last + i, last + j) for j in range(STATE_SIZE) for i in range(j + 1)]
+        pairs += [(i, i) for i in range(nz, nz + self._nu)]
+        rows, cols = np.array(pairs).T
+        probe = sp.csc_matrix((np.arange(1, len(rows) + 1, dtype=float), (rows, cols)), shape=(nz + self._nu,) * 2)
+        self._p_rows, self._p_cols = rows, cols
+        self._p_order = probe.data.astype(int) - 1
+        self._p_shape = probe
+        q, r = np.asarray(self.config.q, float), np.asarray(self.config.r, float)
+        self._p_diag = np.concatenate([np.tile(q, n - 1), np.tile(r, n)])  # the non-terminal entries, SI
+        self._terminal_fallback = np.diag(q * self.config.terminal)
+        self._riccati: tuple[np.ndarray, np.ndarray | None] | None = None  # (the frame's linearisation, its P)
+
+    def terminal_cost(self, ad: np.ndarray, bd: np.ndarray, theta: float) -> np.ndarray:
+        """Q_N (4, 4, SI): the infinite-horizon cost-to-go of the sticking linearisation (Ad, Bd, at heading theta)
+        at the horizon's end, so the horizon's 0.4 s is not all the controller sees of a large deviation.
+
+        Sticking (v_s = 0), s - tip_radius theta never changes, so the pose (x, y, theta) with the inputs (f_n,
+        f_t) is the system the discrete algebraic Riccati equation is solved for, with Q's and R's pose and force
+        parts; s keeps `terminal` times its q. The equation is solved in the reference's frame (x, y turned by
+        -theta: the pusher-slider is the same at every heading), and solved again only when that frame's
+        linearisation has moved by more than `RICCATI_TOL` of its largest entry (on a circle: once). Where it has
+        no solution (the reference at rest: f_n = 0), the pose's block is `terminal` times Q too."""
+        out = self._terminal_fallback.copy()
+        if not self.config.riccati:
+            return out
+        rot = np.array([[math.cos(theta), -math.sin(theta)], [math.sin(theta), math.cos(theta)]])
+        a, b = ad[:3, :3].copy(), bd[:3, :2].copy()
+        a[:2], b[:2] = rot.T @ a[:2], rot.T @ b[:2]
+        a[:, :2] = a[:, :2] @ rot
+        key = np.concatenate([a.ravel(), b.ravel()])
+        cached = self._riccati
+        if cached is None or np.max(np.abs(key - cached[0])) > RICCATI_TOL * np.max(np.abs(key)):
+            q, r = np.asarray(self.config.q, float), np.asarray(self.config.r, float)
+            try:
+                p = la.solve_discrete_are(a, b, np.diag(q[:3]), np.diag(r[:2]))
+                p = 0.5 * (p + p.T) if np.all(np.isfinite(p)) else None
+            except (la.LinAlgError, ValueError):
+                p = None
+            cached = self._riccati = (key, p)
+        p = cached[1]
+        if p is None:
+            return out
+        turn = np.eye(3)
+        turn[:2, :2] = rot
+        out[:3, :3] = turn @ p @ turn.T
+        return out
+
+    def _cost_values(self, terminal: np.ndarray) -> np.ndarray:
+        """The cost matrix P (OSQP's 1/2 z' P z, scaled variables) in `_cost_pattern`'s CSC order."""
+        n = self.config.horizon
+        last = STATE_SIZE * (n - 1)
+        head = self._p_diag[:last]
+        block = np.array([terminal[i, j] for j in range(STATE_SIZE) for i in range(j + 1)])
+        vals = np.concatenate([head, block, self._p_diag[last:]])
+        return (2.0 * vals * self._scale[self._p_rows] * self._scale[self._p_cols])[self._p_order]
 
     def _pattern(self) -> None:
         """The constraint matrix's fixed pattern: (rows, cols) of every entry, in the order `_values` fills."""
@@ -203,20 +265,21 @@ class MPC:
         z_ref, u_ref = self.reference.states(now + h * np.arange(n + 1))
         ad, bd, d, g = self._linearise(z_ref, u_ref[:n])
         values = self._values(ad, bd, g)
+        p_values = self._cost_values(self.terminal_cost(ad[-1], bd[-1], float(z_ref[n - 1, 2])))
         dz0 = self.deviation(z, z_ref[0])
         costs, inputs, best = {}, {}, None
         for family in MODES:
             lo, hi = self._bounds(family, dz0, ad, d, z_ref, u_ref[:n], g)
             solver = self._solvers.get(family)
             if solver is None:
-                a = self._csc_shape.copy()
-                a.data = values
+                a, p = self._csc_shape.copy(), self._p_shape.copy()
+                a.data, p.data = values, p_values
                 solver = osqp.OSQP()
-                solver.setup(self._p, np.zeros(self._nz + self._nu), a, lo, hi, verbose=False, warm_starting=True,
+                solver.setup(p, np.zeros(self._nz + self._nu), a, lo, hi, verbose=False, warm_starting=True,
                              polishing=False, eps_abs=1e-3, eps_rel=1e-3, max_iter=4000, check_termination=10)
                 self._solvers[family] = solver
             else:
-                solver.update(Ax=values, l=lo, u=hi)
+                solver.update(Px=p_values, Ax=values, l=lo, u=hi)
                 if family in self._last:
                     solver.warm_start(x=self._shifted(self._last[family][0], self._x_blocks),
                                       y=self._shifted(self._last[family][1], self._y_blocks))
