@@ -64,3 +64,19 @@ def test_the_reference_is_a_solution_of_the_model_along_a_circle():
     z, u = ref.states(times)
     rates = np.array([SLIDER.dynamics(zk, uk) for zk, uk in zip(z[:-1], u[:-1], strict=True)])
     np.testing.assert_allclose(np.diff(z, axis=0), 0.01 * rates, atol=2e-5)
+
+
+def test_a_shove_of_2_cm_and_10_degrees_is_corrected_within_the_issues_3_s():
+    """The issue's disturbance on the model world: 2 cm outwards across the circle and 10 degrees at 1 s; back
+    within 5 mm for good in 2.5 s (the terminal cost's doing: with `terminal` times Q alone it took 3.3 s)."""
+    from pushlab.control.continuous import Shove
+    from pushlab.experiments.tracking import shove_recovery
+
+    ref = make_reference("circle:0.10", SLIDER, Pose(0, 0, 0), 0.05)
+    world = ContinuousModelWorld(BOX, Pose(0.0, 0.0, 0.0), TRUTH)
+    phi = 0.05 * 1.0 / 0.10  # the path's turn at 1 s: outwards is (sin phi, -cos phi)
+    shove = Shove(1.0, 0.02 * math.sin(phi), -0.02 * math.cos(phi), math.radians(10.0))
+    record = run_tracking(world, PerfectSensor(), SLIDER, ref, MPC(SLIDER, ref), 0.02, duration=4.5, shove=shove)
+    back = shove_recovery(record, shove)
+    assert back is not None and back <= 2.5, back
+    assert max(np.hypot(*(np.array(record.true)[:, :2] - np.array(record.reference)[:, :2]).T)) > 0.015

@@ -55,3 +55,19 @@ def test_a_contact_past_the_edge_bound_is_still_solvable_and_is_brought_back():
     step = mpc.step(1.0, z)
     assert step.mode is not None
     assert step.u[2] + SLIDER.tip_radius * SLIDER.omega(z, step.u) < 0  # s' < 0: back towards the middle
+
+
+def test_the_terminal_cost_is_the_sticking_riccati_solution_at_every_heading():
+    """Q_N's pose block solves the DARE of the sticking linearisation at the horizon's end, whatever the heading
+    (solved once in the reference's frame and turned), and s keeps `terminal` times its weight."""
+    import scipy.linalg as la
+
+    mpc, ref = _mpc()
+    q, r = np.array(mpc.config.q), np.array(mpc.config.r)
+    for now in (1.0, 4.0, 9.0):  # headings 0.5, 2 and 4.5 rad round the circle
+        z_ref, u_ref = ref.states(now + mpc.config.period * np.arange(mpc.config.horizon + 1))
+        ad, bd, _, _ = mpc._linearise(z_ref, u_ref[:-1])
+        p = mpc.terminal_cost(ad[-1], bd[-1], float(z_ref[-2, 2]))
+        want = la.solve_discrete_are(ad[-1][:3, :3], bd[-1][:3, :2], np.diag(q[:3]), np.diag(r[:2]))
+        np.testing.assert_allclose(p[:3, :3], want, rtol=1e-6, atol=1e-6 * np.abs(want).max())
+        assert p[3, 3] == q[3] * mpc.config.terminal and not p[3, :3].any()

@@ -12,10 +12,21 @@ stick -- over the deviations from the reference (dz_1..dz_N, du_0..du_{N-1}):
                 speed (each object-frame component within V_MAX / sqrt 2, so |v| <= V_MAX) and the contact
                 kept on the edge (s within the edge less `edge_margin` at each end).
 
+Q_N is the infinite-horizon cost-to-go of the sticking linearisation at the horizon's end (the pose part of
+its discrete algebraic Riccati equation, `MPC.terminal_cost`). It matters: the horizon's 0.4 s covers 2 cm of
+path at 0.05 m/s, too little to see that a sideways error is only undone by holding a heading towards the path
+(the pushed object is steered like a car, and a sideways push first turns it the wrong way), so with
+`terminal` times Q instead a 2 cm shove's heading was corrected at once and the sideways error left for seconds.
+The weights are chosen on that linearisation's Riccati solution: the heading's q low enough beside the
+position's that the slow, sideways mode settles in about a second and a half (it cannot be much faster: a
+sideways push turns the object the wrong way first), and R large enough that the fast modes take a few periods,
+not one (with a one-period gain the sensor's noise became switching between the slide families).
+
 The solvable family with the lowest cost gives the input applied now: its first u, sent as a tip velocity (when
 none is solvable, the reference's own input).
-The three problems keep one sparsity pattern, so each is set up once and only updated (values, bounds) and
-warm-started every step. Units are SI (m, rad, s; inputs m/s as in the pusher-slider's docstring).
+The three problems keep one sparsity pattern (the cost diagonal but for Q_N's block), so each is set up once
+and only updated (values, bounds) and warm-started every step. Units are SI (m, rad, s; inputs m/s as in the
+pusher-slider's docstring).
 """
 
 from __future__ import annotations
@@ -53,15 +64,17 @@ _ROWS_PER_STEP = 6  # f_n, f_t - mu f_n, f_t + mu f_n, v_s, tip velocity along n
 @dataclass(frozen=True)
 class MPCConfig:
     """Horizon steps, step h (s, the control period), the first steps in the family's mode, weights (SI) on
-    the state deviation (x, y, theta, s), the input deviation (f_n, f_t, v_s) and the terminal factor."""
+    the state deviation (x, y, theta, s), the input deviation (f_n, f_t, v_s), the terminal factor (times Q: the
+    terminal weight of s, and of the pose where the Riccati equation is off or has no solution) and whether the
+    pose's terminal cost is the Riccati solution (`MPC.terminal_cost`)."""
 
     horizon: int = 20
     period: float = 0.02
     mode_steps: int = 5
-    q: tuple[float, float, float, float] = (3.0e4, 3.0e4, 300.0, 100.0)
-    r: tuple[float, float, float] = (1.0, 1.0, 10.0)
+    q: tuple[float, float, float, float] = (3.0e4, 3.0e4, 100.0, 100.0)
+    r: tuple[float, float, float] = (100.0, 100.0, 1000.0)
     terminal: float = 10.0
-    riccati: bool = True  # the terminal cost from the sticking linearisation's Riccati equation (`MPC.terminal_cost`)
+    riccati: bool = True
     edge_margin: float = 0.05  # fraction of the edge kept clear at each end
 
     def __post_init__(self):
