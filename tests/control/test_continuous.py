@@ -66,9 +66,11 @@ def test_the_reference_is_a_solution_of_the_model_along_a_circle():
     np.testing.assert_allclose(np.diff(z, axis=0), 0.01 * rates, atol=2e-5)
 
 
-def test_a_shove_of_2_cm_and_10_degrees_is_corrected_within_the_issues_3_s():
+def test_a_shove_of_2_cm_and_10_degrees_is_corrected_within_1_4_s():
     """The issue's disturbance on the model world: 2 cm outwards across the circle and 10 degrees at 1 s; back
-    within 5 mm for good in 2.5 s (the terminal cost's doing: with `terminal` times Q alone it took 3.3 s)."""
+    within 5 mm for good in 1.4 s. The Riccati terminal cost's doing: here the earlier controller (`terminal`
+    times Q, heading q 300, R a hundredth) took 1.72 s, and these weights without that terminal cost never
+    got back."""
     from pushlab.control.continuous import Shove
     from pushlab.experiments.tracking import shove_recovery
 
@@ -78,5 +80,5 @@ def test_a_shove_of_2_cm_and_10_degrees_is_corrected_within_the_issues_3_s():
     shove = Shove(1.0, 0.02 * math.sin(phi), -0.02 * math.cos(phi), math.radians(10.0))
     record = run_tracking(world, PerfectSensor(), SLIDER, ref, MPC(SLIDER, ref), 0.02, duration=4.5, shove=shove)
     back = shove_recovery(record, shove)
-    assert back is not None and back <= 2.5, back
+    assert back is not None and back <= 1.4, back
     assert max(np.hypot(*(np.array(record.true)[:, :2] - np.array(record.reference)[:, :2]).T)) > 0.015
