@@ -61,6 +61,21 @@ RICCATI_TOL = 0.01  # the terminal cost is solved again when the linearisation m
 _ROWS_PER_STEP = 6  # f_n, f_t - mu f_n, f_t + mu f_n, v_s, tip velocity along n and t
 
 
+def _stabilising_riccati(a, b, q, r) -> np.ndarray | None:
+    """The discrete algebraic Riccati equation's solution P for (a, b, q, r) when it is the stabilising one (P
+    symmetric positive semi-definite, the LQR gain's closed loop inside the unit circle), else None: at rest
+    (f_n = 0) the pose is not controllable, and the solver may still return a matrix."""
+    p = la.solve_discrete_are(a, b, q, r)
+    if not np.all(np.isfinite(p)):
+        return None
+    p = 0.5 * (p + p.T)
+    gain = np.linalg.solve(r + b.T @ p @ b, b.T @ p @ a)
+    if np.linalg.eigvalsh(p).min() < -1e-9 * max(1.0, np.abs(p).max()) or \
+            np.abs(np.linalg.eigvals(a - b @ gain)).max() >= 1.0 - 1e-9:
+        return None
+    return p
+
+
 @dataclass(frozen=True)
 class MPCConfig:
     """Horizon steps, step h (s, the control period), the first steps in the family's mode, weights (SI) on
@@ -71,8 +86,8 @@ class MPCConfig:
     horizon: int = 20
     period: float = 0.02
     mode_steps: int = 5
-    q: tuple[float, float, float, float] = (3.0e4, 3.0e4, 100.0, 100.0)
-    r: tuple[float, float, float] = (100.0, 100.0, 1000.0)
+    q: tuple[float, float, float, float] = (3.0e4, 3.0e4, 300.0, 100.0)
+    r: tuple[float, float, float] = (10.0, 10.0, 100.0)
     terminal: float = 10.0
     riccati: bool = True
     edge_margin: float = 0.05  # fraction of the edge kept clear at each end
@@ -160,8 +175,7 @@ class MPC:
         if cached is None or np.max(np.abs(key - cached[0])) > RICCATI_TOL * np.max(np.abs(key)):
             q, r = np.asarray(self.config.q, float), np.asarray(self.config.r, float)
             try:
-                p = la.solve_discrete_are(a, b, np.diag(q[:3]), np.diag(r[:2]))
-                p = 0.5 * (p + p.T) if np.all(np.isfinite(p)) else None
+                p = _stabilising_riccati(a, b, np.diag(q[:3]), np.diag(r[:2]))
             except (la.LinAlgError, ValueError):
                 p = None
             cached = self._riccati = (key, p)
