@@ -17,10 +17,10 @@ its discrete algebraic Riccati equation, `MPC.terminal_cost`). It matters: the h
 path at 0.05 m/s, too little to see that a sideways error is only undone by holding a heading towards the path
 (the pushed object is steered like a car, and a sideways push first turns it the wrong way), so with
 `terminal` times Q instead a 2 cm shove's heading was corrected at once and the sideways error left for seconds.
-The weights are chosen on that linearisation's Riccati solution: the heading's q low enough beside the
-position's that the slow, sideways mode settles in about a second and a half (it cannot be much faster: a
-sideways push turns the object the wrong way first), and R large enough that the fast modes take a few periods,
-not one (with a one-period gain the sensor's noise became switching between the slide families).
+With that terminal cost the loop's gain is the infinite-horizon one, so R is ten times what the short horizon
+alone used: with that R the Riccati gain's fast modes settled within one period and the sensor's noise became
+switching between the slide families; at a hundred times, goal paths' tight turns were followed too slowly.
+Past a goal path's end (f_n = 0) the pose is not controllable and Q_N is `terminal` times Q.
 
 The solvable family with the lowest cost gives the input applied now: its first u, sent as a tip velocity (when
 none is solvable, the reference's own input).
