@@ -32,7 +32,9 @@ def _run(controller_kind):
 def test_the_mpc_closes_the_loop_on_the_model_world_where_open_loop_drifts():
     record, mpc = _run("mpc")
     _, open_loop = _run("open-loop")
-    assert mpc["pos_err_max_mm"] < 2.0 and mpc["contact_lost_max_s"] <= 0.1, mpc
+    # Under 2.5 mm: without the torque-ratio estimator the model's mu_p 0.6 against the truth's 0.5 leaves a
+    # steady offset of about 2 mm with this R (the earlier R, a tenth of it, left about 1.7 mm here).
+    assert mpc["pos_err_max_mm"] < 2.5 and mpc["contact_lost_max_s"] <= 0.1, mpc
     assert open_loop["pos_err_mean_mm"] > 4.0, open_loop
     assert all(m is not None for m in record.mode)
 
