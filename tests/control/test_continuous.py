@@ -32,9 +32,7 @@ def _run(controller_kind):
 def test_the_mpc_closes_the_loop_on_the_model_world_where_open_loop_drifts():
     record, mpc = _run("mpc")
     _, open_loop = _run("open-loop")
-    # Under 2.5 mm: without the torque-ratio estimator the model's mu_p 0.6 against the truth's 0.5 leaves a
-    # steady offset of about 2 mm with this R (the earlier R, a tenth of it, left about 1.7 mm here).
-    assert mpc["pos_err_max_mm"] < 2.5 and mpc["contact_lost_max_s"] <= 0.1, mpc
+    assert mpc["pos_err_max_mm"] < 2.0 and mpc["contact_lost_max_s"] <= 0.1, mpc
     assert open_loop["pos_err_mean_mm"] > 4.0, open_loop
     assert all(m is not None for m in record.mode)
 
@@ -71,8 +69,7 @@ def test_the_reference_is_a_solution_of_the_model_along_a_circle():
 def test_a_shove_of_2_cm_and_10_degrees_is_corrected_within_1_4_s():
     """The issue's disturbance on the model world: 2 cm outwards across the circle and 10 degrees at 1 s; back
     within 5 mm for good in 1.4 s. The Riccati terminal cost's doing: here the earlier controller (`terminal`
-    times Q, heading q 300, R a hundredth) took 1.72 s, and these weights without that terminal cost never
-    got back."""
+    times Q, R a thirtieth) took 1.72 s, and these weights with `terminal` times Q took 2.0 s."""
     from pushlab.control.continuous import Shove
     from pushlab.experiments.tracking import shove_recovery
 

@@ -17,9 +17,10 @@ its discrete algebraic Riccati equation, `MPC.terminal_cost`). It matters: the h
 path at 0.05 m/s, too little to see that a sideways error is only undone by holding a heading towards the path
 (the pushed object is steered like a car, and a sideways push first turns it the wrong way), so with
 `terminal` times Q instead a 2 cm shove's heading was corrected at once and the sideways error left for seconds.
-With that terminal cost the loop's gain is the infinite-horizon one, so R is ten times what the short horizon
-alone used: with that R the Riccati gain's fast modes settled within one period and the sensor's noise became
-switching between the slide families; at a hundred times, goal paths' tight turns were followed too slowly.
+With that terminal cost the loop's gain is the infinite-horizon one, so R is thirty times what the short
+horizon alone used: with that R the Riccati gain's fast modes settled within one period and the sensor's noise
+became switching between the slide families, and at ten times a contact still slid off a short edge's end
+chasing a heading; at a hundred times, goal paths' tight turns were followed too slowly.
 Past a goal path's end (f_n = 0) the pose is not controllable and Q_N is `terminal` times Q.
 
 The solvable family with the lowest cost gives the input applied now: its first u, sent as a tip velocity (when
@@ -87,7 +88,7 @@ class MPCConfig:
     period: float = 0.02
     mode_steps: int = 5
     q: tuple[float, float, float, float] = (3.0e4, 3.0e4, 300.0, 100.0)
-    r: tuple[float, float, float] = (10.0, 10.0, 100.0)
+    r: tuple[float, float, float] = (30.0, 30.0, 300.0)
     terminal: float = 10.0
     riccati: bool = True
     edge_margin: float = 0.05  # fraction of the edge kept clear at each end
