@@ -12,10 +12,22 @@ stick -- over the deviations from the reference (dz_1..dz_N, du_0..du_{N-1}):
                 speed (each object-frame component within V_MAX / sqrt 2, so |v| <= V_MAX) and the contact
                 kept on the edge (s within the edge less `edge_margin` at each end).
 
+Q_N is the infinite-horizon cost-to-go of the sticking linearisation at the horizon's end (the pose part of
+its discrete algebraic Riccati equation, `MPC.terminal_cost`). It matters: the horizon's 0.4 s covers 2 cm of
+path at 0.05 m/s, too little to see that a sideways error is only undone by holding a heading towards the path
+(the pushed object is steered like a car, and a sideways push first turns it the wrong way), so with
+`terminal` times Q instead a 2 cm shove's heading was corrected at once and the sideways error left for seconds.
+With that terminal cost the loop's gain is the infinite-horizon one, so R is thirty times what the short
+horizon alone used: with that R the Riccati gain's fast modes settled within one period and the sensor's noise
+became switching between the slide families, and at ten times a contact still slid off a short edge's end
+chasing a heading; at a hundred times, goal paths' tight turns were followed too slowly.
+Past a goal path's end (f_n = 0) the pose is not controllable and Q_N is `terminal` times Q.
+
 The solvable family with the lowest cost gives the input applied now: its first u, sent as a tip velocity (when
 none is solvable, the reference's own input).
-The three problems keep one sparsity pattern, so each is set up once and only updated (values, bounds) and
-warm-started every step. Units are SI (m, rad, s; inputs m/s as in the pusher-slider's docstring).
+The three problems keep one sparsity pattern (the cost diagonal but for Q_N's block), so each is set up once
+and only updated (values, bounds) and warm-started every step. Units are SI (m, rad, s; inputs m/s as in the
+pusher-slider's docstring).
 """
 
 from __future__ import annotations
@@ -26,6 +38,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import osqp
+import scipy.linalg as la
 import scipy.sparse as sp
 
 from pushlab.control.pusher_slider import (
@@ -45,20 +58,39 @@ SLIP_MAX = 0.1  # m/s, the fastest slip along the edge
 INF = np.inf
 STATE_SCALE = (1e-3, 1e-3, 1e-2, 1e-3)  # m, m, rad, m: the solver's unit of each state deviation
 INPUT_SCALE = (1e-2, 1e-2, 1e-2)  # m/s: of each input deviation
+RICCATI_TOL = 0.01  # the terminal cost is solved again when the linearisation moved by this share
 _ROWS_PER_STEP = 6  # f_n, f_t - mu f_n, f_t + mu f_n, v_s, tip velocity along n and t
+
+
+def _stabilising_riccati(a, b, q, r) -> np.ndarray | None:
+    """The discrete algebraic Riccati equation's solution P for (a, b, q, r) when it is the stabilising one (P
+    symmetric positive semi-definite, the LQR gain's closed loop inside the unit circle), else None: at rest
+    (f_n = 0) the pose is not controllable, and the solver may still return a matrix."""
+    p = la.solve_discrete_are(a, b, q, r)
+    if not np.all(np.isfinite(p)):
+        return None
+    p = 0.5 * (p + p.T)
+    gain = np.linalg.solve(r + b.T @ p @ b, b.T @ p @ a)
+    if np.linalg.eigvalsh(p).min() < -1e-9 * max(1.0, np.abs(p).max()) or \
+            np.abs(np.linalg.eigvals(a - b @ gain)).max() >= 1.0 - 1e-9:
+        return None
+    return p
 
 
 @dataclass(frozen=True)
 class MPCConfig:
     """Horizon steps, step h (s, the control period), the first steps in the family's mode, weights (SI) on
-    the state deviation (x, y, theta, s), the input deviation (f_n, f_t, v_s) and the terminal factor."""
+    the state deviation (x, y, theta, s), the input deviation (f_n, f_t, v_s), the terminal factor (times Q: the
+    terminal weight of s, and of the pose where the Riccati equation is off or has no solution) and whether the
+    pose's terminal cost is the Riccati solution (`MPC.terminal_cost`)."""
 
     horizon: int = 20
     period: float = 0.02
     mode_steps: int = 5
     q: tuple[float, float, float, float] = (3.0e4, 3.0e4, 300.0, 100.0)
-    r: tuple[float, float, float] = (1.0, 1.0, 10.0)
+    r: tuple[float, float, float] = (30.0, 30.0, 300.0)
     terminal: float = 10.0
+    riccati: bool = True
     edge_margin: float = 0.05  # fraction of the edge kept clear at each end
 
     def __post_init__(self):
@@ -92,11 +124,9 @@ class MPC:
         margin = self.config.edge_margin * (hi - lo)
         self._s_bounds = (lo + margin, hi - margin)
         self._pattern()
-        q = np.asarray(self.config.q, float)
-        diag = np.concatenate([np.tile(q, n - 1), q * self.config.terminal, np.tile(self.config.r, n)])
         # The solver works on scaled deviations (mm, 10 mrad, cm/s of order one): better conditioned, fewer iterations.
         self._scale = np.concatenate([np.tile(STATE_SCALE, n), np.tile(INPUT_SCALE, n)])
-        self._p = sp.diags(2.0 * diag * self._scale**2).tocsc()
+        self._cost_pattern()
         self._solvers: dict[str, osqp.OSQP] = {}
         self._last: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # each family's last primal and dual solution
         # Per-step blocks of the variables and the constraints, for shifting a solution one step on.
@@ -112,6 +142,66 @@ class MPC:
         the last solutions are dropped (they deviate from another path)."""
         self.reference = reference
         self._last.clear()
+
+    def _cost_pattern(self) -> None:
+        """The cost matrix's fixed upper-triangular pattern: diagonal but for the terminal state's full block."""
+        n, nz = self.config.horizon, self._nz
+        last = STATE_SIZE * (n - 1)
+        pairs = [(i, i) for i in range(last)]
+        pairs += [(last + i, last + j) for j in range(STATE_SIZE) for i in range(j + 1)]
+        pairs += [(i, i) for i in range(nz, nz + self._nu)]
+        rows, cols = np.array(pairs).T
+        probe = sp.csc_matrix((np.arange(1, len(rows) + 1, dtype=float), (rows, cols)), shape=(nz + self._nu,) * 2)
+        self._p_rows, self._p_cols = rows, cols
+        self._p_order = probe.data.astype(int) - 1
+        self._p_shape = probe
+        q, r = np.asarray(self.config.q, float), np.asarray(self.config.r, float)
+        self._p_diag = np.concatenate([np.tile(q, n - 1), np.tile(r, n)])  # the non-terminal entries, SI
+        self._terminal_fallback = np.diag(q * self.config.terminal)
+        self._riccati: tuple[np.ndarray, np.ndarray | None] | None = None  # (the frame's linearisation, its P)
+
+    def terminal_cost(self, ad: np.ndarray, bd: np.ndarray, theta: float) -> np.ndarray:
+        """Q_N (4, 4, SI): the infinite-horizon cost-to-go of the sticking linearisation (Ad, Bd, at heading theta)
+        at the horizon's end, so the horizon's 0.4 s is not all the controller sees of a large deviation.
+
+        Sticking (v_s = 0), s - tip_radius theta never changes, so the pose (x, y, theta) with the inputs (f_n,
+        f_t) is the system the discrete algebraic Riccati equation is solved for, with Q's and R's pose and force
+        parts; s keeps `terminal` times its q. The equation is solved in the reference's frame (x, y turned by
+        -theta: the pusher-slider is the same at every heading), and solved again only when that frame's
+        linearisation has moved by more than `RICCATI_TOL` of its largest entry (on a circle: once). Where it has
+        no solution (the reference at rest: f_n = 0), the pose's block is `terminal` times Q too."""
+        out = self._terminal_fallback.copy()
+        if not self.config.riccati:
+            return out
+        rot = np.array([[math.cos(theta), -math.sin(theta)], [math.sin(theta), math.cos(theta)]])
+        a, b = ad[:3, :3].copy(), bd[:3, :2].copy()
+        a[:2], b[:2] = rot.T @ a[:2], rot.T @ b[:2]
+        a[:, :2] = a[:, :2] @ rot
+        key = np.concatenate([a.ravel(), b.ravel()])
+        cached = self._riccati
+        if cached is None or np.max(np.abs(key - cached[0])) > RICCATI_TOL * np.max(np.abs(key)):
+            q, r = np.asarray(self.config.q, float), np.asarray(self.config.r, float)
+            try:
+                p = _stabilising_riccati(a, b, np.diag(q[:3]), np.diag(r[:2]))
+            except (la.LinAlgError, ValueError):
+                p = None
+            cached = self._riccati = (key, p)
+        p = cached[1]
+        if p is None:
+            return out
+        turn = np.eye(3)
+        turn[:2, :2] = rot
+        out[:3, :3] = turn @ p @ turn.T
+        return out
+
+    def _cost_values(self, terminal: np.ndarray) -> np.ndarray:
+        """The cost matrix P (OSQP's 1/2 z' P z, scaled variables) in `_cost_pattern`'s CSC order."""
+        n = self.config.horizon
+        last = STATE_SIZE * (n - 1)
+        head = self._p_diag[:last]
+        block = np.array([terminal[i, j] for j in range(STATE_SIZE) for i in range(j + 1)])
+        vals = np.concatenate([head, block, self._p_diag[last:]])
+        return (2.0 * vals * self._scale[self._p_rows] * self._scale[self._p_cols])[self._p_order]
 
     def _pattern(self) -> None:
         """The constraint matrix's fixed pattern: (rows, cols) of every entry, in the order `_values` fills."""
@@ -209,20 +299,21 @@ class MPC:
         z_ref, u_ref = self.reference.states(now + h * np.arange(n + 1))
         ad, bd, d, g = self._linearise(z_ref, u_ref[:n])
         values = self._values(ad, bd, g)
+        p_values = self._cost_values(self.terminal_cost(ad[-1], bd[-1], float(z_ref[n - 1, 2])))
         dz0 = self.deviation(z, z_ref[0])
         costs, inputs, best = {}, {}, None
         for family in MODES:
             lo, hi = self._bounds(family, dz0, ad, d, z_ref, u_ref[:n], g)
             solver = self._solvers.get(family)
             if solver is None:
-                a = self._csc_shape.copy()
-                a.data = values
+                a, p = self._csc_shape.copy(), self._p_shape.copy()
+                a.data, p.data = values, p_values
                 solver = osqp.OSQP()
-                solver.setup(self._p, np.zeros(self._nz + self._nu), a, lo, hi, verbose=False, warm_starting=True,
+                solver.setup(p, np.zeros(self._nz + self._nu), a, lo, hi, verbose=False, warm_starting=True,
                              polishing=False, eps_abs=1e-3, eps_rel=1e-3, max_iter=4000, check_termination=10)
                 self._solvers[family] = solver
             else:
-                solver.update(Ax=values, l=lo, u=hi)
+                solver.update(Px=p_values, Ax=values, l=lo, u=hi)
                 if family in self._last:
                     solver.warm_start(x=self._shifted(self._last[family][0], self._x_blocks),
                                       y=self._shifted(self._last[family][1], self._y_blocks))
