@@ -71,3 +71,18 @@ def test_the_terminal_cost_is_the_sticking_riccati_solution_at_every_heading():
         want = la.solve_discrete_are(ad[-1][:3, :3], bd[-1][:3, :2], np.diag(q[:3]), np.diag(r[:2]))
         np.testing.assert_allclose(p[:3, :3], want, rtol=1e-6, atol=1e-6 * np.abs(want).max())
         assert p[3, 3] == q[3] * mpc.config.terminal and not p[3, :3].any()
+
+
+def test_where_the_reference_leans_on_the_cone_the_terminal_cost_is_terminal_times_q():
+    from dataclasses import replace
+
+    feet = replace(SLIDER, c=0.085)  # the rubber box's torque ratio: circle:0.10 needs the lean
+    ref = make_reference("circle:0.10", feet, Pose(0, 0, 0), 0.05)
+    mpc = MPC(feet, ref)
+    n = mpc.config.horizon
+    z_ref, u_ref = ref.states(2.0 + mpc.config.period * np.arange(n + 1))
+    assert abs(u_ref[n - 1, 1]) > 0.0  # it leans
+    ad, bd, _, _ = mpc._linearise(z_ref, u_ref[:n])
+    fallback = np.diag(np.asarray(mpc.config.q) * mpc.config.terminal)
+    np.testing.assert_array_equal(mpc.terminal_cost(ad[-1], bd[-1], float(z_ref[n - 1, 2]), leaning=True), fallback)
+    assert not np.allclose(mpc.terminal_cost(ad[-1], bd[-1], float(z_ref[n - 1, 2])), fallback)

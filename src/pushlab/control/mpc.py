@@ -160,7 +160,7 @@ class MPC:
         self._terminal_fallback = np.diag(q * self.config.terminal)
         self._riccati: tuple[np.ndarray, np.ndarray | None] | None = None  # (the frame's linearisation, its P)
 
-    def terminal_cost(self, ad: np.ndarray, bd: np.ndarray, theta: float) -> np.ndarray:
+    def terminal_cost(self, ad: np.ndarray, bd: np.ndarray, theta: float, leaning: bool = False) -> np.ndarray:
         """Q_N (4, 4, SI): the infinite-horizon cost-to-go of the sticking linearisation (Ad, Bd, at heading theta)
         at the horizon's end, so the horizon's 0.4 s is not all the controller sees of a large deviation.
 
@@ -169,9 +169,12 @@ class MPC:
         parts; s keeps `terminal` times its q. The equation is solved in the reference's frame (x, y turned by
         -theta: the pusher-slider is the same at every heading), and solved again only when that frame's
         linearisation has moved by more than `RICCATI_TOL` of its largest entry (on a circle: once). Where it has
-        no solution (the reference at rest: f_n = 0), the pose's block is `terminal` times Q too."""
+        no solution (the reference at rest: f_n = 0), the pose's block is `terminal` times Q too; and so where the
+        reference is `leaning` on the friction cone there (f_t != 0: an object that resists turning, the edge's end
+        too near for the turn): the unconstrained cost-to-go then asks for forces beyond the cone, and the horizon's
+        own constrained problem does better (the rubber box on circle:0.10 strays by tens of cm with it)."""
         out = self._terminal_fallback.copy()
-        if not self.config.riccati:
+        if not self.config.riccati or leaning:
             return out
         rot = np.array([[math.cos(theta), -math.sin(theta)], [math.sin(theta), math.cos(theta)]])
         a, b = ad[:3, :3].copy(), bd[:3, :2].copy()
@@ -299,7 +302,8 @@ class MPC:
         z_ref, u_ref = self.reference.states(now + h * np.arange(n + 1))
         ad, bd, d, g = self._linearise(z_ref, u_ref[:n])
         values = self._values(ad, bd, g)
-        p_values = self._cost_values(self.terminal_cost(ad[-1], bd[-1], float(z_ref[n - 1, 2])))
+        p_values = self._cost_values(self.terminal_cost(ad[-1], bd[-1], float(z_ref[n - 1, 2]),
+                                                        leaning=abs(float(u_ref[n - 1, 1])) > 1e-12))
         dz0 = self.deviation(z, z_ref[0])
         costs, inputs, best = {}, {}, None
         for family in MODES:
