@@ -6,7 +6,8 @@
 The runs themselves are the benchmarks' (their JSON lines kept in benchmarks/control-runs/):
 
     python benchmarks/track_matrix.py --out benchmarks/control-runs/track_matrix.jsonl
-    python benchmarks/goal_tasks.py --stop-and-look 5 [--rerun-continuous] --out benchmarks/control-runs/goal_tasks.jsonl
+    python benchmarks/goal_tasks.py --stop-and-look 5 --out benchmarks/control-runs/goal_tasks.jsonl
+    python benchmarks/goal_tasks.py --rerun-continuous --out benchmarks/control-runs/goal_tasks.jsonl  # after a change
     python benchmarks/camera_error.py --n 30 --seed 0 --json > benchmarks/control-runs/camera_error.jsonl
     python benchmarks/turning_authority.py --out benchmarks/control-runs/turning_authority.jsonl
 
