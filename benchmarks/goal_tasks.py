@@ -7,7 +7,7 @@ each start is run by the continuous MPC (mocap perception, the camera's measured
 seeds below --stop-and-look, by the belief loop of the campaign (`--method belief --estimator filter`, the limit-surface
 model, the laser and tracker, 4 cm pushes) from the same start. Simulated time: the continuous run's time to the
 goal (its run time when not reached); the stop-and-look loop's MuJoCo time (pushes, approaches, settling) plus
-one second for each laser sweep (five a look), which the world does not step.
+one second for each laser sweep (five a look), which the world does not step (`World.simulated_time`).
 
 Prints per (task, shape, material; and over all materials) the share of trials truly within 0.03 (pose distance of
 4.3.2) and within 0.01 m in position, and the mean simulated time of each loop with their ratio.
@@ -29,11 +29,9 @@ from pushlab.control.references import parse_path
 from pushlab.errors import PushlabError
 from pushlab.experiments.tracking import TrackConfig, _start, run
 from pushlab.world.materials import MATERIALS
-from pushlab.world.world import SCANS_PER_OBSERVATION
 
 TASKS = {"thesis": ("goal:0.20,0,0", ("box:0.10x0.15",)),
          "turn": ("goal:0.10,0.10,90", ("box:0.10x0.15", "tri1", "butter"))}
-SWEEP_S = 1.0  # s of simulated time one laser sweep takes
 
 
 def stop_and_look(config: TrackConfig) -> dict:
@@ -57,14 +55,6 @@ def stop_and_look(config: TrackConfig) -> dict:
     seq = np.random.SeedSequence([config.seed, 4012])
     planner_seq, world_seq, filter_seq = seq.spawn(3)
     world, shape = make_world(cell, start, int(world_seq.generate_state(1)[0]))
-    looks = [0]
-    observe = world.observe
-
-    def counted():
-        looks[0] += 1
-        return observe()
-
-    world.observe = counted
     prior, model = planning_prior_and_model(ParamPrior.for_shape(shape), cell.model, {})
     planner = make_planner(cell, shape, prior, model, np.random.default_rng(planner_seq))
     estimator = make_estimator(cell, shape, prior, model, np.random.default_rng(filter_seq))
@@ -73,7 +63,7 @@ def stop_and_look(config: TrackConfig) -> dict:
     true = world.true_pose()
     return {"reached": bool(pose_distance(true, Pose(*cell.goal), shape.symmetry_order) < 0.03),
             "final_position_error": float(np.hypot(true.x - cell.goal[0], true.y - cell.goal[1])),
-            "sim_s": float(world.sim.time) + looks[0] * SCANS_PER_OBSERVATION * SWEEP_S,
+            "sim_s": world.simulated_time(),
             "pushes": len(record.pushes)}
 
 

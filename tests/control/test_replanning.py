@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from pushlab.control.continuous import _new_path, back_to_edge, on_edge
 from pushlab.control.pusher_slider import PusherSlider
-from pushlab.control.references import make_reference, min_radius
+from pushlab.control.references import goal_length, make_reference, min_radius
 from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon, Pose
 from pushlab.params import ParamPrior
@@ -68,3 +68,12 @@ def test_a_goal_path_is_planned_again_for_a_larger_torque_ratio_and_when_far_off
     near_goal = ref.pose_at(end)
     sideways = Pose(near_goal.x + 0.03, near_goal.y, near_goal.theta)  # beside the goal: a new plan loops round
     assert _new_path(SLIDER, ref, sideways, end) is None
+
+
+@settings(max_examples=20, deadline=None)
+@given(st.floats(-0.05, 0.05), st.floats(-0.05, 0.05), st.floats(-1.0, 1.0))
+def test_a_goal_paths_length_is_known_before_it_is_sampled(x, y, theta):
+    start = Pose(x, y, theta)
+    for slider in (SLIDER, FEET):
+        ref = make_reference("goal:0.10,0.10,90", slider, start, 0.05)
+        assert goal_length("goal:0.10,0.10,90", slider, start) == pytest.approx(ref.length, abs=1e-12)

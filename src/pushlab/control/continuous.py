@@ -27,7 +27,7 @@ import numpy as np
 from pushlab.control.mpc import Step
 from pushlab.control.pusher_slider import PusherSlider
 from pushlab.control.ratio_estimator import RatioEstimator
-from pushlab.control.references import Reference, make_reference, min_radius
+from pushlab.control.references import Reference, goal_length, make_reference, min_radius
 from pushlab.geometry import Pose, angle_difference, pose_distance
 
 GAP_GAIN = 5.0  # 1/s
@@ -144,9 +144,10 @@ def _new_path(slider: PusherSlider, reference: Reference, pose: Pose, at: float)
     off = float(np.hypot(*(reference.pose_at(at).as_array()[:2] - [pose.x, pose.y])))
     if off <= REPLAN_OFF:
         return None
-    new = make_reference(reference.text, slider, pose, reference.speed)
     left = max(reference.length - reference.speed * at, 0.0)
-    return new if new.length <= left + REPLAN_DETOUR else None
+    if goal_length(reference.text, slider, pose) > left + REPLAN_DETOUR:  # measured before it is sampled
+        return None
+    return make_reference(reference.text, slider, pose, reference.speed)
 
 
 def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, controller, period: float,

@@ -161,7 +161,9 @@ def _profile(kind: str, values, slider: PusherSlider, start: tuple[np.ndarray, f
     return _dubins(values, slider, start)
 
 
-def _dubins(values, slider: PusherSlider, start: tuple[np.ndarray, float]):
+def _dubins_ends(values, slider: PusherSlider, start: tuple[np.ndarray, float]):
+    """The Dubins space of a goal path (its radius: module docstring) and its two end states, from the COF's
+    start (position, heading) to the goal (X m, Y m, DEG); with the goal pose, its COF and heading, the radius."""
     from ompl import base as ob
 
     goal = Pose(values[0], values[1], math.radians(values[2]))
@@ -169,10 +171,24 @@ def _dubins(values, slider: PusherSlider, start: tuple[np.ndarray, float]):
     goal_phi = goal.theta + slider.heading_offset
     r = max(min_radius(slider) / GOAL_REACH, GOAL_RADIUS)
     space = ob.DubinsStateSpace(r)
-    a, b, mid = space.allocState(), space.allocState(), space.allocState()
+    a, b = space.allocState(), space.allocState()
     (ax, ay), aphi = start
     a.setX(float(ax)), a.setY(float(ay)), a.setYaw(float(aphi))
     b.setX(float(goal_cof[0])), b.setY(float(goal_cof[1])), b.setYaw(float(goal_phi))
+    return space, a, b, goal, goal_cof, goal_phi, r
+
+
+def goal_length(text: str, slider: PusherSlider, start: Pose) -> float:
+    """The length (m) of the path `make_reference(text, slider, start, ...)` gives for a `goal:X,Y,DEG` text,
+    without sampling it (a Dubins distance)."""
+    _, values = parse_path(text)
+    space, a, b, *_ = _dubins_ends(values, slider, (start.to_world(slider.cof), start.theta + slider.heading_offset))
+    return float(space.distance(a, b))
+
+
+def _dubins(values, slider: PusherSlider, start: tuple[np.ndarray, float]):
+    space, a, b, goal, goal_cof, goal_phi, r = _dubins_ends(values, slider, start)
+    mid = space.allocState()
     length = space.distance(a, b)
     if length > MAX_LENGTH:
         raise PushlabError(f"the path to the goal is {length:.2f} m long; at most {MAX_LENGTH} m")

@@ -37,7 +37,7 @@ def run_continuous(cell: Cell, start: Pose, world_seed: int, sensor_rng: np.rand
     shape = cell.polygon()
     world = _world(cell, shape, start, world_seed)
     sensor = PerfectSensor() if cell.perception == "perfect" else MocapSensor(sensor_rng, camera_noise(shape))
-    record, _, _, _ = track(world, sensor, shape, start, goal_path(cell.goal), SPEED)
+    record, summary, _, _ = track(world, sensor, shape, start, goal_path(cell.goal), SPEED)
     goal, order = Pose(*cell.goal), shape.symmetry_order
     true, perceived = np.asarray(record.true[-1]), np.asarray(record.perceived[-1])
     return ExperimentRecord(
@@ -50,8 +50,7 @@ def run_continuous(cell: Cell, start: Pose, world_seed: int, sensor_rng: np.rand
         symmetry_order=order,
         termination_rule=f"perceived distance < {GOAL_REACHED} after the path's end",
         estimator="torque ratio",
-        sim_time_s=record.goal_time if record.goal_time is not None else record.time[-1] + (
-            record.time[1] - record.time[0]),
+        sim_time_s=summary["time_to_goal_s"] if record.goal_time is not None else summary["duration_s"],
         controller="mpc",
         final_true=true.tolist(),
         final_perceived=perceived.tolist(),

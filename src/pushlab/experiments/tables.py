@@ -16,7 +16,8 @@ import numpy as np
 
 from pushlab.experiments import stats
 from pushlab.experiments import thesis_numbers as tn
-from pushlab.experiments.config import DEFAULT_SHAPE
+from pushlab.experiments.config import DEFAULT_SHAPE, Cell
+from pushlab.experiments.outcomes import final_poses
 
 METHOD_ORDER = ("sampling", "mean")
 COST_ORDER = ("distance", "safety")
@@ -258,8 +259,6 @@ def continuous_table(trials: list[dict]) -> dict | None:
     controller's trials ("mpc"), over the starts both ran (the same cell world and trial index), per material
     and overall: the share truly within 0.03 (pose distance) and within 0.01 m (position) of the goal, the
     mean simulated time (s) and the continuous loop's mean time over the method's. None without mpc trials."""
-    from pushlab.experiments.config import Cell
-
     def start_of(t):
         return Cell.from_dict(t["cell"]).world_code, t["trial_index"]
 
@@ -267,8 +266,9 @@ def continuous_table(trials: list[dict]) -> dict | None:
     if not mpc:
         return None
     rows = []
-    for method in method_order(physics(trials)):
-        mine = {start_of(t): t for t in physics(trials) if t["cell"]["method"] == method and start_of(t) in mpc}
+    phys = [(start_of(t), t) for t in physics(trials)]
+    for method in method_order([t for _, t in phys]):
+        mine = {k: t for k, t in phys if t["cell"]["method"] == method and k in mpc}
         if not mine:
             continue
         for group in ("overall", *MATERIAL_ORDER):
@@ -287,16 +287,12 @@ def continuous_table(trials: list[dict]) -> dict | None:
 
 
 def _reach_row(trials: list[dict]) -> list:
-    from pushlab.experiments.outcomes import final_poses
-
-    n = len(trials)
-    within = sum(stats.success([t], "true")["n_003"] for t in trials)
+    """trials, the share truly within 0.03 of the goal (pose distance) and within 0.01 m (position)."""
     close = sum(float(np.hypot(*(np.asarray(final_poses(t["record"])[1][:2]) - t["record"]["goal"][:2]))) <= 0.01
                 for t in trials)
-    return [n, within / n, close / n]
+    return [len(trials), stats.success(trials, "true")["rate_003"], close / len(trials)]
 
 
 def _mean_time(trials: list[dict]) -> float | None:
     times = [t["record"].get("sim_time_s") for t in trials]
     return None if any(v is None for v in times) else float(np.mean(times))
-
