@@ -39,7 +39,7 @@ def stop_and_look(config: TrackConfig) -> dict:
     simulated time (s, module docstring)."""
     from pushlab.control.stop_and_look import GOAL_TOLERANCE, run_experiment
     from pushlab.experiments.config import Cell
-    from pushlab.experiments.trial import make_estimator, make_planner
+    from pushlab.experiments.trial import filters, make_estimator, make_planner
     from pushlab.experiments.worlds import make_world
     from pushlab.geometry import Pose, pose_distance
     from pushlab.params import ParamPrior
@@ -55,7 +55,7 @@ def stop_and_look(config: TrackConfig) -> dict:
     seq = np.random.SeedSequence([config.seed, 4012])
     planner_seq, world_seq, filter_seq = seq.spawn(3)
     world, shape = make_world(cell, start, int(world_seq.generate_state(1)[0]))
-    prior, model = planning_prior_and_model(ParamPrior.for_shape(shape), cell.model, {})
+    prior, model = planning_prior_and_model(ParamPrior.for_shape(shape), cell.model, {}, learning=filters(cell))
     planner = make_planner(cell, shape, prior, model, np.random.default_rng(planner_seq))
     estimator = make_estimator(cell, shape, prior, model, np.random.default_rng(filter_seq))
     record = run_experiment(world, planner, Pose(*cell.goal), mean_params=prior.mean(), max_pushes=cell.max_pushes,

@@ -202,3 +202,38 @@ def test_headings_are_compared_modulo_the_symmetry():
     assert hexagon[0] == pytest.approx(hexagon[1]) and hexagon[2] < hexagon[0]
     plain = TRACKER_ERROR.log_likelihood(poses, seen)
     assert plain[1] < plain[0]
+
+
+def _torque_learning_run(learning: bool, seed: int = 5):
+    """Off-centre pushes of a box that resists turning (truth: the limit surface with c = 0.9 R, the rubber
+    box's corner feet) watched by a filter on the planning model of `planning_prior_and_model`; the filter's
+    tau after the pushes and its predicted heading's error (rad) at each push, before the scan."""
+    from pushlab.models.limit_surface import LimitSurfaceModel
+    from pushlab.planning.prior import planning_prior_and_model
+
+    truth = PRIOR.mean().with_values(tau=0.9)
+    world = ModelWorld(BOX, Pose(0.0, 0.0, 0.0), truth, np.random.default_rng(seed),
+                       model=LimitSurfaceModel(torque_from="tau"), sigma_xy=0.003, sigma_theta=math.radians(2))
+    prior, model = planning_prior_and_model(PRIOR, "limit-surface", learning=learning)
+    est = ParticleFilter(BOX, prior, model, FilterConfig(particles=500), np.random.default_rng([seed, 2]))
+    est.initialize(world.observe())
+    errors = []
+    for k in range(6):
+        pose = world.true_pose()
+        side = 0.04 if k % 2 == 0 else -0.04  # alternate sides: the box turns, and turns back
+        push = Push(tuple(pose.to_world([-0.05 - 0.015, side])), pose.theta, 0.04)
+        world.execute(push)
+        est.predict(push)
+        errors.append(abs(est.mean_pose().theta - world.true_pose().theta))
+        est.update(world.observe())
+    return est.summary()["params"]["tau"], np.array(errors)
+
+
+def test_a_learning_filter_learns_the_torque_ratio_the_pressure_model_cannot():
+    """With `learning` the filter's model reads tau, so off-centre pushes teach it how hard the box is to turn;
+    with c from uniform pressure tau does nothing and stays at the prior's mean."""
+    tau, errors = _torque_learning_run(learning=True)
+    tau_fixed, errors_fixed = _torque_learning_run(learning=False)
+    assert abs(tau - 0.9) < 0.12, tau
+    assert abs(tau_fixed - PRIOR.mean().tau) < 0.12, tau_fixed
+    assert np.mean(errors[2:]) < 0.5 * np.mean(errors_fixed[2:]), (errors, errors_fixed)

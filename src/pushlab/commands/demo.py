@@ -125,7 +125,8 @@ def run(args) -> int:
                   perception="laser", actuation_noise=True, pusher=args.pusher, video=video, goal_marker=goal,
                   calibration_offset=calibration, shape=shape, obstacles=layout)
     start_view = world.render_top() if can_render else None
-    prior, planning = planning_prior_and_model(ParamPrior.for_shape(world.shape), model, fitted)
+    prior, planning = planning_prior_and_model(ParamPrior.for_shape(world.shape), model, fitted,
+                                               learning=args.estimator == "filter")
     candidate_filter = ArmSafetyFilter(world.config) if args.arm_safe else None
     planner = Planner(world.shape, prior, PlannerConfig(method=args.method, cost="distance", model=model,
                                                     lookahead=args.lookahead),

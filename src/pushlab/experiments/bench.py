@@ -118,13 +118,13 @@ def planning_pushes(n_samples: int = 100, seed: int = 0):
 def filter_ms(model_name: str, particles: int = 1000, repeats: int = 15) -> float:
     """Median time (ms) of one belief-filter update (motion update of every particle through the model,
     then the measurement update) with `particles` particles from the same first-scan belief, after one
-    warm-up."""
+    warm-up; the model as the loop's filter runs it (`planning_prior_and_model(learning=True)`)."""
     from pushlab.estimation import FilterConfig, ParticleFilter
-    from pushlab.models import get_model
+    from pushlab.planning.prior import planning_prior_and_model
     from pushlab.push import Push
 
-    est = ParticleFilter(Polygon.box(*BOX), ParamPrior.table_4_2(BOX[0]), get_model(model_name),
-                         FilterConfig(particles=particles), np.random.default_rng(0))
+    prior, model = planning_prior_and_model(ParamPrior.table_4_2(BOX[0]), model_name, learning=True)
+    est = ParticleFilter(Polygon.box(*BOX), prior, model, FilterConfig(particles=particles), np.random.default_rng(0))
     push = Push((POSE.x - BOX[0] / 2 - 0.015, POSE.y), 0.0, 0.05)
 
     est.initialize(POSE)

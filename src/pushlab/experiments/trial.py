@@ -48,12 +48,15 @@ def make_planner(cell: Cell, shape, prior: ParamPrior, model, rng: np.random.Gen
     return ObstaclePlanner(planner, layout) if layout else planner
 
 
+def filters(cell: Cell) -> bool:
+    """Whether the cell's loop keeps a belief filter: not the thesis's loop, and never the baseline, which plans
+    one long push from the scan."""
+    return cell.estimator != "none" and cell.method != "baseline"
+
+
 def make_estimator(cell: Cell, shape, prior: ParamPrior, model, rng: np.random.Generator) -> ParticleFilter | None:
-    """The cell's belief filter (its motion model the planning model), or None for the thesis's loop.
-    The baseline never filters: it plans one long push from the scan."""
-    if cell.estimator == "none" or cell.method == "baseline":
-        return None
-    return ParticleFilter(shape, prior, model, FilterConfig(), rng)
+    """The cell's belief filter (its motion model the planning model), or None when it `filters` not."""
+    return ParticleFilter(shape, prior, model, FilterConfig(), rng) if filters(cell) else None
 
 
 def run_trial(cell_dict: dict, index: int) -> dict:
@@ -74,7 +77,8 @@ def run_trial(cell_dict: dict, index: int) -> dict:
         record = run_continuous(cell, start, int(world_seq.generate_state(1)[0]), np.random.default_rng(filter_seq))
     else:
         world, shape = make_world(cell, start, int(world_seq.generate_state(1)[0]))
-        prior, model = planning_prior_and_model(ParamPrior.for_shape(shape), cell.model, dict(cell.prior_centre))
+        prior, model = planning_prior_and_model(ParamPrior.for_shape(shape), cell.model, dict(cell.prior_centre),
+                                                learning=filters(cell))
         planner = make_planner(cell, shape, prior, model, np.random.default_rng(planner_seq))
         estimator = make_estimator(cell, shape, prior, model, np.random.default_rng(filter_seq))
         record = run_experiment(world, planner, Pose(*cell.goal), mean_params=prior.mean(),
