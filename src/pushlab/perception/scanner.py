@@ -43,6 +43,19 @@ DEFAULT_PAN_JITTER = math.radians(2.5)
 DEFAULT_LINE_JITTER = math.radians(1.0)
 
 
+def beam_directions(tilts, pans) -> np.ndarray:
+    """Unit world directions (..., 3) of beams at in-fan angle `pans` (rad) in scan lines pitched down by `tilts`
+    (rad) about the y axis (the same shapes): a beam pans by p inside its line's plane."""
+    t, p = np.asarray(tilts, float), np.asarray(pans, float)
+    return np.stack([np.cos(p) * np.cos(t), np.sin(p), -np.cos(p) * np.sin(t)], axis=-1)
+
+
+def beam_angles(directions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The tilts and in-fan angles (rad, (N,) each) of unit `directions` (N, 3): `beam_directions` inverted."""
+    d = np.asarray(directions, float).reshape(-1, 3)
+    return np.arctan2(-d[:, 2], d[:, 0]), np.arcsin(np.clip(d[:, 1], -1.0, 1.0))
+
+
 class LaserScanner:
     """Tilting line scanner; `scan(model, data, rng)` returns hit points (N, 3) in the world frame (m)."""
 
@@ -74,9 +87,7 @@ class LaserScanner:
         pans = np.linspace(-self.fan / 2, self.fan / 2, self.n_beams)
         t = np.repeat(tilts[:, None], self.n_beams, axis=1)
         p = np.broadcast_to(pans[None, :] + np.reshape(np.asarray(pan_offset, float), (-1, 1)), t.shape)
-        # A beam pans by p inside the line's plane, which is pitched down by t about the y axis.
-        d = np.stack([np.cos(p) * np.cos(t), np.sin(p), -np.cos(p) * np.sin(t)], axis=-1)
-        return d.reshape(-1, 3)
+        return beam_directions(t, p).reshape(-1, 3)
 
     def scan(self, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator) -> np.ndarray:
         """One sweep: noisy hit points (N, 3), world frame (m); beams that hit nothing are dropped."""

@@ -20,6 +20,7 @@ from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon, Pose, angle_difference
 from pushlab.obstacles import Layout
 from pushlab.perception.obstacle_beams import drop_obstacle_beams
+from pushlab.perception.scan_registration import registered
 from pushlab.perception.scanner import DEFAULT_RANGE_NOISE, LaserScanner
 from pushlab.perception.tracker import TopFaceTracker
 from pushlab.push import DEFAULT_TIP_RADIUS, DIRECTION_NOISE, START_NOISE, Push, check_calibration_offset
@@ -163,9 +164,11 @@ class World:
         return self._estimate
 
     def _scan(self, model, data) -> np.ndarray:
-        """One laser sweep's points (N, 3; world, m) without the beams that may have hit an obstacle."""
-        points = self.scanner.scan(model, data, self.rng)
-        return drop_obstacle_beams(points, self.scanner.position, self.obstacles, self.scanner.range_noise)
+        """One laser sweep's points (N, 3; world, m): among obstacles pointed by them
+        (`pushlab.perception.scan_registration`), then without the beams that may have hit one."""
+        origin, noise = self.scanner.position, self.scanner.range_noise
+        points = registered(self.scanner.scan(model, data, self.rng), origin, self.obstacles, noise)
+        return drop_obstacle_beams(points, origin, self.obstacles, noise)
 
     def obstacle_contacts(self) -> list[dict]:
         """Every contact event of the object or the pusher with an obstacle so far (`ObstacleContact` dicts)."""
