@@ -1,25 +1,27 @@
-"""Point a laser sweep by the known obstacles: find how far the sweep swung sideways, and report its points
+"""Point a laser sweep by the known obstacles: find how far the sweep's pointing was off, and report its points
 along the directions the beams really took.
 
 The scanner's pan jitter (`pushlab.perception.scanner`: once per sweep, sd 2.5 deg) swings a whole sweep
 within its fan. At the `gap` preset's jambs, 0.9 m from the scanner, one sweep's points move sideways by
 3.9 cm per sd, and the 5 sweeps of one look still by 1.7 cm: most of the tracker's y error (sd 1.6 cm),
 where the gap leaves the box 2 cm a side. The obstacles are known and fixed, so each sweep shows how far it
-swung: for a candidate offset delta every beam's direction is turned by delta within its fan (the scanner's
-own geometry, `pushlab.perception.scanner.beam_directions`), its range is predicted from the obstacles'
-prisms and the table plane, and the sweep's offset is the delta whose predictions the measured ranges fit
-best. Each beam's misfit is Gaussian in the range noise and capped at `CAP` sds, so a beam the object
-stopped short (the prediction leaves the object out) counts the same for every delta. The offsets are searched
-on grids, the tilt first (the table shows it in every beam), then the pan: over +-`SEARCH_SIGMAS` sds in
-`COARSE_STEP` (half that for the tilt), then again about the best on finer grids, the pan's last step a posterior mean (`pointing_offset`).
-The tilt jitter (once per sweep, sd 0.6 deg) is found with it: left out, the table's beams, which a tilt
-lengthens or shortens, pulled the pan off by 2 deg.
-The points are reported along the corrected directions at their measured ranges; the per-line jitter (1 deg,
-independent per line) is left, as it averages out over the object's lines. Without obstacles a sweep is left
-as it is (the table alone says little of the pan, and the empty table's figures stay those of the thesis's
-tracker).
+was off: for candidate offsets every beam's direction is turned by them (tilt about the y axis, pan within
+its fan: the scanner's own geometry, `pushlab.perception.scanner.beam_directions`), its range is predicted
+from the obstacles' prisms and the table plane, and the sweep's offsets are those whose predictions the
+measured ranges fit best. Each beam's misfit is Gaussian in the range noise and capped at `CAP` sds, so a
+beam the object stopped short (the prediction leaves the object out) counts the same for every offset.
 
-Measured beside the presets' obstacles (benchmarks/tracker_wall.py; docs/obstacles.md has the figures).
+The search (`pointing_offset`) runs on grids, the tilt before the pan in each round: over +-`SEARCH_SIGMAS`
+sds in `COARSE_STEP` (half that for the tilt), then about the best on finer grids; the pan's last step is the
+posterior mean over a fine grid. The tilt jitter (once per sweep, sd 0.6 deg) has to be found too: left out,
+the table's beams, which a tilt lengthens or shortens, pulled the pan 2 deg off. The points are reported
+along the corrected directions at their measured ranges. The per-line jitter (1 deg, independent per line)
+is left: it averages out over the object's lines. Without obstacles a sweep is left as it is (the empty
+table's figures stay those of the thesis's tracker).
+
+Over 20 sweeps beside each preset's obstacles (the MuJoCo scanner, its offsets replayed from its seed), the
+pan is found within sd 0.29-0.46 deg of the truth (it was drawn with sd 2.8 deg) and the tilt within
+0.04-0.06 deg, in 80-130 ms a sweep; the tracker's errors beside the obstacles are in docs/obstacles.md.
 """
 
 from __future__ import annotations
@@ -66,10 +68,10 @@ def pointing_offset(points: np.ndarray, origin, layout, range_noise: float, tilt
         z = (ranges[None, beams] - predicted_ranges(o, beam_directions(t, p), layout).reshape(len(t), -1)) / sigma
         return t_off, p_off, np.minimum(z * z, CAP * CAP).sum(axis=1)
 
-    # Coordinate search, the tilt (which every table beam shows) before the pan, on narrowing grids of a third of
-    # the beams; the second round undoes the first's coupling (the tilt found at pan 0 is off by about 0.1 deg
-    # when the sweep panned 6 deg), and a last tilt step follows the pan's. The pan is then the posterior mean over a fine grid of all the beams: beside a
-    # lone cylinder the fit is flat over a degree, and its minimum there is the noise's.
+    # The tilt (which every table beam shows) before the pan, on narrowing grids of a third of the beams. The
+    # second round undoes the first's coupling (a tilt found at pan 0 is 0.1 deg off when the sweep panned
+    # 6 deg), and a last tilt step follows the pan's. The pan is then the posterior mean over a fine grid of
+    # all the beams: beside a lone cylinder the fit is flat over a degree, and its minimum there is noise.
     tilt, pan = 0.0, 0.0
     for reach_t, step_t, reach_p, step_p in ((SEARCH_SIGMAS * tilt_sd, COARSE_STEP / 2, SEARCH_SIGMAS * pan_sd,
                                               COARSE_STEP), (COARSE_STEP, FINE_STEP, 4 * COARSE_STEP, 4 * FINE_STEP)):
