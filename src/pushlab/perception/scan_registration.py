@@ -19,9 +19,11 @@ along the corrected directions at their measured ranges. The per-line jitter (1 
 is left: it averages out over the object's lines. Without obstacles a sweep is left as it is (the empty
 table's figures stay those of the thesis's tracker).
 
-Over 20 sweeps beside each preset's obstacles (the MuJoCo scanner, its offsets replayed from its seed), the
-pan is found within sd 0.29-0.46 deg of the truth (it was drawn with sd 2.8 deg) and the tilt within
-0.04-0.06 deg, in 80-130 ms a sweep; the tracker's errors beside the obstacles are in docs/obstacles.md.
+Over 20 sweeps beside each preset's obstacles (benchmarks/scan_registration.py, its output in
+benchmarks/obstacle-runs/scan-registration.txt: the MuJoCo scanner, each sweep's offsets replayed from its
+seed), the pan is found within sd 0.29-0.46 deg of the truth (drawn with sd 2.77 deg) and the tilt within
+sd 0.04-0.06 deg, in 74-136 ms of CPU a sweep; the tracker's errors beside the obstacles are in
+docs/obstacles.md.
 """
 
 from __future__ import annotations
