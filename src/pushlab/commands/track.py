@@ -28,6 +28,8 @@ def add_arguments(p) -> None:
                    help="camera: rendered overhead camera and tag; mocap: its measured noise without rendering")
     p.add_argument("--controller", default="mpc", choices=CONTROLLERS)
     p.add_argument("--no-estimate", action="store_true", help="keep the prior's torque ratio (no online estimate)")
+    p.add_argument("--no-switch", action="store_true",
+                   help="a goal path keeps its first edge (no switch to another edge when that is much quicker)")
     p.add_argument("--shove", default=None, metavar="T,DX,DY,DEG",
                    help="the world shoves the object at T s by DX, DY m and DEG degrees")
     p.add_argument("--seed", type=int, default=0)
@@ -57,7 +59,7 @@ def run(args) -> int:
         os.environ["PUSHLAB_SHAPES"] = args.shapes_file
     config = TrackConfig(path=args.path, speed=args.speed, shape=args.shape, material=args.material,
                          perception=args.perception, controller=args.controller, seed=args.seed,
-                         estimate=not args.no_estimate, shove=_shove(args.shove))
+                         estimate=not args.no_estimate, shove=_shove(args.shove), switch=not args.no_switch)
     config.check()
     shape = parse_shape(config.shape)
     if config.perception == "camera":

@@ -27,7 +27,9 @@ import numpy as np
 from pushlab.control.mpc import Step
 from pushlab.control.pusher_slider import PusherSlider
 from pushlab.control.ratio_estimator import RatioEstimator
-from pushlab.control.references import Reference, goal_length, make_reference, min_radius
+from pushlab.control.references import MAX_LENGTH, Reference, goal_length, make_reference, min_radius
+from pushlab.control.transfer import Transfer, transfer_path, transfer_time
+from pushlab.errors import PushlabError
 from pushlab.geometry import Pose, angle_difference, pose_distance
 
 GAP_GAIN = 5.0  # 1/s
@@ -43,6 +45,12 @@ REPLAN_DETOUR = 0.05  # m: a goal path's new plan may be this much longer than w
 REPLAN_EVERY = 0.5  # s, the least time between two plans of a goal path
 GOAL_TIME_LIMIT = 30.0  # s, the longest a goal run lasts, its new plans included
 RETARGET = 0.01  # the controller takes a new torque ratio when it differs by more than this fraction
+# s: another edge is pushed only when its plan and the tip's transfer there are this much quicker than the current
+# edge's new plan. The transfer's estimate leaves out the new contact's settling (the estimator's first window and
+# the MPC's start, about a second at every run's start), and near a tie between two edges their Dubins lengths jump
+# as the perceived pose moves by its noise; 2 s (0.1 m of path at 0.05 m/s) is more than both, and a small share of
+# what an edge that must loop round to its goal costs (2 pi times the 8 cm radius: 0.5 m, 10 s), a switch's case.
+SWITCH_GAIN = 2.0
 
 
 class OpenLoop:
@@ -71,7 +79,9 @@ class TrackRecord:
     """The time series of one run (world frame; m, rad, s): time, reference pose, tip position, true and perceived
     pose, perceived contact place s, the mode family applied and the solve time (s) of each step; `contact`
     whether the tip truly touched the object; `ratio` the torque ratio c (m) the controller used; `replans` the
-    times (s) a goal path was planned again."""
+    times (s) a goal path was planned again; `edge_switches` each switch to another edge as [the time the tip
+    left (s), the time it was back at the new edge (s; None while under way), the edge left, the new edge] (mode
+    "transfer" in between)."""
 
     time: list = field(default_factory=list)
     reference: list = field(default_factory=list)
@@ -86,6 +96,7 @@ class TrackRecord:
     shove_time: float | None = None
     goal_time: float | None = None
     replans: list = field(default_factory=list)
+    edge_switches: list = field(default_factory=list)
 
     def arrays(self) -> dict[str, np.ndarray]:
         return {k: np.asarray(getattr(self, k), float) for k in ("time", "reference", "tip", "true", "perceived",
@@ -141,8 +152,7 @@ def _new_path(slider: PusherSlider, reference: Reference, pose: Pose, at: float)
     new plan would loop round: the controller brings it back onto the current one instead)."""
     if float(np.max(np.abs(reference.kappa))) * min_radius(slider) > REPLAN_TIGHTER:
         return make_reference(reference.text, slider, pose, reference.speed)
-    off = float(np.hypot(*(reference.pose_at(at).as_array()[:2] - [pose.x, pose.y])))
-    if off <= REPLAN_OFF:
+    if _off_path(reference, pose, at) <= REPLAN_OFF:
         return None
     left = max(reference.length - reference.speed * at, 0.0)
     if goal_length(reference.text, slider, pose) > left + REPLAN_DETOUR:  # measured before it is sampled
@@ -150,24 +160,73 @@ def _new_path(slider: PusherSlider, reference: Reference, pose: Pose, at: float)
     return make_reference(reference.text, slider, pose, reference.speed)
 
 
+def _off_path(reference: Reference, pose: Pose, at: float) -> float:
+    """How far (m) the object's frame at `pose` is from the reference's at its time `at` (s)."""
+    return float(np.hypot(*(reference.pose_at(at).as_array()[:2] - [pose.x, pose.y])))
+
+
+def _start_tip(slider: PusherSlider, reference: Reference) -> np.ndarray:
+    """Where the tip is put down (world m): `START_GAP` behind the edge at the reference's first contact place."""
+    z_ref, _ = reference.states([0.0])
+    return slider.tip_position(z_ref[0]) - START_GAP * Pose(0, 0, float(z_ref[0, 2])).rotation() @ slider.n
+
+
+def _other_edge(edges, shape, slider: PusherSlider, reference: Reference, pose: Pose, tip,
+                at: float) -> tuple[Transfer, Reference, float] | None:
+    """A switch of a goal path to another edge, or None to stay: when the object at `pose` (world) is more than
+    `REPLAN_OFF` off the current path at its time `at` (s), the transfer (`pushlab.control.transfer`) to the edge
+    of `edges` (`PusherSlider`s of `shape`, the torque ratio c now used carried over) whose new plan from `pose`
+    plus the transfer's time is quickest, when that is `SWITCH_GAIN` s quicker than this edge's new plan; with that
+    plan and the time (s) the transfer and the plan take."""
+    if _off_path(reference, pose, at) <= REPLAN_OFF:
+        return None
+    speed = reference.speed
+    try:
+        stay = goal_length(reference.text, slider, pose) / speed
+    except PushlabError:  # this edge can no longer turn the object both ways
+        stay = np.inf
+    best = None
+    for other in edges:
+        if other.edge == slider.edge:
+            continue
+        other = replace(other, c=slider.c)
+        try:
+            length = goal_length(reference.text, other, pose)
+        except PushlabError:
+            continue
+        if length > MAX_LENGTH or length / speed >= stay - SWITCH_GAIN:  # no transfer makes it quick enough
+            continue
+        plan = make_reference(reference.text, other, pose, speed)
+        way = transfer_path(shape, pose, tip, slider, other, float(plan.s[0]), START_GAP)
+        if way is None:
+            continue
+        cost = length / speed + transfer_time(way)
+        if cost < stay - SWITCH_GAIN and (best is None or cost < best[1]):
+            best = (Transfer(way, other), plan, cost)
+    return best
+
+
 def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, controller, period: float,
                  duration: float | None = None, shove: Shove | None = None,
-                 estimator: RatioEstimator | None = None, replan: bool = False) -> TrackRecord:
+                 estimator: RatioEstimator | None = None, replan: bool = False, edges=()) -> TrackRecord:
     """Run the loop (module docstring) for `duration` s (default the reference's, plus GOAL_EXTRA_S for a goal
     path) from the world's current state; the reference's time 0 is the loop's start. With an `estimator`
     (`RatioEstimator`, for the MPC) every new frame updates the torque ratio c, and the controller and the
     loop's model follow it (`record.ratio`). With `replan` (the MPC's), a goal path is planned again from the
     perceived pose when `_new_path` gives a new plan, at most every `REPLAN_EVERY` s; the run then lasts to the new
-    path's end plus GOAL_EXTRA_S, at most `GOAL_TIME_LIMIT` s (`record.replans` the loop times it did)."""
+    path's end plus GOAL_EXTRA_S, at most `GOAL_TIME_LIMIT` s (`record.replans` the loop times it did). With
+    `edges` too (the `PusherSlider`s of the outline's other edges that face the centre of friction), such a check
+    may instead switch to another edge (`_other_edge`): the tip goes round to it (`pushlab.control.transfer`; no
+    control step, the estimator's c kept), and the new edge's plan from the perceived pose on arrival is pushed with
+    the same controller (`MPC.push_edge`; `record.edge_switches`)."""
     record = TrackRecord()
-    z_ref, _ = reference.states([0.0])
-    start_tip = slider.tip_position(z_ref[0]) - START_GAP * Pose(0, 0, float(z_ref[0, 2])).rotation() @ slider.n
-    world.place_tip(start_tip)
+    world.place_tip(_start_tip(slider, reference))
     t0 = world.time
     total = duration if duration is not None else reference.duration + (GOAL_EXTRA_S if reference.goal else 0.0)
     history: list = []
     shoved = False
     path_start = 0.0  # loop time (s) of the current reference's time 0
+    transfer: Transfer | None = None  # the tip's way round to another edge, while under way
     k = 0
     while k * period < total - 1e-9:
         now = k * period
@@ -188,22 +247,42 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
         record.ratio.append(slider.c)
         pose = (reference.pose_at(0.0) if seen is None
                 else _predict_forward(slider, seen.pose, history, seen.stamp - t0))
-        if (replan and reference.goal is not None and seen is not None
-                and now - max(path_start, record.replans[-1] if record.replans else 0.0) >= REPLAN_EVERY
-                and (new := _new_path(slider, reference, pose, now - path_start)) is not None):
-            reference = new
-            controller.follow(reference)
-            path_start = now
-            record.replans.append(now)
+        if (replan and reference.goal is not None and seen is not None and transfer is None
+                and now - max(path_start, record.replans[-1] if record.replans else 0.0) >= REPLAN_EVERY):
+            switch = _other_edge(edges, world.shape, slider, reference, pose, tip, now - path_start) if edges else None
+            if switch is not None:
+                transfer, reference, took = switch
+                record.edge_switches.append([now, None, slider.edge, transfer.slider.edge])
+                slider = transfer.slider
+                if estimator is not None:
+                    estimator.switch_edge(slider)
+                history.clear()  # the inputs sent were the last edge's
+                path_start = now
+                if duration is None:
+                    total = min(max(total, now + took + GOAL_EXTRA_S), GOAL_TIME_LIMIT)
+            elif (new := _new_path(slider, reference, pose, now - path_start)) is not None:
+                reference = new
+                controller.follow(reference)
+                path_start = now
+                record.replans.append(now)
+                if duration is None:
+                    total = min(max(total, now + reference.duration + GOAL_EXTRA_S), GOAL_TIME_LIMIT)
+        if transfer is not None and (velocity := transfer.velocity(tip, period)) is None:  # at the new edge
+            reference = make_reference(reference.text, slider, pose, reference.speed)
+            controller.push_edge(slider, reference)
+            path_start, transfer = now, None
+            record.edge_switches[-1][1] = now
             if duration is None:
                 total = min(max(total, now + reference.duration + GOAL_EXTRA_S), GOAL_TIME_LIMIT)
-        at = now - path_start
+        at = 0.0 if transfer is not None else now - path_start
         s, gap = slider.place_of(pose, tip)
-        z = np.array([pose.x, pose.y, pose.theta, s])
-        step = controller.step(at, z)
-        velocity = step.tip_velocity + (GAP_GAIN * max(gap, 0.0)) * (pose.rotation() @ slider.n)
-        if not on_edge(slider, s):
-            velocity = back_to_edge(slider, pose, s, gap)
+        if transfer is not None:  # the tip goes round: the object is left alone, its plan waits at its start
+            step = Step(np.zeros(3), velocity, "transfer", {}, 0.0)
+        else:
+            step = controller.step(at, np.array([pose.x, pose.y, pose.theta, s]))
+            velocity = step.tip_velocity + (GAP_GAIN * max(gap, 0.0)) * (pose.rotation() @ slider.n)
+            if not on_edge(slider, s):
+                velocity = back_to_edge(slider, pose, s, gap)
         truth = world.true_pose()
         touching = float(world.shape.signed_distance(truth.to_object(tip)[None])[0]) - slider.tip_radius
         record.time.append(now), record.reference.append(reference.pose_at(at).as_array().tolist())
@@ -211,7 +290,7 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
         record.perceived.append(pose.as_array().tolist()), record.place.append(s)
         record.mode.append(step.mode), record.solve_s.append(step.solve_s)
         record.contact.append(bool(touching <= CONTACT_TOL))
-        if (reference.goal is not None and at >= reference.duration
+        if (reference.goal is not None and transfer is None and at >= reference.duration
                 and float(pose_distance(pose, reference.goal, world.shape.symmetry_order)) < GOAL_REACHED):
             record.goal_time = now
             break
@@ -224,8 +303,8 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
 def summary(record: TrackRecord, reference: Reference, symmetry_order: int = 1, skip: float = 1.0) -> dict:
     """The run's figures against the true pose after the first `skip` s: position error to the reference at the same
     time (mean, max; mm), heading error (mean, deg), the longest stretch without contact (s), the solve time
-    (median, p99; ms) and, for a goal path, whether the final true pose is within 0.03 of the goal, its distance
-    (m) and the time to the goal (s, None when not reached)."""
+    (median, p99; ms), the number of switches to another edge and, for a goal path, whether the final true pose is
+    within 0.03 of the goal, its distance (m) and the time to the goal (s, None when not reached)."""
     a = record.arrays()
     t = a["time"]
     keep = t >= skip
@@ -244,7 +323,7 @@ def summary(record: TrackRecord, reference: Reference, symmetry_order: int = 1, 
            "contact_lost_max_s": longest,
            "solve_ms_median": float(np.median(solve)) if len(solve) else None,
            "solve_ms_p99": float(np.percentile(solve, 99)) if len(solve) else None,
-           "duration_s": float(t[-1] + period) if len(t) else 0.0}
+           "duration_s": float(t[-1] + period) if len(t) else 0.0, "edge_switches": len(record.edge_switches)}
     if reference.goal is not None:
         final = float(pose_distance(np.asarray(record.true[-1]), reference.goal, symmetry_order))
         out.update(reached=final < 0.03, final_true_distance=final,

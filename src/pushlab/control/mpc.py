@@ -120,9 +120,7 @@ class MPC:
         self.config = config or MPCConfig()
         n = self.config.horizon
         self._nz, self._nu = STATE_SIZE * n, INPUT_SIZE * n
-        lo, hi = slider.s_range
-        margin = self.config.edge_margin * (hi - lo)
-        self._s_bounds = (lo + margin, hi - margin)
+        self._s_bounds = self._contact_bounds(slider)
         self._pattern()
         # The solver works on scaled deviations (mm, 10 mrad, cm/s of order one): better conditioned, fewer iterations.
         self._scale = np.concatenate([np.tile(STATE_SCALE, n), np.tile(INPUT_SCALE, n)])
@@ -142,6 +140,18 @@ class MPC:
         the last solutions are dropped (they deviate from another path)."""
         self.reference = reference
         self._last.clear()
+
+    def push_edge(self, slider: PusherSlider, reference: Reference) -> None:
+        """Push another edge (`slider`) along `reference` (planned for it, its time 0 the caller's) from now on: the
+        contact's bounds are that edge's and the last solutions are dropped (the problems' pattern is the same)."""
+        self.slider, self._s_bounds = slider, self._contact_bounds(slider)
+        self.follow(reference)
+
+    def _contact_bounds(self, slider: PusherSlider) -> tuple[float, float]:
+        """The places s (m) the contact is kept within: the edge less `edge_margin` of its length at each end."""
+        lo, hi = slider.s_range
+        margin = self.config.edge_margin * (hi - lo)
+        return lo + margin, hi - margin
 
     def _cost_pattern(self) -> None:
         """The cost matrix's fixed upper-triangular pattern: diagonal but for the terminal state's full block."""

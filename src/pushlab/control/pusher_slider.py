@@ -88,6 +88,18 @@ class PusherSlider:
         c = float(torque_ratio(shape.vertices, cof[None])[0])
         return cls(n, t, foot, cof, d, c, float(params.mu_p), (ends[0], ends[1]), float(tip_radius), edge)
 
+    @classmethod
+    def facing_edges(cls, shape: Polygon, params: PhysicalParams,
+                     tip_radius: float = DEFAULT_TIP_RADIUS) -> list[PusherSlider]:
+        """The models of every edge of `shape` that faces the centre of friction (`for_edge`'s), in edge order."""
+        out = []
+        for edge in range(len(shape)):
+            try:
+                out.append(cls.for_edge(shape, edge, params, tip_radius))
+            except PushlabError:
+                continue
+        return out
+
     @property
     def heading_offset(self) -> float:
         """The angle (rad) of n in the object frame: the path's heading is theta plus it when pushing along n."""

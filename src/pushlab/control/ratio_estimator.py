@@ -45,6 +45,12 @@ class RatioEstimator:
         self._frames: deque[tuple[float, Pose, float]] = deque()
         self.updates = 0
 
+    def switch_edge(self, slider: PusherSlider) -> None:
+        """Observe the pushing of another edge (`slider`) from now on, the estimate kept: c is the object's (its
+        support about the centre of friction), not the edge's; the frames of the last edge are dropped."""
+        self.slider = slider
+        self._frames.clear()
+
     @property
     def c(self) -> float:
         return 1.0 / math.sqrt(self.k)

@@ -6,8 +6,9 @@ campaign's ModelWorld truth (`pushlab.experiments.worlds.world_truth`). The cont
 mean (`ParamPrior.for_shape`): the centre of friction at the area centroid, mu_p 0.6, c from uniform pressure;
 the MPC runs with the online torque-ratio estimator (`pushlab.control.ratio_estimator`) unless `estimate` is
 off. The start pose is the origin, or for a goal path the thesis's start distribution (4.1.1) from the seed.
-The edge pushed is the one whose reference is shortest among the edges facing the centre of friction that can
-follow the path (for line, circle and eight: the edge whose inward normal is the object's +x when there is one).
+The edge pushed first is the one whose reference is shortest among the edges facing the centre of friction that can
+follow the path (for line, circle and eight: the edge whose inward normal is the object's +x when there is one); the
+MPC's goal path may later switch to another of those edges (`switch`, `pushlab.control.continuous`).
 
 Perception: `perfect` (the truth, no latency), `mocap` (the truth plus the camera's measured noise, 30 Hz, one
 frame late), `camera` (the overhead camera rendered and its tag detected, 30 Hz, one frame late) or `laser`
@@ -37,7 +38,8 @@ CONTROLLERS = ("mpc", "open-loop")
 @dataclass(frozen=True)
 class TrackConfig:
     """A run: path text, speed (m/s), shape text, material, perception, controller, seed, world ("mujoco" or
-    "model"), estimate (the torque-ratio estimator on), shove (time s, dx m, dy m, dtheta rad) or None."""
+    "model"), estimate (the torque-ratio estimator on), shove (time s, dx m, dy m, dtheta rad) or None, switch (the
+    MPC's goal path may switch to another edge)."""
 
     path: str
     speed: float = 0.05
@@ -49,6 +51,7 @@ class TrackConfig:
     world: str = "mujoco"
     estimate: bool = True
     shove: tuple[float, float, float, float] | None = None
+    switch: bool = True
 
     def check(self) -> None:
         """Refuse (PushlabError, naming the value) a bad configuration before any work: a path no edge of the
@@ -77,9 +80,8 @@ def choose_edge(shape: Polygon, mean: PhysicalParams, path: str, start: Pose,
     """The pushed edge and its reference (module docstring)."""
     kind, values = parse_path(path)
     options = []
-    for edge in range(len(shape)):
+    for slider in PusherSlider.facing_edges(shape, mean):
         try:
-            slider = PusherSlider.for_edge(shape, edge, mean)
             ref = make_reference(path, slider, start, speed)
         except PushlabError:
             continue
@@ -144,23 +146,28 @@ def run(config: TrackConfig, mpc_config: MPCConfig | None = None) -> tuple[Track
     world, sensor = _world_and_sensor(config, shape, start, rng)
     shove = None if config.shove is None else Shove(*config.shove)
     record, out, reference, slider = track(world, sensor, shape, start, config.path, config.speed, config.controller,
-                                           config.estimate, shove, mpc_config)
+                                           config.estimate, shove, mpc_config, config.switch)
     out.update(config=asdict(config), edge=slider.edge, shove_recovery_s=shove_recovery(record, shove))
     return record, out, reference
 
 
 def track(world, sensor, shape: Polygon, start: Pose, path: str, speed: float, controller: str = "mpc",
-          estimate: bool = True, shove: Shove | None = None, mpc_config: MPCConfig | None = None):
+          estimate: bool = True, shove: Shove | None = None, mpc_config: MPCConfig | None = None,
+          switch: bool = True):
     """Push `shape` (at `start`, world frame) along `path` at `speed` m/s in `world` seen by `sensor`, knowing only
-    the prior's mean (module docstring); returns the record, its summary, the reference and the edge's slider."""
-    slider, reference = choose_edge(shape, ParamPrior.for_shape(shape).mean(), path, start, speed)
+    the prior's mean (module docstring); with `switch` the MPC's goal path may switch to another edge facing the
+    centre of friction (`pushlab.control.continuous.run_tracking`). Returns the record, its summary, the reference
+    and the first edge's slider."""
+    mean = ParamPrior.for_shape(shape).mean()
+    slider, reference = choose_edge(shape, mean, path, start, speed)
     mpc_config = mpc_config or MPCConfig()
     if controller == "mpc":
         control, estimator = MPC(slider, reference, mpc_config), (RatioEstimator(slider) if estimate else None)
     else:
         control, estimator = OpenLoop(slider, reference), None
     record = run_tracking(world, sensor, slider, reference, control, mpc_config.period, shove=shove,
-                          estimator=estimator, replan=controller == "mpc")
+                          estimator=estimator, replan=controller == "mpc",
+                          edges=PusherSlider.facing_edges(shape, mean) if switch else ())
     return record, summary(record, reference, shape.symmetry_order), reference, slider
 
 
