@@ -15,7 +15,12 @@ A goal path ends when the reference has ended and the perceived pose is within `
 of 4.3.2) of the goal, or `GOAL_EXTRA_S` after the reference's end. The MPC's goal path is planned again from
 the perceived pose (the same goal, the same edge) when the estimated torque ratio makes it turn tighter than the
 edge can follow (an object that resists turning needs a wider path), or when the object is off it by more than
-`REPLAN_OFF` and the new plan is not a long detour (`_new_path`).
+`REPLAN_OFF` and the new plan is not a long detour (`_new_path`). When the object is that far off and another edge
+facing the centre of friction would be `SWITCH_GAIN` s quicker, its transfer included (`_other_edge`: an object
+shoved past its goal, which the pushed edge could only reach by looping round), the loop switches edge instead: the
+tip leaves along -n, goes round the object clear of it and stops `START_GAP` behind the new edge at its plan's first
+contact place (`pushlab.control.transfer`; no control step meanwhile), and the MPC pushes the new edge along a plan
+from the pose perceived on arrival, the estimator's torque ratio kept.
 """
 
 from __future__ import annotations

@@ -12,9 +12,9 @@ import numpy as np  # noqa: E402
 from pushlab.control.continuous import TrackRecord  # noqa: E402
 from pushlab.geometry import Polygon, Pose, angle_difference  # noqa: E402
 
-MODE_ROWS = {"stick": 0, "slide_left": 1, "slide_right": 2, "open-loop": 0, None: 3}
+MODE_ROWS = {"stick": 0, "slide_left": 1, "slide_right": 2, "open-loop": 0, None: 3, "transfer": 5}
 MODE_COLOURS = {"stick": "tab:green", "slide_left": "tab:blue", "slide_right": "tab:orange", "open-loop": "tab:gray",
-                None: "tab:red"}
+                None: "tab:red", "transfer": "tab:purple"}
 
 
 def plot_track(record: TrackRecord, shape: Polygon, path, title: str, others: dict[str, TrackRecord] | None = None):
@@ -63,8 +63,8 @@ def plot_track(record: TrackRecord, shape: Polygon, path, title: str, others: di
     lost = ~np.asarray(record.contact, bool)
     if lost.any():
         modes.plot(t[lost], np.full(lost.sum(), 4), "|", color="k", ms=8)
-    modes.set_yticks(range(5), ["stick", "slide left", "slide right", "none solved", "no contact"])
-    modes.set_ylim(-0.5, 4.5)
+    modes.set_yticks(range(6), ["stick", "slide left", "slide right", "none solved", "no contact", "to another edge"])
+    modes.set_ylim(-0.5, 5.5)
     modes.set_title("mode applied")
 
     solve = fig.add_subplot(grid[2, 1], sharex=err)
