@@ -46,10 +46,13 @@ def test_the_tip_goes_round_clear_of_the_inflated_outline_and_never_touches(name
     lo, hi = old.s_range
     tip = pose.to_world(old.tip_local(lo + start * (hi - lo)))
     place = new.s_range[0] + end * (new.s_range[1] - new.s_range[0])
-    way = transfer_path(shape, pose, tip, old, new, place, START_GAP)
+    approach = pose.to_world(new.tip_local(place) - START_GAP * new.n)
+    way = transfer_path(shape, pose, tip, old, new, approach)
     assert way is not None  # a convex outline always has a way round
     np.testing.assert_allclose(way[0], tip)
-    np.testing.assert_allclose(way[-1], pose.to_world(new.tip_local(place) - START_GAP * new.n), atol=1e-12)
+    np.testing.assert_allclose(way[-1], approach, atol=1e-12)
+    arrive = pose.rotation().T @ (way[-1] - way[-2])  # the last leg goes in along the new edge's n
+    assert arrive @ new.n > 0 and abs(arrive @ new.t) < 1e-9
     leave = pose.rotation().T @ (way[1] - way[0])  # the first leg leaves along the edge's -n
     assert leave @ old.n < 0 and abs(leave @ old.t) < 1e-9
     outline = shapely.Polygon(pose.to_world(shape.vertices))

@@ -25,6 +25,7 @@ from the pose perceived on arrival, the estimator's torque ratio kept.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -176,7 +177,7 @@ def _start_tip(slider: PusherSlider, reference: Reference) -> np.ndarray:
     return slider.tip_position(z_ref[0]) - START_GAP * Pose(0, 0, float(z_ref[0, 2])).rotation() @ slider.n
 
 
-def _other_edge(edges, shape, slider: PusherSlider, reference: Reference, pose: Pose, tip,
+def _other_edge(edges: Sequence[PusherSlider], shape, slider: PusherSlider, reference: Reference, pose: Pose, tip,
                 at: float) -> tuple[Transfer, Reference, float] | None:
     """A switch of a goal path to another edge, or None to stay: when the object at `pose` (world) is more than
     `REPLAN_OFF` off the current path at its time `at` (s), the transfer (`pushlab.control.transfer`) to the edge
@@ -202,7 +203,7 @@ def _other_edge(edges, shape, slider: PusherSlider, reference: Reference, pose: 
         if length > MAX_LENGTH or length / speed >= stay - SWITCH_GAIN:  # no transfer makes it quick enough
             continue
         plan = make_reference(reference.text, other, pose, speed)
-        way = transfer_path(shape, pose, tip, slider, other, float(plan.s[0]), START_GAP)
+        way = transfer_path(shape, pose, tip, slider, other, _start_tip(other, plan))
         if way is None:
             continue
         cost = length / speed + transfer_time(way)
@@ -213,7 +214,8 @@ def _other_edge(edges, shape, slider: PusherSlider, reference: Reference, pose: 
 
 def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, controller, period: float,
                  duration: float | None = None, shove: Shove | None = None,
-                 estimator: RatioEstimator | None = None, replan: bool = False, edges=()) -> TrackRecord:
+                 estimator: RatioEstimator | None = None, replan: bool = False,
+                 edges: Sequence[PusherSlider] = ()) -> TrackRecord:
     """Run the loop (module docstring) for `duration` s (default the reference's, plus GOAL_EXTRA_S for a goal
     path) from the world's current state; the reference's time 0 is the loop's start. With an `estimator`
     (`RatioEstimator`, for the MPC) every new frame updates the torque ratio c, and the controller and the

@@ -4,10 +4,11 @@ The path is planned in the object frame from the perceived pose (nothing touches
 so it stands still) as waypoints: the tip leaves the pushed edge along its -n to `CLEARANCE` + `SLACK` off the
 edge's line (its place on the edge kept, within the edge), travels round the object's convex hull inflated by the
 tip's radius plus `CLEARANCE` + `SLACK` (a mitred offset: its straight sides that far from the hull's, its corners
-further) to the same distance before the new edge's start contact, and goes in along the new edge's n to the start
-place, `gap` behind the edge. Of the two ways round the shorter is taken whose every travelling leg keeps the
-tip's centre at least the tip's radius plus `CLEARANCE` from the outline (the leaving and arriving legs: at least
-the radius less `PRESSED_IN`, they start and end at an edge); with neither, there is no transfer.
+further) to the same distance before the new edge's approach point, and goes in along the new edge's n to that
+point (the caller's: the loop's is `START_GAP` behind the edge at its plan's first contact). Of the two ways round
+the shorter is taken whose every travelling leg keeps the tip's centre at least the tip's radius plus `CLEARANCE`
+from the outline (the leaving and arriving legs: at least the radius less `PRESSED_IN`, they start and end at an
+edge); with neither, there is no transfer.
 
 The tip follows the waypoints as velocity commands at the control period, at the world's limits
 (`pushlab.world.stream`'s `V_MAX`, `A_MAX`): towards the next waypoint at the speed from which it can stop there
@@ -45,17 +46,16 @@ def _ring_way(ring: shapely.LinearRing, a: float, b: float) -> list[np.ndarray]:
     return [coords[i] for i in order if 0.0 < ahead[i] < (b - a) % total]
 
 
-def transfer_path(shape: Polygon, pose: Pose, tip_world, old: PusherSlider, new: PusherSlider, place: float,
-                  gap: float) -> np.ndarray | None:
+def transfer_path(shape: Polygon, pose: Pose, tip_world, old: PusherSlider, new: PusherSlider,
+                  approach_world) -> np.ndarray | None:
     """Waypoints (K, 2; world m) that take the tip at `tip_world` from `old`'s edge of `shape` (at `pose`) round
-    the object to `gap` m behind `new`'s edge at contact place `place` (m), or None when neither way round keeps
-    clear (module docstring)."""
+    the object to `approach_world` (world m, behind `new`'s edge), or None when neither way round keeps clear
+    (module docstring)."""
     off = old.tip_radius + CLEARANCE + SLACK
-    tip = pose.to_object(np.asarray(tip_world, float))
+    tip, approach = pose.to_object(np.asarray(tip_world, float)), pose.to_object(np.asarray(approach_world, float))
     lo, hi = old.s_range
     leave = old.contact_point(min(max(float((tip - old.foot) @ old.t), lo), hi)) - off * old.n
-    arrive = new.contact_point(place) - off * new.n
-    approach = new.tip_local(place) - gap * new.n
+    arrive = new.contact_point(float((approach - new.foot) @ new.t)) - off * new.n
     ring = shapely.LinearRing(shape.hull.shapely.buffer(off, join_style="mitre").exterior.coords)
     a, b = ring.project(shapely.Point(leave)), ring.project(shapely.Point(arrive))
     on_a, on_b = (np.asarray(ring.interpolate(x).coords)[0] for x in (a, b))
