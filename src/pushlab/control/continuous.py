@@ -15,9 +15,10 @@ A goal path ends when the reference has ended and the perceived pose is within `
 of 4.3.2) of the goal, or `GOAL_EXTRA_S` after the reference's end. The MPC's goal path is planned again from
 the perceived pose (the same goal, the same edge) when the estimated torque ratio makes it turn tighter than the
 edge can follow (an object that resists turning needs a wider path), or when the object is off it by more than
-`REPLAN_OFF` and the new plan is not a long detour (`_new_path`). When the object is that far off and another edge
-facing the centre of friction would be `SWITCH_GAIN` s quicker, its transfer included (`_other_edge`: an object
-shoved past its goal, which the pushed edge could only reach by looping round), the loop switches edge instead: the
+`REPLAN_OFF` and the new plan is not a long detour (`_new_path`). When the object is that far off, the new plan is
+such a detour (an object shoved past its goal: the pushed edge could only reach it by looping round) and another
+edge facing the centre of friction would be `SWITCH_GAIN` s quicker, its transfer included (`_other_edge`), the
+loop switches edge instead of keeping the current path: the
 tip leaves along -n, goes round the object clear of it and stops `START_GAP` behind the new edge at its plan's first
 contact place (`pushlab.control.transfer`; no control step meanwhile), and the MPC pushes the new edge along a plan
 from the pose perceived on arrival, the estimator's torque ratio kept.
@@ -56,6 +57,10 @@ RETARGET = 0.01  # the controller takes a new torque ratio when it differs by mo
 # the MPC's start, about a second at every run's start), and near a tie between two edges their Dubins lengths jump
 # as the perceived pose moves by its noise; 2 s (0.1 m of path at 0.05 m/s) is more than both, and a small share of
 # what an edge that must loop round to its goal costs (2 pi times the 8 cm radius: 0.5 m, 10 s), a switch's case.
+# A switch is only asked for where the pushed edge's new plan is such a detour (`_new_path` keeps the current path):
+# switching whenever quicker, the rubber tri1's turn task (seeds 0-4) switched in 4 runs at 1.3 s, the torque ratio
+# learnt (the first edge's new plan 22 s, the long edge's 12 s); 2 reached the goal 9-11 s sooner, 2 ran to
+# GOAL_TIME_LIMIT 1.5-2.2 cm short (on the first edge all 5 within 2 mm in 24-28 s).
 SWITCH_GAIN = 2.0
 
 
@@ -179,8 +184,9 @@ def _start_tip(slider: PusherSlider, reference: Reference) -> np.ndarray:
 
 def _other_edge(edges: Sequence[PusherSlider], shape, slider: PusherSlider, reference: Reference, pose: Pose, tip,
                 at: float) -> tuple[Transfer, Reference, float] | None:
-    """A switch of a goal path to another edge, or None to stay: when the object at `pose` (world) is more than
-    `REPLAN_OFF` off the current path at its time `at` (s), the transfer (`pushlab.control.transfer`) to the edge
+    """A switch of a goal path to another edge, or None to stay (asked when `_new_path` keeps the current path):
+    when the object at `pose` (world) is more than `REPLAN_OFF` off the current path at its time `at` (s), the
+    transfer (`pushlab.control.transfer`) to the edge
     of `edges` (`PusherSlider`s of `shape`, the torque ratio c now used carried over) whose new plan from `pose`
     plus the transfer's time is quickest, when that is `SWITCH_GAIN` s quicker than this edge's new plan; with that
     plan and the time (s) the transfer and the plan take."""
@@ -222,10 +228,10 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
     loop's model follow it (`record.ratio`). With `replan` (the MPC's), a goal path is planned again from the
     perceived pose when `_new_path` gives a new plan, at most every `REPLAN_EVERY` s; the run then lasts to the new
     path's end plus GOAL_EXTRA_S, at most `GOAL_TIME_LIMIT` s (`record.replans` the loop times it did). With
-    `edges` too (the `PusherSlider`s of the outline's other edges that face the centre of friction), such a check
-    may instead switch to another edge (`_other_edge`): the tip goes round to it (`pushlab.control.transfer`; no
-    control step, the estimator's c kept), and the new edge's plan from the perceived pose on arrival is pushed with
-    the same controller (`MPC.push_edge`; `record.edge_switches`)."""
+    `edges` too (the `PusherSlider`s of the outline's other edges that face the centre of friction), a check that
+    keeps the current path may instead switch to another edge (`_other_edge`): the tip goes round to it
+    (`pushlab.control.transfer`; no control step, the estimator's c kept), and the new edge's plan from the perceived
+    pose on arrival is pushed with the same controller (`MPC.push_edge`; `record.edge_switches`)."""
     record = TrackRecord()
     world.place_tip(_start_tip(slider, reference))
     t0 = world.time
@@ -256,7 +262,9 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
                 else _predict_forward(slider, seen.pose, history, seen.stamp - t0))
         if (replan and reference.goal is not None and seen is not None and transfer is None
                 and now - max(path_start, record.replans[-1] if record.replans else 0.0) >= REPLAN_EVERY):
-            switch = _other_edge(edges, world.shape, slider, reference, pose, tip, now - path_start) if edges else None
+            new = _new_path(slider, reference, pose, now - path_start)
+            switch = (_other_edge(edges, world.shape, slider, reference, pose, tip, now - path_start)
+                      if edges and new is None else None)
             if switch is not None:
                 transfer, reference, took = switch
                 record.edge_switches.append([now, None, slider.edge, transfer.slider.edge])
@@ -267,7 +275,7 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
                 path_start = now
                 if duration is None:
                     total = min(max(total, now + took + GOAL_EXTRA_S), GOAL_TIME_LIMIT)
-            elif (new := _new_path(slider, reference, pose, now - path_start)) is not None:
+            elif new is not None:
                 reference = new
                 controller.follow(reference)
                 path_start = now
