@@ -59,8 +59,8 @@ RETARGET = 0.01  # the controller takes a new torque ratio when it differs by mo
 # what an edge that must loop round to its goal costs (2 pi times the 8 cm radius: 0.5 m, 10 s), a switch's case.
 # A switch is only asked for where the pushed edge's new plan is such a detour (`_new_path` keeps the current path):
 # switching whenever quicker, the rubber tri1's turn task (seeds 0-4) switched in 4 runs at 1.3 s, the torque ratio
-# learnt (the first edge's new plan 22 s, the long edge's 12 s); 2 reached the goal 9-11 s sooner, 2 ran to
-# GOAL_TIME_LIMIT 1.5-2.2 cm short (on the first edge all 5 within 2 mm in 24-28 s).
+# learnt (seed 0: the first edge's new plan 22 s, the long edge's 12 s); 2 reached the goal 8.6 and 10.8 s sooner, 2
+# ran to GOAL_TIME_LIMIT 1.5 and 2.2 cm short (on the first edge all 5 within 2 mm in 24-28 s).
 SWITCH_GAIN = 2.0
 
 
