@@ -37,7 +37,7 @@ from pushlab.control.ratio_estimator import RatioEstimator
 from pushlab.control.references import MAX_LENGTH, Reference, goal_length, make_reference, min_radius
 from pushlab.control.transfer import Transfer, transfer_path, transfer_time
 from pushlab.errors import PushlabError
-from pushlab.geometry import Pose, angle_difference, pose_distance
+from pushlab.geometry import Polygon, Pose, angle_difference, pose_distance
 
 GAP_GAIN = 5.0  # 1/s
 START_GAP = 0.002  # m between the tip's surface and the perceived edge at the start
@@ -182,8 +182,8 @@ def _start_tip(slider: PusherSlider, reference: Reference) -> np.ndarray:
     return slider.tip_position(z_ref[0]) - START_GAP * Pose(0, 0, float(z_ref[0, 2])).rotation() @ slider.n
 
 
-def _other_edge(edges: Sequence[PusherSlider], shape, slider: PusherSlider, reference: Reference, pose: Pose, tip,
-                at: float) -> tuple[Transfer, Reference, float] | None:
+def _other_edge(edges: Sequence[PusherSlider], shape: Polygon, slider: PusherSlider, reference: Reference, pose: Pose,
+                tip, at: float) -> tuple[Transfer, Reference, float] | None:
     """A switch of a goal path to another edge, or None to stay (asked when `_new_path` keeps the current path):
     when the object at `pose` (world) is more than `REPLAN_OFF` off the current path at its time `at` (s), the
     transfer (`pushlab.control.transfer`) to the edge
