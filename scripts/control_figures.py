@@ -10,6 +10,7 @@ The runs themselves are the benchmarks' (their JSON lines kept in benchmarks/con
     python benchmarks/goal_tasks.py --rerun-continuous --out benchmarks/control-runs/goal_tasks.jsonl  # after a change
     python benchmarks/camera_error.py --n 30 --seed 0 --json > benchmarks/control-runs/camera_error.jsonl
     python benchmarks/turning_authority.py --out benchmarks/control-runs/turning_authority.jsonl
+    python benchmarks/edge_switching.py --out benchmarks/control-runs/edge_switching.jsonl
 
 `render` writes only what those files hold (a missing file leaves its table out and says so), so a number on
 the page is one a stored run printed; tests/test_docs.py checks the committed page is the rendering.
@@ -88,6 +89,12 @@ def figures() -> str:
                   "over those starts. Simulated seconds.", "", _benchmark("goal_tasks").table(rows)]
     else:
         parts.append("\n(no stored goal tasks)")
+    switching = RUNS / "edge_switching.jsonl"
+    if switching.exists():
+        parts += ["", "### Edge switching after a shove",
+                  "`benchmarks/control-runs/edge_switching.jsonl`: the box pushed to (0.10 m, 0, 0), shoved 10 cm on "
+                  "at 1.5 s, mocap, with and without switching; final true pose, simulated seconds.", "",
+                  _benchmark("edge_switching").table(_lines(switching))]
     authority = RUNS / "turning_authority.jsonl"
     if authority.exists():
         parts += ["", "### How tightly each box can be turned",
