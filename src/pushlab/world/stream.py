@@ -11,7 +11,8 @@ offer the same interface to the continuous loop (`pushlab.control.continuous`):
   frame's origin, as a disturbance; if the tip would then be inside the object, the object is moved on along
   the tip-to-contact normal until the tip only touches it.
 
-`ContinuousWorld` wraps a `pushlab.world.World` built with a `StreamTip`; `ContinuousModelWorld`'s truth is the
+`ContinuousWorld` wraps a `pushlab.world.World` built with a `StreamTip` (or the Panda following the same
+stream, `pushlab.world.arm.stream_arm.StreamPanda`); `ContinuousModelWorld`'s truth is the
 ellipsoidal limit-surface model (`pushlab.models.limit_surface`) with hidden true parameters, each physics
 step one push of the model.
 """
@@ -19,6 +20,7 @@ step one push of the model.
 from __future__ import annotations
 
 import math
+from typing import Protocol, runtime_checkable
 
 import mujoco
 import numpy as np
@@ -88,13 +90,27 @@ class StreamTip(TipPusher):
             sim.step(lambda: self._write(sim))
 
 
+@runtime_checkable
+class StreamPusher(Protocol):
+    """What `ContinuousWorld` needs from its pusher: `StreamTip`, or the Panda's
+    `pushlab.world.arm.stream_arm.StreamPanda`."""
+
+    radius: float
+
+    def place(self, sim: Sim, xy) -> None: ...
+
+    def drive(self, sim: Sim, velocity, duration: float) -> None: ...
+
+    def position(self, sim: Sim) -> np.ndarray: ...
+
+
 class ContinuousWorld:
     """The MuJoCo world pushed by a velocity stream. `world`: a `pushlab.world.World` whose pusher is a
-    `StreamTip`; `sim`, `shape` and `config` are the world's."""
+    `StreamPusher`; `sim`, `shape` and `config` are the world's."""
 
     def __init__(self, world):
-        if not isinstance(world.pusher, StreamTip):
-            raise TypeError("ContinuousWorld needs a World built with pusher=StreamTip()")
+        if not isinstance(world.pusher, StreamPusher):
+            raise TypeError("ContinuousWorld needs a World built with pusher=StreamTip() or StreamPanda()")
         self.world, self.sim, self.shape, self.tip = world, world.sim, world.shape, world.pusher
 
     @property

@@ -69,10 +69,7 @@ class PushPointIK:
     def solve(self, q_start, position, yaw: float, max_iters: int = 300, dt: float = 0.05,
               posture=None) -> IKResult:
         """Iterate differential IK from q_start (rad) to the push point at `position` (m), Rz(yaw)."""
-        self._target_pos = np.asarray(position, float)
-        self._target_yaw = float(yaw)
-        self.task.set_target(mink.SE3.from_rotation_and_translation(
-            mink.SO3.from_matrix(yaw_rotation(yaw)), self._target_pos))
+        self._aim(position, yaw)
         self._set(q_start)
         post = self.config.q.copy()
         if posture is not None:
@@ -82,13 +79,33 @@ class PushPointIK:
         for _ in range(max_iters):
             if self._converged(errs):
                 break
-            vel = mink.solve_ik(self.config, [self.task, self.posture], dt, "daqp", damping=1e-3,
-                                limits=self.limits)
-            vel[np.setdiff1d(np.arange(self.model.nv), self.index.dof)] = 0.0
-            self.config.integrate_inplace(vel, dt)
+            self._integrate(dt)
             errs = self._errors()
         q = self.config.q[self.index.qpos].copy()
         return IKResult(q, *errs, ok=self._converged(errs))
+
+    def _aim(self, position, yaw: float) -> None:
+        self._target_pos = np.asarray(position, float)
+        self._target_yaw = float(yaw)
+        self.task.set_target(mink.SE3.from_rotation_and_translation(
+            mink.SO3.from_matrix(yaw_rotation(yaw)), self._target_pos))
+
+    def _integrate(self, dt: float) -> None:
+        """One step of differential IK (the task, the posture, the joint limits): arm joints only, over dt s."""
+        vel = mink.solve_ik(self.config, [self.task, self.posture], dt, "daqp", damping=1e-3, limits=self.limits)
+        vel[np.setdiff1d(np.arange(self.model.nv), self.index.dof)] = 0.0
+        self.config.integrate_inplace(vel, dt)
+
+    def step(self, q, position, yaw: float, dt: float, posture) -> np.ndarray:
+        """One differential-IK step over dt s from q (rad) towards the push point at `position` (world m), Rz(yaw)
+        (roll and pitch held, yaw loose), the posture task pulling towards `posture` (rad): the new joint angles."""
+        self._aim(position, yaw)
+        self._set(q)
+        post = self.config.q.copy()
+        post[self.index.qpos] = posture
+        self.posture.set_target(post)
+        self._integrate(dt)
+        return self.config.q[self.index.qpos].copy()
 
     def _converged(self, errs) -> bool:
         return errs[0] < self.pos_tol and errs[1] < self.tilt_tol and errs[2] < self.yaw_tol

@@ -108,6 +108,7 @@ class PandaPusher:
         self.rng = np.random.default_rng(seed)
         self.box_height = 0.07
         self.log: list[dict] = []  # one record per executed push
+        self.index: ArmIndex | None = None  # set by bind()
 
     # -- the Pusher interface ------------------------------------------------------
     def attach(self, spec: mujoco.MjSpec, config: SceneConfig) -> None:
@@ -125,7 +126,7 @@ class PandaPusher:
 
     @property
     def contact_geoms(self) -> set[int]:
-        return {int(self.index.stylus)}
+        return set() if self.index is None else {int(self.index.stylus)}
 
     def park(self, sim: Sim) -> None:
         """Put the arm in its folded pose, out of the scanner's view, at rest."""
@@ -223,15 +224,20 @@ class PandaPusher:
         sim.data.ctrl[self.index.actuators] = q
         sim.data.ctrl[self.index.gripper] = 0.0  # closed
 
-    def _unwanted(self, sim: Sim, stylus_too: bool = False) -> str | None:
-        """The name of an arm geom touching the box that must not (the stylus too, before the stroke)."""
+    def _unwanted(self, sim: Sim, stylus_too: bool = False, table: bool = False) -> str | None:
+        """The name of an arm geom touching the box that must not (the stylus too, before the stroke), and with
+        `table` the name of an arm geom but the stylus and the base touching the table, as "<geom> (table)"."""
         watched = self._arm_only | ({int(self.index.stylus)} if stylus_too else set())
+        on_table = self._arm_only - self.checker.base_geoms if table else set()
+        table_geom = sim.model.geom("table").id
         for i in range(sim.data.ncon):
             c = sim.data.contact[i]
             a, b = int(c.geom1), int(c.geom2)
             for mine, other in ((a, b), (b, a)):
                 if mine in watched and other in sim.box_geoms:
                     return self.checker.name(mine)
+                if mine in on_table and other == table_geom:
+                    return f"{self.checker.name(mine)} (table)"
         return None
 
     def _run(self, sim: Sim, times, path, where: str, watch: bool = True, on_step=None,
