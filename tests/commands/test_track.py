@@ -24,6 +24,15 @@ def test_bad_input_is_one_line_exit_2_and_nothing_written(tmp_path, capsys, argv
     assert not out.exists()
 
 
+def test_an_unknown_pusher_is_one_line_exit_2(tmp_path, capsys):
+    with pytest.raises(SystemExit) as stop:  # argparse's choices: the parser's one-line error
+        main(["track", "--path", "line:0.10", "--pusher", "arm", "--out", str(tmp_path / "out")])
+    assert stop.value.code == 2
+    err = capsys.readouterr().err
+    assert "--pusher: invalid choice: 'arm' (choose from 'tip', 'panda')" in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "out").exists()
+
+
 def test_a_short_line_writes_track_json_and_png_into_a_new_folder(tmp_path, capsys):
     out = tmp_path / "new" / "run"
     assert main(["track", "--path", "line:0.02", "--speed", "0.05", "--out", str(out), "--json"]) == 0

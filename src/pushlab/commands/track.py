@@ -17,7 +17,7 @@ HELP = ("Push continuously along line:L, circle:R, eight:R or to goal:X,Y,DEG wi
 
 def add_arguments(p) -> None:
     from pushlab.commands.shape_args import add_shape_arguments
-    from pushlab.experiments.tracking import CONTROLLERS, PERCEPTIONS
+    from pushlab.experiments.tracking import CONTROLLERS, PERCEPTIONS, PUSHERS
     from pushlab.world.materials import MATERIALS
 
     p.add_argument("--path", required=True, help="line:L, circle:R, eight:R (m) or goal:X,Y,DEG (m, m, degrees)")
@@ -27,6 +27,8 @@ def add_arguments(p) -> None:
     p.add_argument("--perception", default="mocap", choices=PERCEPTIONS,
                    help="camera: rendered overhead camera and tag; mocap: its measured noise without rendering")
     p.add_argument("--controller", default="mpc", choices=CONTROLLERS)
+    p.add_argument("--pusher", default="tip", choices=PUSHERS,
+                   help="tip: the kinematic tip; panda: the Franka Panda following the same stream (mink IK)")
     p.add_argument("--no-estimate", action="store_true", help="keep the prior's torque ratio (no online estimate)")
     p.add_argument("--no-switch", action="store_true",
                    help="a goal path keeps its first edge (no switch to another edge when that is much quicker)")
@@ -59,7 +61,8 @@ def run(args) -> int:
         os.environ["PUSHLAB_SHAPES"] = args.shapes_file
     config = TrackConfig(path=args.path, speed=args.speed, shape=args.shape, material=args.material,
                          perception=args.perception, controller=args.controller, seed=args.seed,
-                         estimate=not args.no_estimate, shove=_shove(args.shove), switch=not args.no_switch)
+                         estimate=not args.no_estimate, shove=_shove(args.shove), switch=not args.no_switch,
+                         pusher=args.pusher)
     config.check()
     shape = parse_shape(config.shape)
     if config.perception == "camera":
@@ -81,7 +84,7 @@ def run(args) -> int:
     tmp.write_text(json.dumps(data))
     tmp.replace(out / "track.json")
     title = f"{config.path} at {config.speed} m/s, {config.shape}, {config.material}, {config.perception}, " \
-        f"{config.controller}"
+        f"{config.controller}" + (", panda" if config.pusher == "panda" else "")
     if summary["pos_err_mean_mm"] is not None:  # None: a run shorter than the first second errors skip
         title += f": mean {summary['pos_err_mean_mm']:.1f} mm, max {summary['pos_err_max_mm']:.1f} mm"
     plot_track(record, shape, out / "track.png.tmp.png", title)
@@ -90,7 +93,8 @@ def run(args) -> int:
         print(json.dumps(summary))
     else:
         for key in ("pos_err_mean_mm", "pos_err_max_mm", "heading_err_mean_deg", "contact_lost_max_s",
-                    "solve_ms_median", "reached", "final_true_distance", "time_to_goal_s", "shove_recovery_s"):
+                    "solve_ms_median", "reached", "final_true_distance", "time_to_goal_s", "shove_recovery_s",
+                    "arm_lag_median_mm", "arm_lag_max_mm", "arm_faults"):
             if key in summary:
                 print(f"{key:22} {summary[key]}")
         print(f"wrote {out / 'track.json'} and {out / 'track.png'}")

@@ -33,13 +33,15 @@ from pushlab.params import ParamPrior, PhysicalParams
 
 PERCEPTIONS = ("laser", "camera", "mocap", "perfect")
 CONTROLLERS = ("mpc", "open-loop")
+PUSHERS = ("tip", "panda")
 
 
 @dataclass(frozen=True)
 class TrackConfig:
     """A run: path text, speed (m/s), shape text, material, perception, controller, seed, world ("mujoco" or
     "model"), estimate (the torque-ratio estimator on), shove (time s, dx m, dy m, dtheta rad) or None, switch (the
-    MPC's goal path may switch to another edge)."""
+    MPC's goal path may switch to another edge), pusher ("tip": the kinematic `StreamTip`; "panda": the arm
+    following the same stream, `pushlab.world.arm.stream_arm.StreamPanda`, MuJoCo world only)."""
 
     path: str
     speed: float = 0.05
@@ -52,6 +54,7 @@ class TrackConfig:
     estimate: bool = True
     shove: tuple[float, float, float, float] | None = None
     switch: bool = True
+    pusher: str = "tip"
 
     def check(self) -> None:
         """Refuse (PushlabError, naming the value) a bad configuration before any work: a path no edge of the
@@ -63,6 +66,10 @@ class TrackConfig:
             raise PushlabError(f"--controller {self.controller!r}: allowed {', '.join(CONTROLLERS)}")
         if self.world not in ("mujoco", "model"):
             raise PushlabError(f"world {self.world!r}: allowed mujoco, model")
+        if self.pusher not in PUSHERS:
+            raise PushlabError(f"--pusher {self.pusher!r}: allowed {', '.join(PUSHERS)}")
+        if self.world == "model" and self.pusher == "panda":
+            raise PushlabError("--pusher panda needs the MuJoCo world (the model world has only the tip)")
         if self.world == "model" and self.perception in ("camera", "laser"):
             raise PushlabError(f"--perception {self.perception} needs the MuJoCo world")
         if not (isinstance(self.seed, int) and self.seed >= 0):
@@ -117,8 +124,14 @@ def _world_and_sensor(config: TrackConfig, shape: Polygon, start: Pose, rng: np.
         from pushlab.world.stream import ContinuousWorld, StreamTip
         from pushlab.world.tag_marker import add_camera_and_tag
 
+        if config.pusher == "panda":
+            from pushlab.world.arm.stream_arm import StreamPanda
+
+            pusher = StreamPanda(seed=config.seed)
+        else:
+            pusher = StreamTip()
         world = ContinuousWorld(World(material=config.material, seed=config.seed, start_pose=start,
-                                      perception="perfect", actuation_noise=False, pusher=StreamTip(), shape=shape,
+                                      perception="perfect", actuation_noise=False, pusher=pusher, shape=shape,
                                       decorate=add_camera_and_tag if config.perception == "camera" else None))
     if config.perception == "perfect":
         return world, PerfectSensor()
@@ -148,7 +161,18 @@ def run(config: TrackConfig, mpc_config: MPCConfig | None = None) -> tuple[Track
     record, out, reference, slider = track(world, sensor, shape, start, config.path, config.speed, config.controller,
                                            config.estimate, shove, mpc_config, config.switch)
     out.update(config=asdict(config), edge=slider.edge, shove_recovery_s=shove_recovery(record, shove))
+    if config.pusher == "panda":
+        out.update(arm_summary(world.tip))
     return record, out, reference
+
+
+def arm_summary(arm) -> dict:
+    """The streaming arm's figures (a `StreamPanda` after a run): the push point's lag behind its commanded target
+    (median and max over every streamed physics step, mm) and its unwanted-contact faults (one-line texts)."""
+    lag = np.asarray(arm.lag) * 1000.0
+    return {"arm_lag_median_mm": float(np.median(lag)) if len(lag) else None,
+            "arm_lag_max_mm": float(np.max(lag)) if len(lag) else None,
+            "arm_faults": list(arm.faults)}
 
 
 def track(world, sensor, shape: Polygon, start: Pose, path: str, speed: float, controller: str = "mpc",
