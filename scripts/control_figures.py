@@ -11,6 +11,7 @@ The runs themselves are the benchmarks' (their JSON lines kept in benchmarks/con
     python benchmarks/camera_error.py --n 30 --seed 0 --json > benchmarks/control-runs/camera_error.jsonl
     python benchmarks/turning_authority.py --out benchmarks/control-runs/turning_authority.jsonl
     python benchmarks/edge_switching.py --out benchmarks/control-runs/edge_switching.jsonl
+    python benchmarks/panda_stream.py --out benchmarks/control-runs/panda_stream.jsonl
 
 `render` writes only what those files hold (a missing file leaves its table out and says so), so a number on
 the page is one a stored run printed; tests/test_docs.py checks the committed page is the rendering.
@@ -95,6 +96,13 @@ def figures() -> str:
                   "`benchmarks/control-runs/edge_switching.jsonl`: the box pushed to (0.10 m, 0, 0), shoved 10 cm on "
                   "at 1.5 s, mocap, with and without switching; final true pose, simulated seconds.", "",
                   _benchmark("edge_switching").table(_lines(switching))]
+    panda = RUNS / "panda_stream.jsonl"
+    if panda.exists():
+        parts += ["", "### The Panda on the stream",
+                  "`benchmarks/control-runs/panda_stream.jsonl`: circle:0.10 at 0.05 m/s, one lap, the box, paper, "
+                  "mocap, seed 0, the MPC; the Panda (`--pusher panda`) and the kinematic tip on the same run. Errors "
+                  "after the first second against the true pose; the lag is the push point's behind its target.", "",
+                  _benchmark("panda_stream").table(_lines(panda))]
     authority = RUNS / "turning_authority.jsonl"
     if authority.exists():
         parts += ["", "### How tightly each box can be turned",
