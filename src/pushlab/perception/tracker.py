@@ -30,15 +30,18 @@ times as fine, down to `tol` (m). The likelihood is a compiled (numba) loop over
 beams near the outline. `observe` averages the fits of several scans (5 in thesis 4.2);
 with too few points it keeps the last estimate.
 
-Among obstacles (`obstacles`, a `pushlab.obstacles.Layout`) the world first drops the beams that may have
-hit one (`pushlab.perception.obstacle_beams`), and each scan is fitted as on the empty table. The object
+Among obstacles (`obstacles`, a `pushlab.obstacles.Layout`) the world first points each sweep by them
+(`pushlab.perception.scan_registration`), then drops the beams that may have hit one
+(`pushlab.perception.obstacle_beams`), and each scan is fitted as on the empty table. The object
 cannot be inside an obstacle: when the average of an observation's fits puts its outline into one, the
 average is moved out by the shortest translation (`Layout.moved_clear`). The constraint is applied to the
 average, not to each fit: a fit penalised for reaching into a wall (the previous rule) was pushed away from
 it and lost its heading against the penalty. Beside the `wall` preset's wall, 0.5 and 1.5 cm from it, the
-tracker started 5 cm behind (benchmarks/tracker_wall.py, 30 poses each; benchmarks/obstacle-runs/):
-heading error sd 3.7 and 2.7 deg (max 7.3), y +0.07 and -0.30 cm on average; with the previous rule
-15.8 and 12.0 deg (max 35), y +1.15 and +0.96 cm away from the wall (tests/perception/test_obstacle_beams.py).
+tracker started 5 cm behind (benchmarks/tracker_wall.py, 30 poses each; benchmarks/obstacle-runs/): y error
+sd 0.24 and 0.29 cm, -0.25 and -0.24 cm on average, heading error sd 2.2 and 1.9 deg (max 4.7); with the
+sweeps as reported (not pointed) y sd 0.85 and 1.24 cm, heading sd 3.7 and 2.7 deg (max 7.3); with the
+previous rule 15.8 and 12.0 deg (max 35), y +1.15 and +0.96 cm away from the wall
+(tests/perception/test_obstacle_beams.py).
 
 Measured error (tests/world/test_world.py, 100 random box poses in x in [-0.05, 0.30],
 y in [-0.10, 0.10] m, any heading, tracker started 1 cm / 3 deg off, scanner defaults:
