@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pushlab.experiments.config import MATERIALS, TASKS, CampaignConfig
+from pushlab.experiments.config import MATERIALS, TASKS, CampaignConfig, parse_push_distances
 from pushlab.experiments.obstacle_tasks import OBSTACLE_TASKS
 from pushlab.experiments.runner import run_campaign
 from pushlab.experiments.store import ResultStore
@@ -33,9 +33,9 @@ from pushlab.obstacles import Layout
 
 
 def task_config(name: str, trials: int, scene_file: str | None = None, goal=None, pusher: str = "tip",
-                materials: tuple[str, ...] = MATERIALS) -> CampaignConfig:
+                materials: tuple[str, ...] = MATERIALS, push_distances: tuple[float, ...] = (0.04,)) -> CampaignConfig:
     common = dict(materials=materials, methods=("belief",), costs=("distance",), trials=trials,
-                  estimator="filter", model="limit-surface", pusher=pusher)
+                  estimator="filter", model="limit-surface", pusher=pusher, push_distance_sets=(push_distances,))
     if scene_file is not None:
         return CampaignConfig(**common, scene=Layout.read(scene_file).to_json(), goal=goal or TASKS["thesis"])
     if name in OBSTACLE_TASKS:
@@ -92,6 +92,8 @@ def main() -> None:
     p.add_argument("--scene", action="append", default=[], metavar="NAME=FILE.json[@X,Y,DEG]")
     p.add_argument("--pusher", default="tip", choices=("tip", "panda"))
     p.add_argument("--materials", default=",".join(MATERIALS), help="comma-separated (default all four)")
+    p.add_argument("--push-distances", default="0.04", metavar="D[+D...]",
+                   help="the thesis planner's push distances after contact, m, +-joined (default 0.04)")
     p.add_argument("--out", default=None)
     p.add_argument("--stores", default=None, help="keep each task's store (NAME.sqlite) in this folder")
     p.add_argument("--table", nargs="+", default=None, metavar="OUT.json",
@@ -111,7 +113,11 @@ def main() -> None:
     if not materials or set(materials) - set(MATERIALS):
         p.error(f"--materials {args.materials!r}: allowed {', '.join(MATERIALS)}")
     suffix = "" if args.pusher == "tip" else f" ({args.pusher})"
-    jobs = [(name + suffix, task_config(name, args.trials, pusher=args.pusher, materials=materials))
+    distances = parse_push_distances(args.push_distances)
+    if len(distances) != 1:
+        p.error(f"--push-distances {args.push_distances!r}: one +-joined list")
+    jobs = [(name + suffix, task_config(name, args.trials, pusher=args.pusher, materials=materials,
+                                        push_distances=distances[0]))
             for name in args.tasks.split(",") if name]
     for item in args.scene:
         name, _, rest = item.partition("=")
@@ -120,7 +126,7 @@ def main() -> None:
         if goal:
             x, y, deg = (float(v) for v in goal.split(","))
             g = (x, y, float(np.radians(deg)))
-        jobs.append((name + suffix, task_config(name, args.trials, path, g, args.pusher, materials)))
+        jobs.append((name + suffix, task_config(name, args.trials, path, g, args.pusher, materials, distances[0])))
     out = {}
     print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores", flush=True)
     with tempfile.TemporaryDirectory() as tmp:
