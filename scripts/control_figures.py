@@ -62,6 +62,16 @@ def measure_mpc() -> Path:
     return out
 
 
+def _section(name: str, title: str, caption: str) -> list[str]:
+    """The page's lines for benchmark `name`'s stored run (benchmarks/control-runs/NAME.jsonl, drawn by
+    benchmarks/NAME.py's `table`) under `title`, or none when it was not run."""
+    path = RUNS / f"{name}.jsonl"
+    if not path.exists():
+        return []
+    return ["", f"### {title}", f"`benchmarks/control-runs/{name}.jsonl`: {caption}", "",
+            _benchmark(name).table(_lines(path))]
+
+
 def figures() -> str:
     """The Markdown of the figures section from the stored runs."""
     from pushlab.perception.stream_sensors import CAMERA_RATE
@@ -90,29 +100,19 @@ def figures() -> str:
                   "over those starts. Simulated seconds.", "", _benchmark("goal_tasks").table(rows)]
     else:
         parts.append("\n(no stored goal tasks)")
-    switching = RUNS / "edge_switching.jsonl"
-    if switching.exists():
-        parts += ["", "### Edge switching after a shove",
-                  "`benchmarks/control-runs/edge_switching.jsonl`: the box pushed to (0.10 m, 0, 0), shoved 10 cm on "
-                  "at 1.5 s, mocap, with and without switching; final true pose, simulated seconds.", "",
-                  _benchmark("edge_switching").table(_lines(switching))]
-    panda = RUNS / "panda_stream.jsonl"
-    if panda.exists():
-        parts += ["", "### The Panda on the stream",
-                  "`benchmarks/control-runs/panda_stream.jsonl`: circle:0.10 at 0.05 m/s, one lap, the box, paper, "
-                  "mocap, seed 0, the MPC; the Panda (`--pusher panda`) and the kinematic tip on the same run. Errors "
-                  "after the first second against the true pose; the lag is the push point's behind its target.", "",
-                  _benchmark("panda_stream").table(_lines(panda))]
-    authority = RUNS / "turning_authority.jsonl"
-    if authority.exists():
-        parts += ["", "### How tightly each box can be turned",
-                  "`benchmarks/control-runs/turning_authority.jsonl`: the box's long edge pushed open loop at "
-                  "0.05 m/s in the MuJoCo world, from the reference's largest usable place and from the edge's "
-                  "end, straight and leaning by the reference's largest lean (0.8 of the true friction cone); the "
-                  "curvature of the centre of friction's path after the first second, and the place the tip "
-                  "held. The last column is the share of the largest curvature circle:0.10 needs: what is left "
-                  "is all the feedback has to correct with.", "",
-                  _benchmark("turning_authority").table(_lines(authority))]
+    parts += _section("edge_switching", "Edge switching after a shove",
+                      "the box pushed to (0.10 m, 0, 0), shoved 10 cm on at 1.5 s, mocap, with and without switching; "
+                      "final true pose, simulated seconds.")
+    parts += _section("panda_stream", "The Panda on the stream",
+                      "circle:0.10 at 0.05 m/s, one lap, the box, paper, mocap, seed 0, the MPC; the Panda (`--pusher "
+                      "panda`) and the kinematic tip on the same run. Errors after the first second against the true "
+                      "pose; the lag is the push point's behind its target.")
+    parts += _section("turning_authority", "How tightly each box can be turned",
+                      "the box's long edge pushed open loop at 0.05 m/s in the MuJoCo world, from the reference's "
+                      "largest usable place and from the edge's end, straight and leaning by the reference's largest "
+                      "lean (0.8 of the true friction cone); the curvature of the centre of friction's path after the "
+                      "first second, and the place the tip held. The last column is the share of the largest "
+                      "curvature circle:0.10 needs: what is left is all the feedback has to correct with.")
     mpc = RUNS / "mpc_ms.json"
     if mpc.exists():
         m = json.loads(mpc.read_text())

@@ -176,6 +176,12 @@ def _off_path(reference: Reference, pose: Pose, at: float) -> float:
     return float(np.hypot(*(reference.pose_at(at).as_array()[:2] - [pose.x, pose.y])))
 
 
+def _run_until(total: float, path_end: float) -> float:
+    """The run's length (s) once a new path ends at loop time `path_end` (s): to GOAL_EXTRA_S past it, never shorter
+    than `total`, at most GOAL_TIME_LIMIT."""
+    return min(max(total, path_end + GOAL_EXTRA_S), GOAL_TIME_LIMIT)
+
+
 def _start_tip(slider: PusherSlider, reference: Reference) -> np.ndarray:
     """Where the tip is put down (world m): `START_GAP` behind the edge at the reference's first contact place."""
     z_ref, _ = reference.states([0.0])
@@ -273,22 +279,19 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
                     estimator.switch_edge(slider)
                 history.clear()  # the inputs sent were the last edge's
                 path_start = now
-                if duration is None:
-                    total = min(max(total, now + took + GOAL_EXTRA_S), GOAL_TIME_LIMIT)
+                total = total if duration is not None else _run_until(total, now + took)
             elif new is not None:
                 reference = new
                 controller.follow(reference)
                 path_start = now
                 record.replans.append(now)
-                if duration is None:
-                    total = min(max(total, now + reference.duration + GOAL_EXTRA_S), GOAL_TIME_LIMIT)
+                total = total if duration is not None else _run_until(total, now + reference.duration)
         if transfer is not None and (velocity := transfer.velocity(tip, period)) is None:  # at the new edge
             reference = make_reference(reference.text, slider, pose, reference.speed)
             controller.push_edge(slider, reference)
             path_start, transfer = now, None
             record.edge_switches[-1][1] = now
-            if duration is None:
-                total = min(max(total, now + reference.duration + GOAL_EXTRA_S), GOAL_TIME_LIMIT)
+            total = total if duration is not None else _run_until(total, now + reference.duration)
         at = 0.0 if transfer is not None else now - path_start
         s, gap = slider.place_of(pose, tip)
         if transfer is not None:  # the tip goes round: the object is left alone, its plan waits at its start

@@ -51,15 +51,25 @@ def predicted_ranges(origin, directions: np.ndarray, layout) -> np.ndarray:
     return np.minimum(table, obstacle_entry_range(o, u, layout, grow=0.0))
 
 
+def _beams(points: np.ndarray, origin: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The ranges (m), tilts and in-fan angles (rad) of a sweep's beams from its points (N, 3; world, m, reported
+    along the nominal directions from `origin`)."""
+    v = np.asarray(points, float).reshape(-1, 3) - origin
+    ranges = np.linalg.norm(v, axis=1)
+    return (ranges, *beam_angles(v / ranges[:, None]))
+
+
 def pointing_offset(points: np.ndarray, origin, layout, range_noise: float, tilt_sd: float = DEFAULT_TILT_JITTER,
                     pan_sd: float = DEFAULT_PAN_JITTER) -> tuple[float, float]:
     """The sweep's tilt and in-fan pointing offsets (rad) that best explain the ranges of `points` (N, 3; world, m,
     reported along the nominal directions from `origin`) given the obstacles of `layout` (module docstring)."""
-    pts = np.asarray(points, float).reshape(-1, 3)
     o = np.asarray(origin, float)
-    v = pts - o
-    ranges = np.linalg.norm(v, axis=1)
-    tilts, pans = beam_angles(v / ranges[:, None])
+    return _offsets(o, *_beams(points, o), layout, range_noise, tilt_sd, pan_sd)
+
+
+def _offsets(o: np.ndarray, ranges: np.ndarray, tilts: np.ndarray, pans: np.ndarray, layout, range_noise: float,
+             tilt_sd: float, pan_sd: float) -> tuple[float, float]:
+    """`pointing_offset` of the beams (`_beams`) from `o`."""
     sigma = max(float(range_noise), 0.005)
 
     def misfit(tilt_offsets, pan_offsets, beams: slice):
@@ -98,8 +108,6 @@ def registered(points: np.ndarray, origin, layout, range_noise: float) -> np.nda
     if not layout or not len(pts):
         return pts
     o = np.asarray(origin, float)
-    v = pts - o
-    ranges = np.linalg.norm(v, axis=1)
-    tilts, pans = beam_angles(v / ranges[:, None])
-    tilt, pan = pointing_offset(pts, o, layout, range_noise)
+    ranges, tilts, pans = _beams(pts, o)
+    tilt, pan = _offsets(o, ranges, tilts, pans, layout, range_noise, DEFAULT_TILT_JITTER, DEFAULT_PAN_JITTER)
     return o + ranges[:, None] * beam_directions(tilts + tilt, pans + pan)
