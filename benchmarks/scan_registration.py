@@ -51,7 +51,7 @@ def main() -> None:
     args = p.parse_args()
     if args.n < 2:
         p.error(f"--n must be at least 2, not {args.n}")
-    print(f"{args.n} sweeps a preset; errors in deg (found minus drawn), CPU ms a sweep")
+    print(f"{args.n} sweeps a preset; errors in deg (found minus drawn), CPU ms a sweep\n")
     print("| preset | pan drawn sd | pan error mean / sd | tilt error mean / sd | ms a sweep |")
     print("|---|---|---|---|---|")
     for task in POSES:

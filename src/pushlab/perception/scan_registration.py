@@ -22,7 +22,7 @@ table's figures stay those of the thesis's tracker).
 Over 20 sweeps beside each preset's obstacles (benchmarks/scan_registration.py, its output in
 benchmarks/obstacle-runs/scan-registration.txt: the MuJoCo scanner, each sweep's offsets replayed from its
 seed), the pan is found within sd 0.29-0.46 deg of the truth (drawn with sd 2.77 deg) and the tilt within
-sd 0.04-0.06 deg, in 74-136 ms of CPU a sweep; the tracker's errors beside the obstacles are in
+sd 0.04-0.06 deg, in 76-129 ms of CPU a sweep; the tracker's errors beside the obstacles are in
 docs/obstacles.md.
 """
 
