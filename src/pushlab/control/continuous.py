@@ -152,7 +152,7 @@ def back_to_edge(slider: PusherSlider, pose: Pose, s: float, gap: float) -> np.n
     inset = REAPPROACH_INSET * (hi - lo)
     target = min(max(s, lo + inset), hi - inset)
     rot = pose.rotation()
-    return GAP_GAIN * ((target - s) * (rot @ slider.t) + (gap - REAPPROACH_GAP) * (rot @ slider.n))
+    return GAP_GAIN * ((target - s) * (rot @ slider.tangent(s)) + (gap - REAPPROACH_GAP) * (rot @ slider.normal(s)))
 
 
 def _new_path(slider: PusherSlider, reference: Reference, pose: Pose, at: float) -> Reference | None:
@@ -185,7 +185,8 @@ def _run_until(total: float, path_end: float) -> float:
 def _start_tip(slider: PusherSlider, reference: Reference) -> np.ndarray:
     """Where the tip is put down (world m): `START_GAP` behind the edge at the reference's first contact place."""
     z_ref, _ = reference.states([0.0])
-    return slider.tip_position(z_ref[0]) - START_GAP * Pose(0, 0, float(z_ref[0, 2])).rotation() @ slider.n
+    return slider.tip_position(z_ref[0]) - START_GAP * Pose(0, 0, float(z_ref[0, 2])).rotation() @ \
+        slider.normal(float(z_ref[0, 3]))
 
 
 def _other_edge(edges: Sequence[PusherSlider], shape: Polygon, slider: PusherSlider, reference: Reference, pose: Pose,
@@ -298,7 +299,7 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
             step = Step(np.zeros(3), velocity, "transfer", {}, 0.0)
         else:
             step = controller.step(at, np.array([pose.x, pose.y, pose.theta, s]))
-            velocity = step.tip_velocity + (GAP_GAIN * max(gap, 0.0)) * (pose.rotation() @ slider.n)
+            velocity = step.tip_velocity + (GAP_GAIN * max(gap, 0.0)) * (pose.rotation() @ slider.normal(s))
             if not on_edge(slider, s):
                 velocity = back_to_edge(slider, pose, s, gap)
         truth = world.true_pose()

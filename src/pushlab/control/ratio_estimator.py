@@ -7,11 +7,12 @@ a 20 ms control period it cannot keep up, and most of what it tracks (mu_s, the 
 quasi-static motion. What a fixed prior gets wrong in continuous pushing is mostly c: a too-small c turns the
 object too fast in the model, and the linearised MPC then settles with a steady offset across the path. c is
 observable from every frame pair: for the ellipsoid omega = (r x f) / c^2 with f the COF's velocity in the
-object frame and r = -d n + s t the contact from the COF, so over a window of frames
+object frame and r the contact point less the COF (on a straight edge -d n + s t), so over a window of frames
 
-    delta_theta = k * phi,   phi = -(d * dp_t + s * dp_n)   (m^2)
+    delta_theta = k * phi,   phi = (r x n) dp_n + (r x t) dp_t   (m^2; on a straight edge -(d dp_t + s dp_n))
 
-with dp the COF's displacement in the object frame at the window's middle, s the contact place. A scalar
+with dp the COF's displacement in the object frame at the window's middle, n, t and the moment arms at the
+contact's mean place over the window (`PusherSlider.moment_arms`). A scalar
 recursive least squares with forgetting estimates k from the windows where the tip touches and phi is large
 enough to be seen above the camera's noise; k is kept within `BOUNDS` times the prior's.
 """
@@ -74,7 +75,9 @@ class RatioEstimator:
         dtheta = float(angle_difference(pose.theta - first.theta))
         mid = Pose(0.0, 0.0, first.theta + 0.5 * dtheta)
         dp = mid.to_object(p2 - p1)  # the displacement in the mid-window object frame
-        phi = -(sl.d * float(dp @ sl.t) + 0.5 * (s1 + place) * float(dp @ sl.n))
+        middle = 0.5 * (s1 + place)
+        arm_n, arm_t = (float(v[0]) for v in sl.moment_arms(middle))
+        phi = arm_n * float(dp @ sl.normal(middle)) + arm_t * float(dp @ sl.tangent(middle))
         if abs(phi) < MIN_PHI:
             return False
         x = phi / NOISE_SD  # the regression in units of the residual's sd

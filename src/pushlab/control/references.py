@@ -2,23 +2,27 @@
 
 A path is the centre of friction's (COF's) path in the world, pushed with a sticking contact: a path of
 curvature kappa at speed v turns the object at omega = v kappa, which the pusher-slider's
-omega = -(d f_t + s f_n) / c^2 gives with the contact at s = -c^2 kappa and the push along the edge's inward
-normal (f_t = 0) while that place is on the usable edge. Where it is not (a torque ratio c too large for the
-edge: corner feet), the contact stays at the usable end and the push leans by the angle beta from the normal
-towards the turn, d sin(beta) + s cos(beta) = -c^2 kappa (f_n = v cos beta, f_t = v sin beta); the object's
-heading is the path's heading minus the edge normal's angle (`PusherSlider.heading_offset`) minus beta, the
-lean kept within `CONE_SHARE` of the friction cone. Every path is a curvature profile kappa(sigma) over arc
-length sigma (m), integrated in steps of `STEP`; where the curvature jumps (the eight's crossing, a Dubins
+omega = (f_n r x n(s) + f_t r x t(s)) / c^2 gives with the push along the face's inward normal (f_t = 0) at the
+place s where r x n(s) = c^2 kappa (on a straight edge r x n = -s: s = -c^2 kappa), while that place is on the
+usable face. Where it is not (a torque ratio c too large for the face: corner feet), the contact stays at the
+usable end and the push leans by the angle beta from the normal towards the turn, cos(beta) r x n + sin(beta)
+r x t = c^2 kappa (f_n = v cos beta, f_t = v sin beta); the object's heading is the path's heading minus the
+normal's angle at the contact (`PusherSlider.heading_at`; on a straight edge `heading_offset`) minus beta, the
+lean kept within `CONE_SHARE` of the friction cone. On a curved face the normal turns as the contact moves, so a
+change of curvature also turns the object against its path. Every path is a curvature profile kappa(sigma) over
+arc length sigma (m), integrated in steps of `STEP`; where the curvature jumps (the eight's crossing, a Dubins
 path's joints) it is smoothed by a moving average over `RAMP` of arc length, so the contact slides along the
-edge at a finite rate there. The path starts at the object's start pose.
+face at a finite rate there. The path starts at the object's start pose.
 
 - line:L -- straight ahead for L m; circle:R -- one lap turning left; eight:R -- a left lap then a right lap of
   radius R (two lobes), the curvature's sign change smoothed at the crossing;
 - goal:X,Y,DEG -- the shortest curvature-bounded (Dubins, OMPL's `DubinsStateSpace`) path of the COF to the
   pose (X m, Y m, DEG degrees, world frame), its turning radius `GOAL_RADIUS` or, when larger, the least the
-  edge allows (c^2 / the largest usable s) over `GOAL_REACH` (the feedback's share of the turn), then smoothed
-  over `GOAL_RAMP`; the smoothing's small end error is
-  spread linearly along the path so it still ends exactly at the goal.
+  face allows (c^2 / the largest usable moment arm) over `GOAL_REACH` (the feedback's share of the turn), then
+  smoothed over `GOAL_RAMP`; the smoothing's small end error is spread linearly along the path so it still ends
+  exactly at the goal. On a curved face the object's heading against its path depends on where the contact is
+  (the normal turns along the face), so the Dubins path is that of a point ahead of the COF whose heading does
+  not (`_turn_point`, `_curved_goal`).
 
 Past the path's end the reference stands still at its end (zero input).
 """
@@ -32,7 +36,7 @@ import numpy as np
 
 from pushlab.control.pusher_slider import PusherSlider
 from pushlab.errors import PushlabError
-from pushlab.geometry import Pose
+from pushlab.geometry import Pose, angle_difference
 
 STEP = 0.0005  # m of arc length between reference samples
 RAMP = 0.15  # m of arc length over which a curvature jump is smoothed
@@ -41,6 +45,9 @@ CONE_SHARE = 0.8  # the push's lean stays within this share of the friction cone
 GOAL_RADIUS = 0.08  # m, the least turning radius of a goal path (or the edge's own least / GOAL_REACH, when larger)
 GOAL_REACH = 0.7  # a goal path turns at most this share of the edge's tightest: the rest is the controller's
 GOAL_RAMP = 0.04  # m: a goal path's joints are smoothed over this (its arcs are short)
+# m: and on a curved face over this: its contact slides further between a turn's place and the centre (butter's turn,
+# 5 seeds, paper: 5 of 5 within 0.03 against 3 of 5 at GOAL_RAMP)
+CURVED_RAMP = 0.08
 MAX_LENGTH = 5.0  # m, the longest path accepted
 PATH_KINDS = ("line", "circle", "eight", "goal")
 
@@ -81,22 +88,29 @@ class Reference:
         phi = np.interp(sig, self.sigma, self.phi)
         s = np.interp(sig, self.sigma, self.s)
         beta = np.interp(sig, self.sigma, self.beta)
-        theta = phi - self.slider.heading_offset - beta
+        theta = phi - self.slider.heading_at(s) - beta
         c, si = np.cos(theta), np.sin(theta)
         cx, cy = self.slider.cof
         origin = cof - np.stack([c * cx - si * cy, si * cx + c * cy], axis=1)
         z = np.column_stack([origin, theta, s])
         v = np.where(moving, self.speed, 0.0)
-        # The slip that moves the contact as the path needs, less the tip's rolling (radius x turn rate).
+        # The slip that moves the contact as the path needs, less the tip's rolling (radius x turn rate); on a curved
+        # face the tip's centre runs 1 + r k as far as its contact (`PusherSlider`'s module docstring).
         kappa = np.interp(sig, self.sigma, self.kappa)
-        slip = v * (np.interp(sig, self.sigma, self.s_slope) - self.slider.tip_radius * kappa)
+        roll = 1.0 + self.slider.tip_radius * self.slider.frame(s)[3]
+        slip = v * (np.interp(sig, self.sigma, self.s_slope) * roll - self.slider.tip_radius * kappa)
         u = np.column_stack([v * np.cos(beta), v * np.sin(beta), slip])
         return z, u
 
     def for_slider(self, slider: PusherSlider) -> Reference:
-        """The same path for a slider with another torque ratio c: the contact places follow s = -c^2 kappa."""
+        """The same path for a slider with another torque ratio c: the contact places follow r x n(s) = c^2 kappa.
+        On a straight edge the COF's heading is kept (the object's changes with the lean); on a curved face the
+        object's heading is kept, and the COF's is the object's plus the normal's angle at the new places."""
         s, s_slope, beta = _places(slider, self.sigma, self.kappa)
-        return replace(self, slider=slider, s=s, s_slope=s_slope, beta=beta)
+        phi = self.phi
+        if slider.curve is not None:
+            phi = self.phi - self.slider.heading_at(self.s) - self.beta + slider.heading_at(s) + beta
+        return replace(self, slider=slider, phi=phi, s=s, s_slope=s_slope, beta=beta)
 
     def pose_at(self, time: float) -> Pose:
         z, _ = self.states([time])
@@ -125,17 +139,26 @@ def usable_place(slider: PusherSlider) -> tuple[float, float]:
     return lo + margin, hi - margin
 
 
+def _arms(slider: PusherSlider, count: int = 201) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The usable places (count,) m and the moment arms r x n, r x t (m) there (`PusherSlider.moment_arms`)."""
+    places = np.linspace(*usable_place(slider), count)
+    arm_n, arm_t = slider.moment_arms(places)
+    return places, arm_n, arm_t
+
+
 def min_radius(slider: PusherSlider, lean: bool = False) -> float:
-    """The least turning radius (m) a sticking push of this edge can follow, both ways: c^2 / max usable |s|, or
-    with `lean`, c^2 / (d sin(beta) + |s| cos(beta)) at the usable end and the largest lean beta (`_places`)."""
-    lo, hi = usable_place(slider)
-    reach = min(-lo, hi)
+    """The least turning radius (m) a sticking push of this face can follow, both ways: c^2 / the largest moment
+    arm r x n over the usable places each way (on a straight edge the usable end's |s|), or with `lean`, of
+    cos(beta) r x n + sin(beta) r x t with the lean up to its largest (`_places`; on a straight edge
+    d sin(beta) + |s| cos(beta) at the usable end)."""
+    _, arm_n, arm_t = _arms(slider)
+    cap = math.atan(CONE_SHARE * slider.mu) if lean else 0.0
+    leans = np.linspace(-cap, cap, 9)[:, None]
+    turn = np.cos(leans) * arm_n + np.sin(leans) * arm_t
+    reach = min(float(turn.max()), float(-turn.min()))
     if reach <= 0:
         raise PushlabError(f"edge {slider.edge} cannot turn the object both ways: its centre of friction's foot "
                            "is too near an end")
-    if lean:
-        cap = math.atan(CONE_SHARE * slider.mu)
-        reach = slider.d * math.sin(cap) + reach * math.cos(cap)
     return slider.c**2 / reach
 
 
@@ -161,29 +184,55 @@ def _profile(kind: str, values, slider: PusherSlider, start: tuple[np.ndarray, f
     return _dubins(values, slider, start)
 
 
+def _goal_radius(slider: PusherSlider) -> float:
+    """The turning radius (m) of the COF on a goal path (module docstring)."""
+    return max(min_radius(slider) / GOAL_REACH, GOAL_RADIUS)
+
+
+def _turn_point(slider: PusherSlider) -> tuple[float, float]:
+    """A curved face's turn point for goal paths: its offset e (m) from the COF along the path's heading and
+    cos(delta), delta half the turn of the face's normal between the contact places of a goal path's left and
+    right turns. On a turn of the COF's radius r the turn point goes round a circle of radius r cos(delta) at
+    the object's heading plus the face's centre normal, as it does along a straight push: so a Dubins path of
+    that point is one the object can follow turning and going straight, the contact moving between the places
+    at the joints (the COF's heading jumps by the normal's turn there). 0 and 1 for a straight edge."""
+    if slider.curve is None:
+        return 0.0, 1.0
+    r = _goal_radius(slider)
+    places = _places(slider, np.arange(2.0), np.array([1.0 / r, -1.0 / r]))[0]
+    left, right = slider.heading_at(places)
+    delta = 0.5 * float(left - right)
+    return -r * math.sin(delta), math.cos(delta)
+
+
 def _dubins_ends(values, slider: PusherSlider, start: tuple[np.ndarray, float]):
     """The Dubins space of a goal path (its radius: module docstring) and its two end states, from the COF's
-    start (position, heading) to the goal (X m, Y m, DEG); with the goal pose, its COF and heading, the radius."""
+    start (position, heading) to the goal (X m, Y m, DEG); on a curved face those of its turn point
+    (`_turn_point`); with the goal pose, its COF and heading, the radius."""
     from ompl import base as ob
 
     goal = Pose(values[0], values[1], math.radians(values[2]))
     goal_cof = goal.to_world(slider.cof)
     goal_phi = goal.theta + slider.heading_offset
-    r = max(min_radius(slider) / GOAL_REACH, GOAL_RADIUS)
+    ahead, shrink = _turn_point(slider)
+    r = _goal_radius(slider) * shrink
     space = ob.DubinsStateSpace(r)
     a, b = space.allocState(), space.allocState()
     (ax, ay), aphi = start
+    ax, ay = ax + ahead * math.cos(aphi), ay + ahead * math.sin(aphi)
+    bx, by = goal_cof[0] + ahead * math.cos(goal_phi), goal_cof[1] + ahead * math.sin(goal_phi)
     a.setX(float(ax)), a.setY(float(ay)), a.setYaw(float(aphi))
-    b.setX(float(goal_cof[0])), b.setY(float(goal_cof[1])), b.setYaw(float(goal_phi))
+    b.setX(float(bx)), b.setY(float(by)), b.setYaw(float(goal_phi))
     return space, a, b, goal, goal_cof, goal_phi, r
 
 
 def goal_length(text: str, slider: PusherSlider, start: Pose) -> float:
     """The length (m) of the path `make_reference(text, slider, start, ...)` gives for a `goal:X,Y,DEG` text,
-    without sampling it (a Dubins distance)."""
+    without sampling it (a Dubins distance; on a curved face its turn point's, over cos(delta): the COF's on its
+    turns)."""
     _, values = parse_path(text)
     space, a, b, *_ = _dubins_ends(values, slider, (start.to_world(slider.cof), start.theta + slider.heading_offset))
-    return float(space.distance(a, b))
+    return float(space.distance(a, b)) / _turn_point(slider)[1]
 
 
 def _dubins(values, slider: PusherSlider, start: tuple[np.ndarray, float]):
@@ -203,18 +252,56 @@ def _dubins(values, slider: PusherSlider, start: tuple[np.ndarray, float]):
     return kappa, (goal, goal_cof, goal_phi, length)
 
 
+def _curved_goal(text: str, values, slider: PusherSlider, start: Pose, speed: float) -> Reference:
+    """A goal path on a curved face (`_turn_point`): its turn point's Dubins path, smoothed over `CURVED_RAMP`, gives
+    the object's heading (the point's less the centre normal's angle) and the point's position along it; the
+    COF is e behind the point, and the contact place is the COF's turn's (its curvature cos(delta) times the
+    point's). The smoothing's end errors in heading and position are spread linearly along the path, and the
+    samples are then taken along the COF's own arc length."""
+    ahead, shrink = _turn_point(slider)
+    raw, goal = _dubins(values, slider, (start.to_world(slider.cof), start.theta + slider.heading_offset))
+    kappa_point = _smooth(raw, CURVED_RAMP)
+    along = np.linspace(0.0, goal[3], len(kappa_point))
+    theta = start.theta + np.concatenate([[0.0], np.cumsum(0.5 * (kappa_point[1:] + kappa_point[:-1]) *
+                                                            np.diff(along))])
+    # The smoothing's end error in heading, spread along the path as the position's is below.
+    theta = theta + (along / max(along[-1], STEP)) * float(angle_difference(goal[0].theta - theta[-1]))
+    heading = np.stack([np.cos(theta + slider.heading_offset), np.sin(theta + slider.heading_offset)], axis=1)
+    first = start.to_world(slider.cof) + ahead * heading[0]
+    point = first + np.concatenate([[[0.0, 0.0]], np.cumsum(0.5 * (heading[1:] + heading[:-1]) *
+                                                            np.diff(along)[:, None], axis=0)])
+    cof = point - ahead * heading
+    cof = cof + (along / max(along[-1], STEP))[:, None] * (goal[1] - cof[-1])
+    sigma = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(cof, axis=0).T))])
+    keep = np.concatenate([[True], np.diff(sigma) > 1e-12])
+    sigma, cof, theta, kappa_point = sigma[keep], cof[keep], theta[keep], kappa_point[keep]
+    kappa = shrink * kappa_point  # the COF's turn: its contact place's (`Reference.for_slider`'s too)
+    s, _, beta = _places(slider, sigma, kappa)
+    s_slope = np.gradient(s, sigma) if len(sigma) > 1 else np.zeros(1)
+    phi = theta + slider.heading_at(s) + beta
+    return Reference(text, slider, float(speed), sigma, cof, phi, kappa, s, s_slope, beta, goal[0])
+
+
 def _places(slider: PusherSlider, sigma: np.ndarray,
             kappa: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The contact places s = -c^2 kappa (m, within the usable edge) along the path, ds/dsigma and the push's
-    lean beta (rad): 0 where s alone gives the turn, else from d sin(beta) + s cos(beta) = -c^2 kappa (a turn
-    beyond that is left to the controller: the lean within `CONE_SHARE` of the friction cone)."""
-    lo, hi = usable_place(slider)
-    want = -slider.c**2 * kappa
-    s = np.clip(want, lo, hi)
-    reach = np.hypot(slider.d, s)
-    beta = np.arcsin(np.clip(want / reach, -0.999, 0.999)) - np.arctan2(s, slider.d)
+    """The contact places s (m, within the usable face) where r x n(s) = c^2 kappa along the path (on a straight
+    edge s = -c^2 kappa), ds/dsigma and the push's lean beta (rad): 0 where s alone gives the turn, else from
+    cos(beta) r x n + sin(beta) r x t = c^2 kappa at the usable end (a turn beyond that is left to the controller:
+    the lean within `CONE_SHARE` of the friction cone). r x n is monotonic along a face
+    (`pushlab.control.contact_curves`)."""
+    want = slider.c**2 * kappa
+    places, arm_n, _ = _arms(slider)
+    order = np.argsort(arm_n)
+    s = np.interp(want, arm_n[order], places[order])
+    inside = (want >= arm_n.min()) & (want <= arm_n.max())
+    # The usable end, and its arms, where the turn is beyond the place alone.
+    end = np.where(want > arm_n.max(), places[order][-1], places[order][0])
+    s = np.where(inside, s, end)
+    a, b = slider.moment_arms(s)
+    reach = np.hypot(a, b)
+    beta = np.arcsin(np.clip(-want / reach, -0.999, 0.999)) - np.arctan2(-a, -b)
     cap = math.atan(CONE_SHARE * slider.mu)
-    beta = np.where(s == want, 0.0, np.clip(beta, -cap, cap))
+    beta = np.where(inside, 0.0, np.clip(beta, -cap, cap))
     return s, (np.gradient(s, sigma) if len(s) > 1 else np.zeros(1)), beta
 
 
@@ -224,15 +311,19 @@ def make_reference(text: str, slider: PusherSlider, start: Pose, speed: float) -
     if not (math.isfinite(speed) and 0.0 < speed <= 0.2):
         raise PushlabError(f"--speed must be in (0, 0.2] m/s, got {speed}")
     kind, values = parse_path(text)
+    if kind == "goal" and slider.curve is not None:
+        return _curved_goal(text, values, slider, start, speed)
     cof0 = start.to_world(slider.cof)
-    phi0 = start.theta + slider.heading_offset
-    raw, goal = _profile(kind, values, slider, (cof0, phi0))
+    raw, goal = _profile(kind, values, slider, (cof0, start.theta + slider.heading_offset))
     kappa = _smooth(raw, RAMP if goal is None else GOAL_RAMP)
     length = (len(kappa) - 1) * STEP if goal is None else goal[3]
     sigma = np.linspace(0.0, length, len(kappa))
     s, s_slope, beta = _places(slider, sigma, kappa)
-    # A path that starts with a lean starts that far off the edge's normal, so its first heading is the object's.
-    phi = phi0 + beta[0] + np.concatenate([[0.0], np.cumsum(0.5 * (kappa[1:] + kappa[:-1]) * np.diff(sigma))])
+    # A path that starts with a lean, or on a curved face away from its centre, starts that far off the face's
+    # centre normal, so its first heading is the object's.
+    first = float(slider.heading_at(s[:1])[0])
+    phi = start.theta + first + beta[0] + np.concatenate([[0.0], np.cumsum(0.5 * (kappa[1:] + kappa[:-1]) *
+                                                                            np.diff(sigma))])
     heading = np.stack([np.cos(phi), np.sin(phi)], axis=1)
     steps = 0.5 * (heading[1:] + heading[:-1]) * np.diff(sigma)[:, None]
     cof = cof0 + np.concatenate([[[0.0, 0.0]], np.cumsum(steps, axis=0)])

@@ -54,8 +54,10 @@ def transfer_path(shape: Polygon, pose: Pose, tip_world, old: PusherSlider, new:
     off = old.tip_radius + CLEARANCE + SLACK
     tip, approach = pose.to_object(np.asarray(tip_world, float)), pose.to_object(np.asarray(approach_world, float))
     lo, hi = old.s_range
-    leave = old.contact_point(min(max(float((tip - old.foot) @ old.t), lo), hi)) - off * old.n
-    arrive = new.contact_point(float((approach - new.foot) @ new.t)) - off * new.n
+    left = min(max(old.place_of(pose, tip_world)[0], lo), hi)
+    leave = old.contact_point(left) - off * old.normal(left)
+    place = new.place_of(pose, approach_world)[0]
+    arrive = new.contact_point(place) - off * new.normal(place)
     ring = shapely.LinearRing(shape.hull.shapely.buffer(off, join_style="mitre").exterior.coords)
     a, b = ring.project(shapely.Point(leave)), ring.project(shapely.Point(arrive))
     on_a, on_b = (np.asarray(ring.interpolate(x).coords)[0] for x in (a, b))
