@@ -1,5 +1,6 @@
-"""Curved pushed faces: found on smooth outlines, the pusher-slider on them against finite differences and analytic
-cases, their goal paths, and the loop closed on the model world pushing butter's waist."""
+"""Curved pushed faces: found on smooth outlines, the pusher-slider on them against its plain form and analytic
+cases (its Jacobians: test_pusher_slider), their goal paths, and the loop closed on the model world pushing
+butter's waist."""
 
 import math
 
@@ -76,34 +77,6 @@ def test_a_faces_samples_lie_on_the_arcs_between_them():
 
 
 places = st.floats(-0.04, 0.04)
-# Places between two samples (the face's curvature is constant there and jumps at the samples).
-mid_places = st.integers(0, len(WAIST.curve.s) - 2).map(lambda i: 0.5 * (WAIST.curve.s[i] + WAIST.curve.s[i + 1]))
-
-
-@settings(max_examples=40, deadline=None)
-@given(st.tuples(st.floats(-1, 1), st.floats(-1, 1), st.floats(-math.pi, math.pi), mid_places),
-       st.tuples(st.floats(0.0, 0.1), st.floats(-0.05, 0.05), st.floats(-0.05, 0.05)))
-def test_curved_jacobians_match_central_differences(z, u):
-    z, u = np.array(z), np.array(u)
-    a, b = WAIST.jacobians(z, u)
-    h = 1e-7
-    fd_a = np.column_stack([(WAIST.dynamics(z + h * e, u) - WAIST.dynamics(z - h * e, u)) / (2 * h)
-                            for e in np.eye(4)])
-    fd_b = np.column_stack([(WAIST.dynamics(z, u + h * e) - WAIST.dynamics(z, u - h * e)) / (2 * h)
-                            for e in np.eye(3)])
-    np.testing.assert_allclose(a, fd_a, atol=2e-5)
-    np.testing.assert_allclose(b, fd_b, atol=2e-5)
-
-
-def test_the_batched_curved_linearisation_is_the_plain_dynamics_at_every_point():
-    rng = np.random.default_rng(5)
-    z = np.column_stack([rng.uniform(-1, 1, (12, 2)), rng.uniform(-math.pi, math.pi, 12),
-                         rng.uniform(-0.04, 0.04, 12)])
-    u = np.column_stack([rng.uniform(0, 0.1, 12), rng.uniform(-0.05, 0.05, (12, 2))])
-    f, _, _, g = WAIST.linearised(z, u)
-    for k in range(12):
-        np.testing.assert_allclose(f[k], WAIST.dynamics(z[k], u[k]), rtol=1e-12, atol=1e-15)
-        np.testing.assert_allclose(g[k], WAIST.tip_velocity_map(z[k]), rtol=1e-12, atol=1e-15)
 
 
 @settings(max_examples=30, deadline=None)

@@ -1,4 +1,5 @@
-"""The pusher-slider model: closed-form Jacobians against finite differences, and analytic motions."""
+"""The pusher-slider model: closed-form Jacobians against finite differences (a straight edge and a curved
+face), and analytic motions."""
 
 import math
 
@@ -6,36 +7,54 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from pushlab.control.contact_curves import curved_faces
 from pushlab.control.pusher_slider import PusherSlider
 from pushlab.geometry import Polygon
 from pushlab.params import ParamPrior
+from pushlab.shapes import parse_shape
 
 BOX = Polygon.box(0.10, 0.15)
+BUTTER = parse_shape("butter")
 SLIDER = PusherSlider.for_edge(BOX, 3, ParamPrior.for_shape(BOX).mean())
 
 finite = st.floats(-1.0, 1.0)
 
 
-@settings(max_examples=40, deadline=None)
-@given(st.tuples(finite, finite, st.floats(-math.pi, math.pi), st.floats(-0.06, 0.06)),
-       st.tuples(st.floats(0.0, 0.1), st.floats(-0.05, 0.05), st.floats(-0.05, 0.05)))
-def test_jacobians_match_central_differences(z, u):
+def _assert_jacobians_match(model, z, u, h, atol):
     z, u = np.array(z), np.array(u)
-    a, b = SLIDER.jacobians(z, u)
-    h = 1e-6
-    fd_a = np.column_stack([(SLIDER.dynamics(z + h * e, u) - SLIDER.dynamics(z - h * e, u)) / (2 * h)
+    a, b = model.jacobians(z, u)
+    fd_a = np.column_stack([(model.dynamics(z + h * e, u) - model.dynamics(z - h * e, u)) / (2 * h)
                             for e in np.eye(4)])
-    fd_b = np.column_stack([(SLIDER.dynamics(z, u + h * e) - SLIDER.dynamics(z, u - h * e)) / (2 * h)
+    fd_b = np.column_stack([(model.dynamics(z, u + h * e) - model.dynamics(z, u - h * e)) / (2 * h)
                             for e in np.eye(3)])
-    np.testing.assert_allclose(a, fd_a, atol=1e-6)
-    np.testing.assert_allclose(b, fd_b, atol=1e-6)
+    np.testing.assert_allclose(a, fd_a, atol=atol)
+    np.testing.assert_allclose(b, fd_b, atol=atol)
 
+
+inputs = st.tuples(st.floats(0.0, 0.1), st.floats(-0.05, 0.05), st.floats(-0.05, 0.05))
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.tuples(finite, finite, st.floats(-math.pi, math.pi), st.floats(-0.06, 0.06)), inputs)
+def test_jacobians_match_central_differences(z, u):
+    _assert_jacobians_match(SLIDER, z, u, 1e-6, 1e-6)
+
+
+# Butter's left waist (a hollow), at places between two samples: its curvature is constant there, jumps at them.
+WAIST = next(f for f in curved_faces(BUTTER, ParamPrior.for_shape(BUTTER).mean()) if f.n[0] > 0.9)
+mid_places = st.integers(0, len(WAIST.curve.s) - 2).map(lambda i: 0.5 * (WAIST.curve.s[i] + WAIST.curve.s[i + 1]))
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.tuples(finite, finite, st.floats(-math.pi, math.pi), mid_places), inputs)
+def test_a_curved_faces_jacobians_match_central_differences(z, u):
+    _assert_jacobians_match(WAIST, z, u, 1e-7, 2e-5)
 
 
 def test_the_batched_linearisation_is_the_one_point_methods_at_every_point():
     rng = np.random.default_rng(3)
     slider = PusherSlider.for_edge(BOX, 0, ParamPrior.for_shape(BOX).mean())  # another edge: n, t, foot differ
-    for model in (SLIDER, slider):
+    for model in (SLIDER, slider, WAIST):  # the last a curved face
         z = np.column_stack([rng.uniform(-1, 1, (9, 2)), rng.uniform(-math.pi, math.pi, 9),
                              rng.uniform(-0.06, 0.06, 9)])
         u = np.column_stack([rng.uniform(0, 0.1, 9), rng.uniform(-0.05, 0.05, (9, 2))])
