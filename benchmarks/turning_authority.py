@@ -1,12 +1,13 @@
-"""How tightly a sticking push can turn each material's box: the largest steady curvature, in the MuJoCo world.
+"""How tightly one point contact can turn each material's box: the largest steady curvature, in the MuJoCo world.
 
 The box 0.10 x 0.15 at rest, its long edge (the one `pushlab track` pushes for circle:0.10) pushed by the
 velocity-stream tip at 0.05 m/s for `SECONDS` s with no feedback: from a contact place s on the edge (the
 reference's largest usable place, and the edge's end less the tip's radius) and a push leaning by beta from the
 edge's normal towards the turn (0, and the reference's largest lean: `CONE_SHARE` of the true friction cone,
-tan beta = 0.8 mu_p). The curvature is the centre of friction's turn per metre travelled over the last
-`SECONDS - SETTLE` s. A path whose curvature is close to the largest leaves the feedback little to correct with:
-circle:0.10 needs 10 /m.
+tan beta = 0.8 mu_p; and at the edge's end past the cone, tan beta = 1.4 mu_p: the tip slides along the edge and
+the force lies on the cone's edge, the most any one point contact there gives). The curvature is the centre of
+friction's turn per metre travelled over the last `SECONDS - SETTLE` s. A path whose curvature is close to the
+largest leaves the feedback little to correct with: circle:0.10 needs 10 /m.
 
     MUJOCO_GL=egl python benchmarks/turning_authority.py --out benchmarks/control-runs/turning_authority.jsonl
 """
@@ -35,6 +36,7 @@ PERIOD = 0.02  # s between velocity commands
 SECONDS = 3.0  # s pushed
 SETTLE = 1.0  # s left out before the curvature is measured
 MATERIAL_NAMES = ("paper", "acrylic", "cotton", "rubber")
+SLIDE_SHARE = 1.4  # a push leaning past the true friction cone: the tip slides and the force lies on the cone's edge
 
 
 def push(material: str, place: float, lean: float) -> dict:
@@ -68,8 +70,9 @@ def measure() -> list[dict]:
     rows = []
     for material in MATERIAL_NAMES:
         cap = math.atan(CONE_SHARE * MATERIALS[material].mu_p)
-        for place in (usable, end):
-            for lean in (0.0, cap):
+        slide = math.atan(SLIDE_SHARE * MATERIALS[material].mu_p)
+        for place, leans in ((usable, (0.0, cap)), (end, (0.0, cap, slide))):
+            for lean in leans:
                 rows.append(push(material, place, lean))
                 print(json.dumps(rows[-1]), flush=True)
     return rows
@@ -77,9 +80,10 @@ def measure() -> list[dict]:
 
 def table(rows: list[dict], need: float = 10.0) -> str:
     """Markdown, a row per material: the curvature (1/m) of each push (at the usable place and at the edge's end,
-    straight and leaning) and the share of the largest that `need` (1/m) is."""
+    straight and leaning; at the end sliding too) and the share of the largest that `need` (1/m) is."""
     lines = ["| material | mu_p | usable place, straight | usable place, leaning | edge's end, straight | "
-             "edge's end, leaning | 10 /m as a share of the largest |", "|---|---|---|---|---|---|---|"]
+             "edge's end, leaning | edge's end, sliding | 10 /m as a share of the largest |",
+             "|---|---|---|---|---|---|---|---|"]
     for material in dict.fromkeys(r["material"] for r in rows):
         mine = [r for r in rows if r["material"] == material]
         cells = [f"{r['curvature']:.1f} /m ({1000 * r['held_place_m']:.0f} mm, {r['lean_deg']:.0f} deg)"

@@ -12,6 +12,7 @@ The runs themselves are the benchmarks' (their JSON lines kept in benchmarks/con
     python benchmarks/turning_authority.py --out benchmarks/control-runs/turning_authority.jsonl
     python benchmarks/edge_switching.py --out benchmarks/control-runs/edge_switching.jsonl
     python benchmarks/panda_stream.py --out benchmarks/control-runs/panda_stream.jsonl
+    python benchmarks/curved_faces.py --out benchmarks/control-runs/curved_faces.jsonl
 
 `render` writes only what those files hold (a missing file leaves its table out and says so), so a number on
 the page is one a stored run printed; tests/test_docs.py checks the committed page is the rendering.
@@ -110,9 +111,16 @@ def figures() -> str:
     parts += _section("turning_authority", "How tightly each box can be turned",
                       "the box's long edge pushed open loop at 0.05 m/s in the MuJoCo world, from the reference's "
                       "largest usable place and from the edge's end, straight and leaning by the reference's largest "
-                      "lean (0.8 of the true friction cone); the curvature of the centre of friction's path after the "
-                      "first second, and the place the tip held. The last column is the share of the largest "
-                      "curvature circle:0.10 needs: what is left is all the feedback has to correct with.")
+                      "lean (0.8 of the true friction cone), and at the end leaning past the cone (1.4 of it: the tip "
+                      "slides, the force on the cone's edge, the most one point contact gives); the curvature of the "
+                      "centre of friction's path after the first second, and the place the tip held. The last column "
+                      "is the share of the largest curvature circle:0.10 needs: what is left is all the feedback has "
+                      "to correct with.")
+    parts += _section("curved_faces", "Butter's curved waist",
+                      "butter's left waist (a hollow, its normal along +x) pushed open loop at 0.05 m/s along the "
+                      "face's normal at the tip's place, from three places below its centre; the curvature of the "
+                      "centre of friction's path after 0.5 s in the MuJoCo world and in the limit-surface model world "
+                      "(paper), and the model's with uniform pressure's c at the place MuJoCo's tip held.")
     mpc = RUNS / "mpc_ms.json"
     if mpc.exists():
         m = json.loads(mpc.read_text())

@@ -9,8 +9,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pushlab.control.contact_curves import ARM_TOL, MAX_TURN, START_RATIO, curved_faces, smoothed_outline
-from pushlab.control.pusher_slider import arc_displacement
+from pushlab.control.contact_curves import ARM_TOL, MAX_TURN, START_RATIO, arc_displacement, smoothed_outline
+from pushlab.control.pusher_slider import PusherSlider
 from pushlab.control.references import make_reference, parse_path
 from pushlab.geometry import Polygon, Pose, pose_distance
 from pushlab.models.limit_surface import torque_ratio
@@ -20,14 +20,14 @@ from pushlab.shapes import parse_shape
 BUTTER = parse_shape("butter")
 ELLIPSE = parse_shape("ellip3")  # semi-axes 0.052 (x) and 0.078 (y) m
 MEAN = ParamPrior.for_shape(BUTTER).mean()
-FACES = curved_faces(BUTTER, MEAN)
+FACES = PusherSlider.curved(BUTTER, MEAN)
 WAIST = next(f for f in FACES if f.n[0] > 0.9)  # the left waist, pushed along +x
 
 
 def test_polygons_have_no_curved_faces_and_smooth_outlines_do():
     for name in ("box:0.10x0.15", "tri1", "hex"):
         shape = parse_shape(name)
-        assert curved_faces(shape, ParamPrior.for_shape(shape).mean()) == []
+        assert PusherSlider.curved(shape, ParamPrior.for_shape(shape).mean()) == []
     assert len(FACES) >= 2
     sides = sorted(round(float(f.n[0])) for f in FACES if abs(f.n[0]) > 0.9)
     assert sides == [-1, 1]  # both waists, their normals along -x and +x
@@ -36,12 +36,12 @@ def test_polygons_have_no_curved_faces_and_smooth_outlines_do():
 def test_a_disc_has_no_curved_face_every_normal_passes_through_its_centre():
     """A circle's pushes all point at its centre: none turns it, so no face has a moment arm to steer with."""
     disc = Polygon(0.05 * np.column_stack([np.cos(a := np.linspace(0, 2 * np.pi, 200, endpoint=False)), np.sin(a)]))
-    assert curved_faces(disc, ParamPrior.for_shape(disc).mean()) == []
+    assert PusherSlider.curved(disc, ParamPrior.for_shape(disc).mean()) == []
 
 
 def test_an_ellipses_faces_have_its_analytic_curvature_at_their_centres():
     """At the end of semi-axis b (the other a) an ellipse's curvature is b / a^2."""
-    faces = curved_faces(ELLIPSE, ParamPrior.for_shape(ELLIPSE).mean())
+    faces = PusherSlider.curved(ELLIPSE, ParamPrior.for_shape(ELLIPSE).mean())
     a, b = 0.052, 0.078
     for face in faces:
         k = face.frame(0.0)[3][0]

@@ -7,7 +7,6 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pushlab.control.contact_curves import curved_faces
 from pushlab.control.pusher_slider import PusherSlider
 from pushlab.geometry import Polygon
 from pushlab.params import ParamPrior
@@ -41,7 +40,7 @@ def test_jacobians_match_central_differences(z, u):
 
 
 # Butter's left waist (a hollow), at places between two samples: its curvature is constant there, jumps at them.
-WAIST = next(f for f in curved_faces(BUTTER, ParamPrior.for_shape(BUTTER).mean()) if f.n[0] > 0.9)
+WAIST = next(f for f in PusherSlider.curved(BUTTER, ParamPrior.for_shape(BUTTER).mean()) if f.n[0] > 0.9)
 mid_places = st.integers(0, len(WAIST.curve.s) - 2).map(lambda i: 0.5 * (WAIST.curve.s[i] + WAIST.curve.s[i + 1]))
 
 

@@ -61,6 +61,9 @@ def test_a_goal_path_is_planned_again_for_a_larger_torque_ratio_and_when_far_off
     wider = _new_path(FEET, ref, on_path, 1.0)  # the learnt c turns the object slower: a wider path
     assert wider is not None and np.max(np.abs(wider.kappa)) < np.max(np.abs(ref.kappa))
     assert wider.goal == ref.goal
+    # An estimate that was not so large half a second before (an overshoot in the first second) plans nothing yet.
+    assert _new_path(FEET, ref, on_path, 1.0, held_c=SLIDER.c) is None
+    assert _new_path(FEET, ref, on_path, 1.0, held_c=FEET.c) is not None
     off = Pose(on_path.x, on_path.y - 0.03, on_path.theta)  # 3 cm to the right: a plan about as long as what is left
     again = _new_path(SLIDER, ref, off, 1.0)
     assert again is not None and again.cof[0] == pytest.approx(off.to_world(SLIDER.cof))

@@ -9,28 +9,33 @@ push on its own. Its pushed faces are found here instead, in the outline's frame
    radius of curvature is at least 1 / `CONCAVE_SHARE` of the tip's radius: the disc then touches it at one
    point and rolls in it (a tighter hollow would hold the disc at two points);
 3. each face is centred where the inward normal passes through the centre of friction (the moment arm r x n
-   changes sign: a push there goes straight), and runs from there both ways while the disc touches at one point
-   and until the normal has turned `MAX_TURN` from the centre's (beyond, the push is mostly sideways to the face);
-   centres closer than `MIN_SPACING` of arc length are one face (a circle's normals all pass through its centre);
-4. its samples (`pushlab.control.pusher_slider.ContactCurve`) run `EXTEND` further along the end tangents;
-5. its torque ratio c starts `START_RATIO` times uniform pressure's (the continuous loop's estimator then learns
-   it). A curved face's contact places set the object's heading against its path, so a c learnt larger than
-   assumed moves the places and turns the whole reference; starting high, the goal path is planned wider and the
-   estimate comes down instead. Butter's turn task (paper and cotton, 5 seeds each, mocap): 10 of 10 within 0.01 m
-   and 6-11 mm of largest tracking error, against 4 of 10 and 13-29 mm starting at uniform pressure's c (which the
-   MuJoCo butter turns 0.6-0.7 times as tightly as at the same contact place).
+   changes sign: a push there goes straight; centres closer than `MIN_SPACING` of arc length are one face), and
+   runs from there both ways while the disc touches at one point, until the normal has turned `MAX_TURN` from
+   the centre's (beyond, the push is mostly sideways to the face) and no further than the moment arm keeps
+   growing away from the centre (`ARM_TOL`: so that a contact further out always turns the object tighter); a
+   face whose arm stays under `MIN_ARM` either way cannot steer (a disc's normals all pass through its centre)
+   and is left out;
+4. its samples (`ContactCurve`) are its normal's angle smoothed again along it and the points integrated from
+   the centre along arcs between them (`arc_displacement`), so that the face's geometry is exactly that of arcs
+   joined at the samples; they run `EXTEND` further along the end tangents.
 
 The place s increases along t = perp(n), clockwise round a counter-clockwise outline, from 0 at the centre.
+The models of the faces are `pushlab.control.pusher_slider.PusherSlider.curved`'s, whose torque ratio starts at
+`START_RATIO` times uniform pressure's (the continuous loop's estimator then learns it): a curved face's contact
+places set the object's heading against its path, so a ratio learnt larger than assumed moves the places and
+turns the whole reference, while one learnt smaller is held back easily; starting high, the goal path is planned
+wider. `benchmarks/curved_faces.py` measures both starts on butter's turn task, and how tightly the MuJoCo
+butter turns against the model.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from pushlab.geometry import Polygon
-from pushlab.params import PhysicalParams
 from pushlab.push import DEFAULT_TIP_RADIUS
 
 STEP = 0.001  # m of arc length between samples
@@ -42,7 +47,13 @@ MIN_FACE = 0.02  # m, the shortest face kept
 EXTEND = 0.03  # m of straight samples past each end
 ARM_TOL = 0.001  # m: a face ends where its moment arm falls back by more than this
 MIN_ARM = 0.005  # m: the least moment arm a face must reach both ways
-START_RATIO = 1.25  # a curved face's first torque ratio, times uniform pressure's (step 5)
+START_RATIO = 1.15  # a curved face's first torque ratio, times uniform pressure's (module docstring)
+MIN_EDGE = 0.02  # m: a straight edge shorter than this is no pushed face (the steps of a curved outline)
+
+
+def perpendiculars(v: np.ndarray) -> np.ndarray:
+    """Each row (x, y) of v (K, 2) turned by +90 deg: (-y, x)."""
+    return np.column_stack([-v[:, 1], v[:, 0]])
 
 
 def _circular_mean(values: np.ndarray, width: int) -> np.ndarray:
@@ -101,17 +112,61 @@ def _monotonic_arm(indices: list[int], centre: int, arm: np.ndarray) -> list[int
     return indices[ends[0]:ends[1] + 1]
 
 
-def curved_faces(shape: Polygon, params: PhysicalParams, tip_radius: float = DEFAULT_TIP_RADIUS) -> list:
-    """The `PusherSlider`s of `shape`'s curved faces (module docstring) with scalar `params` (the COF, mu_p; c
-    `START_RATIO` times uniform pressure's); none for an outline without runs of short edges."""
-    from pushlab.control.pusher_slider import MIN_EDGE, ContactCurve, PusherSlider, arc_displacement
-    from pushlab.models.limit_surface import torque_ratio
+@dataclass(frozen=True)
+class ContactCurve:
+    """A curved pushed face sampled along its place s (object frame): s (M,) m increasing, the points p (M, 2) m
+    and the inward normal's angle psi (M,) rad (unwrapped). Between two samples psi is linear, so the curvature
+    k = -dpsi/ds is that segment's and the face an arc (`at`; the points must lie on those arcs:
+    `arc_displacement`). The samples run a little past the face's ends along its end tangents,
+    so a tip that slides off an end still has a place beyond the face's `PusherSlider.s_range`."""
 
+    s: np.ndarray
+    p: np.ndarray
+    psi: np.ndarray
+
+    def at(self, s: np.ndarray):
+        """p (K, 2), n (K, 2), t (K, 2), k (K,), dk/ds (K,) at places s (K,), linear between samples (k and dk/ds
+        constant between them; beyond the ends k is the end segment's)."""
+        segment = np.clip(np.searchsorted(self.s, s) - 1, 0, len(self.s) - 2)
+        k = -(self.psi[segment + 1] - self.psi[segment]) / (self.s[segment + 1] - self.s[segment])
+        psi = self.psi[segment] - k * (s - self.s[segment])
+        p = self.p[segment] + arc_displacement(self.psi[segment], psi, s - self.s[segment])
+        n = np.column_stack([np.cos(psi), np.sin(psi)])
+        return p, n, perpendiculars(n), k, np.zeros(len(s))
+
+
+def arc_displacement(psi0, psi1, length) -> np.ndarray:
+    """The displacement (K, 2) m along an arc of `length` (K,) m whose inward normal turns linearly from angle psi0
+    to psi1 (K,) rad: the integral of the tangent (-sin psi, cos psi); a straight step where the turn is nil."""
+    psi0, psi1, length = (np.atleast_1d(np.asarray(v, float)) for v in (psi0, psi1, length))
+    turn = psi1 - psi0
+    small = np.abs(turn) < 1e-9
+    safe = np.where(small, 1.0, turn)
+    arc = np.column_stack([np.cos(psi1) - np.cos(psi0), np.sin(psi1) - np.sin(psi0)]) * (length / safe)[:, None]
+    middle = 0.5 * (psi0 + psi1)
+    straight = np.column_stack([-np.sin(middle), np.cos(middle)]) * length[:, None]
+    return np.where(small[:, None], straight, arc)
+
+
+@dataclass(frozen=True)
+class CurvedFace:
+    """A curved face found on an outline (object frame): its samples, its centre's point `foot` and inward unit
+    normal `n`, its places' range (m) and the outline's vertex nearest its centre (its name as an edge)."""
+
+    curve: ContactCurve
+    foot: np.ndarray
+    n: np.ndarray
+    s_range: tuple[float, float]
+    vertex: int
+
+
+def curved_faces(shape: Polygon, cof: np.ndarray, tip_radius: float = DEFAULT_TIP_RADIUS) -> list[CurvedFace]:
+    """`shape`'s curved faces (module docstring) about the centre of friction `cof` (object frame, m); none for an
+    outline without runs of short edges (`pushlab.control.pusher_slider.PusherSlider.curved` makes their models)."""
     if not np.any(shape.edge_lengths < MIN_EDGE / 4):
         return []
     points, angle, curvature = smoothed_outline(shape)
     count = len(points)
-    cof = np.array([float(params.cof_x), float(params.cof_y)])
     inward = angle + 0.5 * math.pi
     normals = np.column_stack([np.cos(inward), np.sin(inward)])
     arm = (points[:, 0] - cof[0]) * normals[:, 1] - (points[:, 1] - cof[1]) * normals[:, 0]
@@ -123,7 +178,6 @@ def curved_faces(shape: Polygon, params: PhysicalParams, tip_radius: float = DEF
     for i in crossings:
         if all(min(abs(i - j), count - abs(i - j)) * STEP >= MIN_SPACING for j in centres):
             centres.append(i)
-    c = START_RATIO * float(torque_ratio(shape.vertices, cof[None])[0])
     faces = []
     for centre in centres:
         # Walk both ways (clockwise: s increasing, back along the counter-clockwise samples).
@@ -158,9 +212,7 @@ def curved_faces(shape: Polygon, params: PhysicalParams, tip_radius: float = DEF
                              np.vstack([before, p, after]),
                              np.concatenate([np.full(len(steps), psi[0]), psi, np.full(len(steps), psi[-1])]))
         at_centre = clockwise.index(centre)
-        n0 = np.array([math.cos(psi[at_centre]), math.sin(psi[at_centre])])
         foot = p[at_centre]
-        vertex = int(np.argmin(np.hypot(*(shape.vertices - foot).T)))
-        faces.append(PusherSlider(n0, np.array([-n0[1], n0[0]]), foot, cof, float((cof - foot) @ n0), c,
-                                  float(params.mu_p), s_range, float(tip_radius), vertex, curve))
+        faces.append(CurvedFace(curve, foot, np.array([math.cos(psi[at_centre]), math.sin(psi[at_centre])]),
+                                s_range, int(np.argmin(np.hypot(*(shape.vertices - foot).T)))))
     return faces

@@ -155,13 +155,18 @@ def back_to_edge(slider: PusherSlider, pose: Pose, s: float, gap: float) -> np.n
     return GAP_GAIN * ((target - s) * (rot @ slider.tangent(s)) + (gap - REAPPROACH_GAP) * (rot @ slider.normal(s)))
 
 
-def _new_path(slider: PusherSlider, reference: Reference, pose: Pose, at: float) -> Reference | None:
+def _new_path(slider: PusherSlider, reference: Reference, pose: Pose, at: float,
+              held_c: float | None = None) -> Reference | None:
     """A new plan of a goal path from `pose` (world) at the current path's time `at` (s), or None to keep the
     current one. A path that turns more than `REPLAN_TIGHTER` times tighter than this edge can follow with the
-    torque ratio now estimated is always planned again; one the object is more than `REPLAN_OFF` off only when
-    the new plan is at most `REPLAN_DETOUR` longer than what is left of it (near the goal, a wide-turning object's
-    new plan would loop round: the controller brings it back onto the current one instead)."""
-    if float(np.max(np.abs(reference.kappa))) * min_radius(slider) > REPLAN_TIGHTER:
+    torque ratio is always planned again, the ratio the smaller of the one now estimated and `held_c` (m; the
+    caller's: the estimate `REPLAN_EVERY` ago, so that only an estimate held that long counts: in its first second
+    it may overshoot, and a wider plan can send the object round a loop); one the object is more than
+    `REPLAN_OFF` off only when the new plan is at most `REPLAN_DETOUR` longer than what is left of it (near the
+    goal, a wide-turning object's new plan would loop round: the controller brings it back onto the current one
+    instead)."""
+    held = slider if held_c is None else replace(slider, c=min(slider.c, held_c))
+    if float(np.max(np.abs(reference.kappa))) * min_radius(held) > REPLAN_TIGHTER:
         return make_reference(reference.text, slider, pose, reference.speed)
     if _off_path(reference, pose, at) <= REPLAN_OFF:
         return None
@@ -269,7 +274,8 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
                 else _predict_forward(slider, seen.pose, history, seen.stamp - t0))
         if (replan and reference.goal is not None and seen is not None and transfer is None
                 and now - max(path_start, record.replans[-1] if record.replans else 0.0) >= REPLAN_EVERY):
-            new = _new_path(slider, reference, pose, now - path_start)
+            held_c = record.ratio[max(0, len(record.ratio) - 1 - int(round(REPLAN_EVERY / period)))]
+            new = _new_path(slider, reference, pose, now - path_start, held_c)
             switch = (_other_edge(edges, world.shape, slider, reference, pose, tip, now - path_start)
                       if edges and new is None else None)
             if switch is not None:

@@ -32,6 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from pushlab.control.contact_curves import MIN_EDGE, START_RATIO, ContactCurve, curved_faces, perpendiculars
 from pushlab.errors import PushlabError
 from pushlab.geometry import Polygon, Pose
 from pushlab.models.limit_surface import torque_ratio
@@ -41,15 +42,10 @@ from pushlab.push import DEFAULT_TIP_RADIUS
 STICK, SLIDE_LEFT, SLIDE_RIGHT = "stick", "slide_left", "slide_right"
 MODES = (STICK, SLIDE_LEFT, SLIDE_RIGHT)
 STATE_SIZE, INPUT_SIZE = 4, 3
-MIN_EDGE = 0.02  # m: a straight edge shorter than this is no pushed face (the steps of a curved outline)
 
 
 def _perp(v: np.ndarray) -> np.ndarray:
     return np.array([-v[1], v[0]])
-
-
-def _perp_rows(v: np.ndarray) -> np.ndarray:
-    return np.column_stack([-v[:, 1], v[:, 0]])
 
 
 def _cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -59,42 +55,6 @@ def _cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def _rotation(theta: float) -> np.ndarray:
     c, s = math.cos(theta), math.sin(theta)
     return np.array([[c, -s], [s, c]])
-
-
-@dataclass(frozen=True)
-class ContactCurve:
-    """A curved pushed face sampled along its place s (object frame): s (M,) m increasing, the points p (M, 2) m
-    and the inward normal's angle psi (M,) rad (unwrapped). Between two samples psi is linear, so the curvature
-    k = -dpsi/ds is that segment's and the face an arc (`at`; the points must lie on those arcs:
-    `arc_displacement`). The samples run a little past the face's ends along its end tangents,
-    so a tip that slides off an end still has a place beyond the face's `PusherSlider.s_range`."""
-
-    s: np.ndarray
-    p: np.ndarray
-    psi: np.ndarray
-
-    def at(self, s: np.ndarray):
-        """p (K, 2), n (K, 2), t (K, 2), k (K,), dk/ds (K,) at places s (K,), linear between samples (k and dk/ds
-        constant between them; beyond the ends k is the end segment's)."""
-        segment = np.clip(np.searchsorted(self.s, s) - 1, 0, len(self.s) - 2)
-        k = -(self.psi[segment + 1] - self.psi[segment]) / (self.s[segment + 1] - self.s[segment])
-        psi = self.psi[segment] - k * (s - self.s[segment])
-        p = self.p[segment] + arc_displacement(self.psi[segment], psi, s - self.s[segment])
-        n = np.column_stack([np.cos(psi), np.sin(psi)])
-        return p, n, _perp_rows(n), k, np.zeros(len(s))
-
-
-def arc_displacement(psi0, psi1, length) -> np.ndarray:
-    """The displacement (K, 2) m along an arc of `length` (K,) m whose inward normal turns linearly from angle psi0
-    to psi1 (K,) rad: the integral of the tangent (-sin psi, cos psi); a straight step where the turn is nil."""
-    psi0, psi1, length = (np.atleast_1d(np.asarray(v, float)) for v in (psi0, psi1, length))
-    turn = psi1 - psi0
-    small = np.abs(turn) < 1e-9
-    safe = np.where(small, 1.0, turn)
-    arc = np.column_stack([np.cos(psi1) - np.cos(psi0), np.sin(psi1) - np.sin(psi0)]) * (length / safe)[:, None]
-    middle = 0.5 * (psi0 + psi1)
-    straight = np.column_stack([-np.sin(middle), np.cos(middle)]) * length[:, None]
-    return np.where(small[:, None], straight, arc)
 
 
 @dataclass(frozen=True)
@@ -144,16 +104,25 @@ class PusherSlider:
                      tip_radius: float = DEFAULT_TIP_RADIUS) -> list[PusherSlider]:
         """The models of every face of `shape` that can be pushed towards the centre of friction: its straight
         edges of at least `MIN_EDGE` that face the COF (`for_edge`'s), in edge order, then its smooth convex
-        stretches (`pushlab.control.contact_curves.curved_faces`)."""
-        from pushlab.control.contact_curves import curved_faces
-
+        stretches (`curved`)."""
         out = []
         for edge in np.nonzero(shape.edge_lengths >= MIN_EDGE)[0]:
             try:
                 out.append(cls.for_edge(shape, int(edge), params, tip_radius))
             except PushlabError:
                 continue
-        return out + curved_faces(shape, params, tip_radius)
+        return out + cls.curved(shape, params, tip_radius)
+
+    @classmethod
+    def curved(cls, shape: Polygon, params: PhysicalParams,
+               tip_radius: float = DEFAULT_TIP_RADIUS) -> list[PusherSlider]:
+        """The models of `shape`'s curved faces (`pushlab.control.contact_curves.curved_faces`) with scalar `params`
+        (the COF, mu_p; c `START_RATIO` times uniform pressure's); none for an outline without runs of short edges."""
+        cof = np.array([float(params.cof_x), float(params.cof_y)])
+        faces = curved_faces(shape, cof, tip_radius)
+        c = START_RATIO * float(torque_ratio(shape.vertices, cof[None])[0]) if faces else 0.0
+        return [cls(face.n, _perp(face.n), face.foot, cof, float((cof - face.foot) @ face.n), c, float(params.mu_p),
+                    face.s_range, float(tip_radius), face.vertex, face.curve) for face in faces]
 
     @property
     def heading_offset(self) -> float:
@@ -280,7 +249,7 @@ class PusherSlider:
         # the slip along t.
         dw = np.column_stack([arm_n, arm_t, np.zeros(count)]) / c2
         g = np.stack([n, t, t], axis=-1)
-        return f, a, b, g + _perp_rows(r)[:, :, None] * dw[:, None, :]
+        return f, a, b, g + perpendiculars(r)[:, :, None] * dw[:, None, :]
 
     def tip_velocity_map(self, z) -> np.ndarray:
         """G (2, 3) with the tip's velocity in the object frame = G u at state z (m/s): the velocity of the object's
