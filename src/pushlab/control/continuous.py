@@ -274,7 +274,11 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
                 else _predict_forward(slider, seen.pose, history, seen.stamp - t0))
         if (replan and reference.goal is not None and seen is not None and transfer is None
                 and now - max(path_start, record.replans[-1] if record.replans else 0.0) >= REPLAN_EVERY):
-            held_c = record.ratio[max(0, len(record.ratio) - 1 - int(round(REPLAN_EVERY / period)))]
+            # On a curved face the estimate (which moves the contact's places) overshoots in its first second: only
+            # one held for REPLAN_EVERY counts. A straight edge's tightness counts at once (the rubber box's c is
+            # nearly twice the prior's: planned again half a second later, its turn runs ended 3-10 mm off, not 0.5-3.4).
+            held_c = (record.ratio[max(0, len(record.ratio) - 1 - int(round(REPLAN_EVERY / period)))]
+                      if slider.curve is not None else None)
             new = _new_path(slider, reference, pose, now - path_start, held_c)
             switch = (_other_edge(edges, world.shape, slider, reference, pose, tip, now - path_start)
                       if edges and new is None else None)
