@@ -276,7 +276,8 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
                 and now - max(path_start, record.replans[-1] if record.replans else 0.0) >= REPLAN_EVERY):
             # On a curved face the estimate (which moves the contact's places) overshoots in its first second: only
             # one held for REPLAN_EVERY counts. A straight edge's tightness counts at once (the rubber box's c is
-            # nearly twice the prior's: planned again half a second later, its turn runs ended 3-10 mm off, not 0.5-3.4).
+            # nearly twice the prior's: planned again half a second later, its turn runs ended 3-10 mm off, not
+            # 0.5-3.4 mm).
             held_c = (record.ratio[max(0, len(record.ratio) - 1 - int(round(REPLAN_EVERY / period)))]
                       if slider.curve is not None else None)
             new = _new_path(slider, reference, pose, now - path_start, held_c)
