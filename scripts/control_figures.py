@@ -35,6 +35,7 @@ PAGE = ROOT / "docs" / "control.md"
 BEGIN = "<!-- figures: written by scripts/control_figures.py from benchmarks/control-runs/; do not edit -->"
 END = "<!-- end of figures -->"
 MPC_STEPS = 1000
+MPC_ROUNDS = 3
 
 
 def _benchmark(name: str):
@@ -49,13 +50,16 @@ def _lines(path: Path) -> list[dict]:
 
 
 def measure_mpc() -> Path:
-    """`pushlab bench`'s `mpc_ms` over MPC_STEPS steps, pinned to one core, with the machine and its load."""
+    """`pushlab bench`'s `mpc_ms` over MPC_STEPS steps, MPC_ROUNDS times, pinned to one core, with the machine and its
+    load: the round with the middle CPU-time median is the figure, and every round is kept (on this shared machine
+    one round's median has ranged from 3 to 5 ms as other jobs came and went)."""
     from pushlab.experiments.bench import machine, mpc_step_ms, pin_one_core, unpin
 
     pin_one_core()
     t0 = time.perf_counter()
-    result = mpc_step_ms(steps=MPC_STEPS)
-    result.update(steps=MPC_STEPS, wall_s=time.perf_counter() - t0, machine=machine(),
+    rounds = sorted((mpc_step_ms(steps=MPC_STEPS) for _ in range(MPC_ROUNDS)), key=lambda r: r["cpu_median"])
+    result = dict(rounds[len(rounds) // 2])
+    result.update(steps=MPC_STEPS, rounds=rounds, wall_s=time.perf_counter() - t0, machine=machine(),
                   load_average=list(os.getloadavg()), date=datetime.now(UTC).isoformat(timespec="seconds"))
     unpin()
     out = RUNS / "mpc_ms.json"
@@ -126,7 +130,8 @@ def figures() -> str:
         m = json.loads(mpc.read_text())
         load = ", ".join(f"{v:.1f}" for v in m["load_average"])
         parts += ["", "### The controller's step on one core",
-                  f"`pushlab bench`'s `mpc_ms` ({m['steps']} steps, pinned to core {m['machine']['pinned_to_core']} "
+                  f"`pushlab bench`'s `mpc_ms` ({m['steps']} steps, the middle of {len(m.get('rounds', [m]))} rounds "
+                  f"by CPU-time median, pinned to core {m['machine']['pinned_to_core']} "
                   f"of {m['machine']['cores']}, {m['machine']['cpu']}, load average {load}):", "",
                   "| clock | median ms | p99 ms | period ms | median / period | p99 < period |",
                   "|---|---|---|---|---|---|"]

@@ -142,9 +142,9 @@ class PusherSlider:
         s = np.atleast_1d(np.asarray(s, float))
         if self.curve is not None:
             return self.curve.at(s)
-        k = len(s)
-        zeros = np.zeros(k)
-        return self.foot + s[:, None] * self.t, np.tile(self.n, (k, 1)), np.tile(self.t, (k, 1)), zeros, zeros
+        zeros = np.zeros(len(s))
+        return (self.foot + s[:, None] * self.t, np.broadcast_to(self.n, (len(s), 2)),
+                np.broadcast_to(self.t, (len(s), 2)), zeros, zeros)
 
     def moment_arms(self, s) -> tuple[np.ndarray, np.ndarray]:
         """r x n(s) and r x t(s) (m) at places s, r the contact point less the COF: omega = (f_n r x n + f_t r x t)
@@ -255,10 +255,10 @@ class PusherSlider:
         """G (2, 3) with the tip's velocity in the object frame = G u at state z (m/s): the velocity of the object's
         contact point plus the slip along t (the disc translates, so its centre moves as its contact point)."""
         p, n, t, _, _ = (v[0] for v in self.frame(float(z[3])))
-        arm_n, arm_t = (v[0] for v in self.moment_arms(float(z[3])))
-        dw = np.array([arm_n, arm_t, 0.0]) / self.c**2  # omega = dw . u
+        r = p - self.cof
+        dw = np.array([r[0] * n[1] - r[1] * n[0], r[0] * t[1] - r[1] * t[0], 0.0]) / self.c**2  # omega = dw . u
         g = np.column_stack([n, t, t])
-        return g + np.outer(_perp(p - self.cof), dw)
+        return g + np.outer(_perp(r), dw)
 
     def tip_velocity(self, z, u) -> np.ndarray:
         """The tip's world velocity (m/s) that realises input u at state z."""

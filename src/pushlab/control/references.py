@@ -97,7 +97,7 @@ class Reference:
         # The slip that moves the contact as the path needs, less the tip's rolling (radius x turn rate); on a curved
         # face the tip's centre runs 1 + r k as far as its contact (`PusherSlider`'s module docstring).
         kappa = np.interp(sig, self.sigma, self.kappa)
-        roll = 1.0 + self.slider.tip_radius * self.slider.frame(s)[3]
+        roll = 1.0 if self.slider.curve is None else 1.0 + self.slider.tip_radius * self.slider.frame(s)[3]
         slip = v * (np.interp(sig, self.sigma, self.s_slope) * roll - self.slider.tip_radius * kappa)
         u = np.column_stack([v * np.cos(beta), v * np.sin(beta), slip])
         return z, u
