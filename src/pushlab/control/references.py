@@ -45,8 +45,8 @@ CONE_SHARE = 0.8  # the push's lean stays within this share of the friction cone
 GOAL_RADIUS = 0.08  # m, the least turning radius of a goal path (or the edge's own least / GOAL_REACH, when larger)
 GOAL_REACH = 0.7  # a goal path turns at most this share of the edge's tightest: the rest is the controller's
 GOAL_RAMP = 0.04  # m: a goal path's joints are smoothed over this (its arcs are short)
-# m: and on a curved face over this: its contact slides further between a turn's place and the centre (butter's turn,
-# 5 seeds, paper: 5 of 5 within 0.03 against 3 of 5 at GOAL_RAMP)
+# m: and on a curved face over this: its contact slides further between a turn's place and the centre, and the slide
+# (sliding, its force on the cone's edge) turns the object off its reference while it lasts: eased over twice as long
 CURVED_RAMP = 0.08
 MAX_LENGTH = 5.0  # m, the longest path accepted
 PATH_KINDS = ("line", "circle", "eight", "goal")
