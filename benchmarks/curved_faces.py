@@ -16,11 +16,10 @@ continuous loop's torque ratio should start (`pushlab.control.contact_curves.STA
 
 from __future__ import annotations
 
-import argparse
 import json
-from pathlib import Path
 
 import numpy as np
+import stored_runs
 
 PLACES = (-0.01, -0.02, -0.03)  # m below the waist's centre
 START_RATIOS = (1.0, 1.15)
@@ -125,18 +124,5 @@ def table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=Path, default=Path("curved_faces.jsonl"))
-    ap.add_argument("--table", type=Path, default=None, metavar="FILE", help="only print the table of FILE")
-    args = ap.parse_args()
-    if args.table is not None:
-        print(table([json.loads(line) for line in args.table.read_text().splitlines() if line.strip()]))
-        return
-    rows = turning() + start()
-    args.out.write_text("".join(json.dumps(r) + "\n" for r in rows))
-    print(table(rows))
-
-
 if __name__ == "__main__":
-    main()
+    stored_runs.main(__doc__, "curved_faces.jsonl", lambda: turning() + start(), table)

@@ -8,9 +8,7 @@ the switches ([left s, arrived s, edge left, new edge]); `--table FILE` prints d
 
 from __future__ import annotations
 
-import argparse
-import json
-from pathlib import Path
+import stored_runs
 
 from pushlab.experiments.tracking import TrackConfig, run
 
@@ -40,18 +38,9 @@ def table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=Path, default=Path("edge_switching.jsonl"))
-    ap.add_argument("--table", type=Path, default=None, metavar="FILE", help="only print the table of FILE")
-    args = ap.parse_args()
-    if args.table is not None:
-        print(table([json.loads(line) for line in args.table.read_text().splitlines() if line.strip()]))
-        return
-    rows = [one(seed, material, switch) for seed, material in CASES for switch in (True, False)]
-    args.out.write_text("".join(json.dumps(r) + "\n" for r in rows))
-    print(table(rows))
+def measure() -> list[dict]:
+    return [one(seed, material, switch) for seed, material in CASES for switch in (True, False)]
 
 
 if __name__ == "__main__":
-    main()
+    stored_runs.main(__doc__, "edge_switching.jsonl", measure, table)

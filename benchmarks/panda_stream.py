@@ -8,10 +8,9 @@ unwanted contacts; `--table FILE` prints docs/control.md's table of a file.
 
 from __future__ import annotations
 
-import argparse
-import json
 import time
-from pathlib import Path
+
+import stored_runs
 
 from pushlab.experiments.tracking import TrackConfig, run
 
@@ -38,18 +37,5 @@ def table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=Path, default=Path("panda_stream.jsonl"))
-    ap.add_argument("--table", type=Path, default=None, metavar="FILE", help="only print the table of FILE")
-    args = ap.parse_args()
-    if args.table is not None:
-        print(table([json.loads(line) for line in args.table.read_text().splitlines() if line.strip()]))
-        return
-    rows = [one(pusher) for pusher in ("panda", "tip")]
-    args.out.write_text("".join(json.dumps(r) + "\n" for r in rows))
-    print(table(rows))
-
-
 if __name__ == "__main__":
-    main()
+    stored_runs.main(__doc__, "panda_stream.jsonl", lambda: [one(pusher) for pusher in ("panda", "tip")], table)

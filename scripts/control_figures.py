@@ -37,16 +37,15 @@ END = "<!-- end of figures -->"
 MPC_STEPS = 1000
 MPC_ROUNDS = 3
 
+sys.path.insert(0, str(ROOT / "benchmarks"))  # the benchmarks loaded below import stored_runs by name
+import stored_runs  # noqa: E402
+
 
 def _benchmark(name: str):
     spec = importlib.util.spec_from_file_location(f"control_{name}", ROOT / "benchmarks" / f"{name}.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
-
-
-def _lines(path: Path) -> list[dict]:
-    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
 
 
 def measure_mpc() -> Path:
@@ -74,7 +73,7 @@ def _section(name: str, title: str, caption: str) -> list[str]:
     if not path.exists():
         return []
     return ["", f"### {title}", f"`benchmarks/control-runs/{name}.jsonl`: {caption}", "",
-            _benchmark(name).table(_lines(path))]
+            _benchmark(name).table(stored_runs.read(path))]
 
 
 def figures() -> str:
@@ -84,7 +83,7 @@ def figures() -> str:
     parts = []
     matrix = RUNS / "track_matrix.jsonl"
     if matrix.exists():
-        rows = _lines(matrix)
+        rows = stored_runs.read(matrix)
         seeds = sorted({r["seed"] for r in rows})
         parts += ["### Paths: circle, eight, shove",
                   f"`benchmarks/control-runs/track_matrix.jsonl`: {len(rows)} runs, seeds {seeds}; runs (camera) "
@@ -97,7 +96,7 @@ def figures() -> str:
         parts.append("(no stored track matrix)")
     goals = RUNS / "goal_tasks.jsonl"
     if goals.exists():
-        rows = _lines(goals)
+        rows = stored_runs.read(goals)
         parts += ["", "### Goals: Chapter 4's task and the turn task",
                   f"`benchmarks/control-runs/goal_tasks.jsonl`: {len(rows)} trials (mocap), seeds "
                   f"{sorted({r['seed'] for r in rows})}; the stop-and-look column is the belief loop on the starts "
@@ -143,7 +142,7 @@ def figures() -> str:
         parts.append("\n(no stored MPC timing)")
     camera = RUNS / "camera_error.jsonl"
     if camera.exists():
-        rows = _lines(camera)
+        rows = stored_runs.read(camera)
         cam = _benchmark("camera_error")
         parts += ["", "### The camera's error per shape",
                   f"`benchmarks/control-runs/camera_error.jsonl`: {rows[0]['n']} frames a shape at random poses; the "

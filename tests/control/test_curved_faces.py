@@ -59,7 +59,7 @@ def test_the_smoothed_outline_of_a_convex_shape_has_a_positive_curvature_turning
 @pytest.mark.parametrize("face", FACES, ids=lambda f: f"vertex{f.edge}")
 def test_every_face_faces_the_centre_of_friction_and_steers_more_further_out(face):
     s = np.linspace(*face.s_range, 101)
-    p, n, _, _, _ = face.frame(s)
+    p, n, _, _ = face.frame(s)
     assert np.all(np.einsum("ij,ij->i", face.cof - p, n) > 0)
     arm, _ = face.moment_arms(s)
     assert abs(float(face.moment_arms(0.0)[0][0])) < 2e-3  # a push at the centre goes (nearly) straight

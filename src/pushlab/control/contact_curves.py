@@ -125,14 +125,14 @@ class ContactCurve:
     psi: np.ndarray
 
     def at(self, s: np.ndarray):
-        """p (K, 2), n (K, 2), t (K, 2), k (K,), dk/ds (K,) at places s (K,), linear between samples (k and dk/ds
-        constant between them; beyond the ends k is the end segment's)."""
+        """p (K, 2), n (K, 2), t (K, 2) and the curvature k (K,) at places s (K,): arcs between samples, so k is
+        constant between them (dk/ds nil) and beyond the ends is the end segment's."""
         segment = np.clip(np.searchsorted(self.s, s) - 1, 0, len(self.s) - 2)
         k = -(self.psi[segment + 1] - self.psi[segment]) / (self.s[segment + 1] - self.s[segment])
         psi = self.psi[segment] - k * (s - self.s[segment])
         p = self.p[segment] + arc_displacement(self.psi[segment], psi, s - self.s[segment])
         n = np.column_stack([np.cos(psi), np.sin(psi)])
-        return p, n, perpendiculars(n), k, np.zeros(len(s))
+        return p, n, perpendiculars(n), k
 
 
 def arc_displacement(psi0, psi1, length) -> np.ndarray:

@@ -137,19 +137,19 @@ class PusherSlider:
             return np.full(s.shape, self.heading_offset)
         return np.interp(s, self.curve.s, self.curve.psi)
 
-    def frame(self, s) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """The face at places s (K,): p (K, 2), n (K, 2), t (K, 2), k (K,) and dk/ds (K,) (object frame, m)."""
+    def frame(self, s) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The face at places s (K,): p (K, 2), n (K, 2), t (K, 2) and the curvature k (K,) (object frame, m; 1/m),
+        constant between the curve's samples (`ContactCurve.at`), so k's own derivative never enters."""
         s = np.atleast_1d(np.asarray(s, float))
         if self.curve is not None:
             return self.curve.at(s)
-        zeros = np.zeros(len(s))
         return (self.foot + s[:, None] * self.t, np.broadcast_to(self.n, (len(s), 2)),
-                np.broadcast_to(self.t, (len(s), 2)), zeros, zeros)
+                np.broadcast_to(self.t, (len(s), 2)), np.zeros(len(s)))
 
     def moment_arms(self, s) -> tuple[np.ndarray, np.ndarray]:
         """r x n(s) and r x t(s) (m) at places s, r the contact point less the COF: omega = (f_n r x n + f_t r x t)
         / c^2 (on a straight edge -s and -d)."""
-        p, n, t, _, _ = self.frame(s)
+        p, n, t, _ = self.frame(s)
         r = p - self.cof
         return _cross_rows(r, n), _cross_rows(r, t)
 
@@ -167,7 +167,7 @@ class PusherSlider:
 
     def tip_local(self, s: float) -> np.ndarray:
         """The tip centre touching the face at s (object frame, m): out along -n by the tip radius."""
-        p, n, _, _, _ = self.frame(s)
+        p, n, _, _ = self.frame(s)
         return p[0] - self.tip_radius * n[0]
 
     def tip_position(self, z) -> np.ndarray:
@@ -189,7 +189,7 @@ class PusherSlider:
         near = centres[:-1] + frac[:, None] * seg
         i = int(np.argmin(np.einsum("ij,ij->i", local - near, local - near)))
         s = float(curve.s[i] + frac[i] * (curve.s[i + 1] - curve.s[i]))
-        p, n, _, _, _ = self.frame(s)
+        p, n, _, _ = self.frame(s)
         return s, float(-((local - p[0]) @ n[0]) - self.tip_radius)
 
     def omega(self, z, u) -> float:
@@ -200,7 +200,7 @@ class PusherSlider:
     def dynamics(self, z, u) -> np.ndarray:
         """z' (4,) for state z (4,) and input u (3,) (units in the module docstring): the plain one-point form."""
         z, u = np.asarray(z, float), np.asarray(u, float)
-        p, n, t, k, _ = (v[0] for v in self.frame(float(z[3])))
+        p, n, t, k = (v[0] for v in self.frame(float(z[3])))
         force = u[0] * n + u[1] * t
         r = p - self.cof
         w = float(r[0] * force[1] - r[1] * force[0]) / self.c**2
@@ -222,7 +222,7 @@ class PusherSlider:
         rot = np.stack([np.stack([cos, -sin], -1), np.stack([sin, cos], -1)], -2)
         drot = np.stack([np.stack([-sin, -cos], -1), np.stack([cos, -sin], -1)], -2)
         pc = _perp(self.cof)
-        p, n, t, k, dk = self.frame(z[:, 3])
+        p, n, t, k = self.frame(z[:, 3])
         r = p - self.cof
         fn, ft, slip = u[:, :1], u[:, 1:2], u[:, 2]
         force = fn * n + ft * t
@@ -239,7 +239,7 @@ class PusherSlider:
         a[:, :2, 2] = np.einsum("kij,kj->ki", drot, v_o)
         a[:, :2, 3] = np.einsum("kij,kj->ki", rot, dforce_ds - dw_ds[:, None] * pc)
         a[:, 2, 3] = dw_ds
-        a[:, 3, 3] = (r_tip * dw_ds - s_dot * r_tip * dk) / roll
+        a[:, 3, 3] = r_tip * dw_ds / roll
         b = np.zeros((count, STATE_SIZE, INPUT_SIZE))
         b[:, :2, 0] = np.einsum("kij,kj->ki", rot, n - dw_dfn[:, None] * pc)
         b[:, :2, 1] = np.einsum("kij,kj->ki", rot, t - dw_dft[:, None] * pc)
@@ -254,7 +254,7 @@ class PusherSlider:
     def tip_velocity_map(self, z) -> np.ndarray:
         """G (2, 3) with the tip's velocity in the object frame = G u at state z (m/s): the velocity of the object's
         contact point plus the slip along t (the disc translates, so its centre moves as its contact point)."""
-        p, n, t, _, _ = (v[0] for v in self.frame(float(z[3])))
+        p, n, t, _ = (v[0] for v in self.frame(float(z[3])))
         r = p - self.cof
         dw = np.array([r[0] * n[1] - r[1] * n[0], r[0] * t[1] - r[1] * t[0], 0.0]) / self.c**2  # omega = dw . u
         g = np.column_stack([n, t, t])

@@ -153,7 +153,7 @@ def min_radius(slider: PusherSlider, lean: bool = False) -> float:
     d sin(beta) + |s| cos(beta) at the usable end)."""
     _, arm_n, arm_t = _arms(slider)
     cap = math.atan(CONE_SHARE * slider.mu) if lean else 0.0
-    leans = np.linspace(-cap, cap, 9)[:, None]
+    leans = np.linspace(-cap, cap, 9 if lean else 1)[:, None]
     turn = np.cos(leans) * arm_n + np.sin(leans) * arm_t
     reach = min(float(turn.max()), float(-turn.min()))
     if reach <= 0:
@@ -170,7 +170,7 @@ def _smooth(kappa: np.ndarray, ramp: float) -> np.ndarray:
 
 def _profile(kind: str, values, slider: PusherSlider, start: tuple[np.ndarray, float]):
     """The raw curvature profile (M,) for a path kind, and for a goal path (goal pose, its COF position, the
-    path's heading there, the path's length in m)."""
+    path's heading there, the path's length in m, the turn point: `_dubins_ends`)."""
     if kind == "line":
         return np.zeros(int(round(values[0] / STEP)) + 1), None
     if kind in ("circle", "eight"):
@@ -189,16 +189,16 @@ def _goal_radius(slider: PusherSlider) -> float:
     return max(min_radius(slider) / GOAL_REACH, GOAL_RADIUS)
 
 
-def _turn_point(slider: PusherSlider) -> tuple[float, float]:
-    """A curved face's turn point for goal paths: its offset e (m) from the COF along the path's heading and
-    cos(delta), delta half the turn of the face's normal between the contact places of a goal path's left and
-    right turns. On a turn of the COF's radius r the turn point goes round a circle of radius r cos(delta) at
-    the object's heading plus the face's centre normal, as it does along a straight push: so a Dubins path of
-    that point is one the object can follow turning and going straight, the contact moving between the places
-    at the joints (the COF's heading jumps by the normal's turn there). 0 and 1 for a straight edge."""
+def _turn_point(slider: PusherSlider, r: float) -> tuple[float, float]:
+    """A curved face's turn point for goal paths whose COF turns on radius r (m, `_goal_radius`): its offset e (m)
+    from the COF along the path's heading and cos(delta), delta half the turn of the face's normal between the
+    contact places of a goal path's left and right turns. On a turn of the COF's radius r the turn point goes
+    round a circle of radius r cos(delta) at the object's heading plus the face's centre normal, as it does along
+    a straight push: so a Dubins path of that point is one the object can follow turning and going straight, the
+    contact moving between the places at the joints (the COF's heading jumps by the normal's turn there). 0 and 1
+    for a straight edge."""
     if slider.curve is None:
         return 0.0, 1.0
-    r = _goal_radius(slider)
     places = _places(slider, np.arange(2.0), np.array([1.0 / r, -1.0 / r]))[0]
     left, right = slider.heading_at(places)
     delta = 0.5 * float(left - right)
@@ -208,14 +208,15 @@ def _turn_point(slider: PusherSlider) -> tuple[float, float]:
 def _dubins_ends(values, slider: PusherSlider, start: tuple[np.ndarray, float]):
     """The Dubins space of a goal path (its radius: module docstring) and its two end states, from the COF's
     start (position, heading) to the goal (X m, Y m, DEG); on a curved face those of its turn point
-    (`_turn_point`); with the goal pose, its COF and heading, the radius."""
+    (`_turn_point`); with the goal pose, its COF and heading, the radius and the turn point (offset, cos(delta))."""
     from ompl import base as ob
 
     goal = Pose(values[0], values[1], math.radians(values[2]))
     goal_cof = goal.to_world(slider.cof)
     goal_phi = goal.theta + slider.heading_offset
-    ahead, shrink = _turn_point(slider)
-    r = _goal_radius(slider) * shrink
+    cof_radius = _goal_radius(slider)
+    ahead, shrink = _turn_point(slider, cof_radius)
+    r = cof_radius * shrink
     space = ob.DubinsStateSpace(r)
     a, b = space.allocState(), space.allocState()
     (ax, ay), aphi = start
@@ -223,7 +224,7 @@ def _dubins_ends(values, slider: PusherSlider, start: tuple[np.ndarray, float]):
     bx, by = goal_cof[0] + ahead * math.cos(goal_phi), goal_cof[1] + ahead * math.sin(goal_phi)
     a.setX(float(ax)), a.setY(float(ay)), a.setYaw(float(aphi))
     b.setX(float(bx)), b.setY(float(by)), b.setYaw(float(goal_phi))
-    return space, a, b, goal, goal_cof, goal_phi, r
+    return space, a, b, goal, goal_cof, goal_phi, r, (ahead, shrink)
 
 
 def goal_length(text: str, slider: PusherSlider, start: Pose) -> float:
@@ -231,12 +232,13 @@ def goal_length(text: str, slider: PusherSlider, start: Pose) -> float:
     without sampling it (a Dubins distance; on a curved face its turn point's, over cos(delta): the COF's on its
     turns)."""
     _, values = parse_path(text)
-    space, a, b, *_ = _dubins_ends(values, slider, (start.to_world(slider.cof), start.theta + slider.heading_offset))
-    return float(space.distance(a, b)) / _turn_point(slider)[1]
+    space, a, b, *_, (_, shrink) = _dubins_ends(values, slider, (start.to_world(slider.cof),
+                                                                  start.theta + slider.heading_offset))
+    return float(space.distance(a, b)) / shrink
 
 
 def _dubins(values, slider: PusherSlider, start: tuple[np.ndarray, float]):
-    space, a, b, goal, goal_cof, goal_phi, r = _dubins_ends(values, slider, start)
+    space, a, b, goal, goal_cof, goal_phi, r, turn_point = _dubins_ends(values, slider, start)
     mid = space.allocState()
     length = space.distance(a, b)
     if length > MAX_LENGTH:
@@ -249,7 +251,7 @@ def _dubins(values, slider: PusherSlider, start: tuple[np.ndarray, float]):
     kappa = np.gradient(np.unwrap(yaw), length / (n - 1)) if length > 0 else np.zeros(n)
     # A Dubins path's curvature is 0 or +-1/r: snap the differencing's noise at the joints to those values.
     kappa = np.where(np.abs(kappa) < 0.5 / r, 0.0, np.sign(kappa) / r)
-    return kappa, (goal, goal_cof, goal_phi, length)
+    return kappa, (goal, goal_cof, goal_phi, length, turn_point)
 
 
 def _curved_goal(text: str, values, slider: PusherSlider, start: Pose, speed: float) -> Reference:
@@ -258,8 +260,8 @@ def _curved_goal(text: str, values, slider: PusherSlider, start: Pose, speed: fl
     COF is e behind the point, and the contact place is the COF's turn's (its curvature cos(delta) times the
     point's). The smoothing's end errors in heading and position are spread linearly along the path, and the
     samples are then taken along the COF's own arc length."""
-    ahead, shrink = _turn_point(slider)
     raw, goal = _dubins(values, slider, (start.to_world(slider.cof), start.theta + slider.heading_offset))
+    ahead, shrink = goal[4]
     kappa_point = _smooth(raw, CURVED_RAMP)
     along = np.linspace(0.0, goal[3], len(kappa_point))
     theta = start.theta + np.concatenate([[0.0], np.cumsum(0.5 * (kappa_point[1:] + kappa_point[:-1]) *
