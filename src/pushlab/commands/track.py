@@ -97,6 +97,8 @@ def run(args) -> int:
                     "arm_lag_median_mm", "arm_lag_max_mm", "arm_faults"):
             if key in summary:
                 print(f"{key:22} {summary[key]}")
+        if summary["left_table_s"] is not None:
+            print(f"the object left the table at {summary['left_table_s']:.2f} s: the run stopped there")
         print(f"wrote {out / 'track.json'} and {out / 'track.png'}")
     return 0
 

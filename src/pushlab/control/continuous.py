@@ -12,7 +12,8 @@ Controllers: `MPC` (`pushlab.control.mpc`) or `OpenLoop`, which plays the refere
 looks. The loop starts with the tip put down `START_GAP` behind the perceived edge at the reference's contact
 place, and records every step (`TrackRecord`). A shove (`Shove`) is applied by the world at its time.
 A goal path ends when the reference has ended and the perceived pose is within `GOAL_REACHED` (pose distance
-of 4.3.2) of the goal, or `GOAL_EXTRA_S` after the reference's end. The MPC's goal path is planned again from
+of 4.3.2) of the goal, or `GOAL_EXTRA_S` after the reference's end. Any run stops when the world says the object
+has left the table (`record.left_table`: pushing on would push nothing). The MPC's goal path is planned again from
 the perceived pose (the same goal, the same edge) when the estimated torque ratio makes it turn tighter than the
 edge can follow (an object that resists turning needs a wider path), or when the object is off it by more than
 `REPLAN_OFF` and the new plan is not a long detour (`_new_path`). When the object is that far off, the new plan is
@@ -92,7 +93,8 @@ class TrackRecord:
     whether the tip truly touched the object; `ratio` the torque ratio c (m) the controller used; `replans` the
     times (s) a goal path was planned again; `edge_switches` each switch to another edge as [the time the tip
     left (s), the time it was back at the new edge (s; None while under way), the edge left, the new edge] (mode
-    "transfer" in between)."""
+    "transfer" in between); `left_table` the time (s) the object was found off the table, where the run stopped
+    (None while it stayed on)."""
 
     time: list = field(default_factory=list)
     reference: list = field(default_factory=list)
@@ -106,6 +108,7 @@ class TrackRecord:
     ratio: list = field(default_factory=list)
     shove_time: float | None = None
     goal_time: float | None = None
+    left_table: float | None = None
     replans: list = field(default_factory=list)
     edge_switches: list = field(default_factory=list)
 
@@ -324,6 +327,9 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
                 and float(pose_distance(pose, reference.goal, world.shape.symmetry_order)) < GOAL_REACHED):
             record.goal_time = now
             break
+        if not world.on_table():
+            record.left_table = now
+            break
         world.command(velocity, period)
         history.append((now, tip, step.u, period))
         del history[:-50]  # a second of history is more than any latency
@@ -333,7 +339,8 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
 def summary(record: TrackRecord, reference: Reference, symmetry_order: int = 1, skip: float = 1.0) -> dict:
     """The run's figures against the true pose after the first `skip` s: position error to the reference at the same
     time (mean, max; mm), heading error (mean, deg), the longest stretch without contact (s), the solve time
-    (median, p99; ms), the number of switches to another edge and, for a goal path, whether the final true pose is
+    (median, p99; ms), the number of switches to another edge, when the object left the table (s; None when it
+    did not) and, for a goal path, whether the final true pose is
     within 0.03 of the goal, its distance (m) and the time to the goal (s, None when not reached)."""
     a = record.arrays()
     t = a["time"]
@@ -353,7 +360,8 @@ def summary(record: TrackRecord, reference: Reference, symmetry_order: int = 1, 
            "contact_lost_max_s": longest,
            "solve_ms_median": float(np.median(solve)) if len(solve) else None,
            "solve_ms_p99": float(np.percentile(solve, 99)) if len(solve) else None,
-           "duration_s": float(t[-1] + period) if len(t) else 0.0, "edge_switches": len(record.edge_switches)}
+           "duration_s": float(t[-1] + period) if len(t) else 0.0, "edge_switches": len(record.edge_switches),
+           "left_table_s": record.left_table}
     if reference.goal is not None:
         final = float(pose_distance(np.asarray(record.true[-1]), reference.goal, symmetry_order))
         out.update(reached=final < 0.03, final_true_distance=final,

@@ -7,7 +7,8 @@ so a campaign with `--controller both` compares the two loops on the same starts
 its noise model (`mocap`; the truth for a "perfect" cell); the torque-ratio estimator is on; the path is the
 Dubins goal path (`goal:X,Y,DEG`) at `SPEED`. The record is an `ExperimentRecord` without pushes: reached when
 the loop stopped at the goal (the perceived pose within `GOAL_REACHED` after the path's end), its final true
-and perceived poses, and its simulated time (to the goal, or of the whole run).
+and perceived poses, and its simulated time (to the goal, or of the whole run); its fault when the object left the
+table (the run stopped there).
 """
 
 from __future__ import annotations
@@ -42,7 +43,7 @@ def run_continuous(cell: Cell, start: Pose, world_seed: int, sensor_rng: np.rand
     true, perceived = np.asarray(record.true[-1]), np.asarray(record.perceived[-1])
     return ExperimentRecord(
         reached=record.goal_time is not None,
-        fault=None,
+        fault=None if record.left_table is None else f"the object left the table at {record.left_table:.2f} s",
         final_true_distance=float(pose_distance(true, goal, order)),
         final_perceived_distance=float(pose_distance(perceived, goal, order)),
         start_true=pose_list(start),

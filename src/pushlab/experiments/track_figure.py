@@ -1,5 +1,6 @@
 """The figure of one continuous run (`pushlab track`'s track.png): the reference against the true path with the
-object's outline every second; position and heading error over time; the mode timeline; the solve times."""
+object's outline every second (and where it was shoved, where it left the table); position and heading error over
+time; the mode timeline; the solve times."""
 
 from __future__ import annotations
 
@@ -39,6 +40,8 @@ def plot_track(record: TrackRecord, shape: Polygon, path, title: str, others: di
     if record.shove_time is not None:
         k = int(np.searchsorted(t, record.shove_time))
         top.plot(*a["true"][min(k, len(t) - 1), :2], "m*", ms=12, label="shove")
+    if record.left_table is not None:
+        top.plot(*a["true"][-1, :2], "rX", ms=12, label=f"off the table ({record.left_table:.1f} s)")
     top.set_aspect("equal")
     top.set_xlabel("x (m)"), top.set_ylabel("y (m)")
     top.set_title("path (outline every second; red dots: tip)")

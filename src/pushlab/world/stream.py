@@ -6,7 +6,8 @@ y; the tip stays at `PUSH_HEIGHT`) held for one control period, and the tip foll
 offer the same interface to the continuous loop (`pushlab.control.continuous`):
 
 - ``time`` (s of simulated time), ``place_tip(xy)`` (the approach: the tip put down at rest at xy, world m),
-  ``command(velocity, duration)``, ``tip_position()`` (world m), ``true_pose()``, and
+  ``command(velocity, duration)``, ``tip_position()`` (world m), ``true_pose()``, ``on_table()`` (False once the
+  object has been pushed off the table's edge and dropped `FALLEN` m; the model world has no edge), and
 - ``shove(dx, dy, dtheta)``: the world moves the object by (dx, dy) m and turns it by dtheta rad about its
   frame's origin, as a disturbance; if the tip would then be inside the object, the object is moved on along
   the tip-to-contact normal until the tip only touches it.
@@ -35,6 +36,7 @@ from pushlab.world.sim import Sim
 V_MAX = 0.2  # m/s
 A_MAX = 2.0  # m/s^2
 MODEL_STEP = 0.002  # s, the model world's physics step (the MuJoCo world's timestep)
+FALLEN = 0.01  # m: an object this far below the table's top has gone over its edge
 
 
 def limited(previous: np.ndarray, wanted: np.ndarray, dt: float, v_max: float = V_MAX,
@@ -129,6 +131,9 @@ class ContinuousWorld:
     def true_pose(self) -> Pose:
         return self.sim.box_pose()
 
+    def on_table(self) -> bool:
+        return self.sim.box_height() > -FALLEN
+
     def shove(self, dx: float, dy: float, dtheta: float) -> None:
         pose = self.true_pose()
         moved = Pose(pose.x + dx, pose.y + dy, pose.theta + dtheta)
@@ -156,6 +161,9 @@ class ContinuousModelWorld:
 
     def true_pose(self) -> Pose:
         return self._pose
+
+    def on_table(self) -> bool:
+        return True  # the model's table has no edge
 
     def command(self, velocity, duration: float) -> None:
         for _ in range(max(1, int(round(duration / self.step)))):
