@@ -9,6 +9,7 @@ from pushlab.cli import main
     (["--path", "spiral:0.1"], "allowed line:L, circle:R, eight:R (m) or goal:X,Y,DEG"),
     (["--path", "circle:2"], "must be in (0, 1] m"),
     (["--path", "circle:0.02"], "no edge of this outline can follow 'circle:0.02'"),
+    (["--path", "line:1.0"], "its path takes the object over the edge"),
     (["--speed", "0.5"], "--speed must be in (0, 0.2]"),
     (["--shove", "1,0.5,0,10"], "|DX|, |DY| <= 0.1 m"),
     (["--seed", "-1"], "--seed must be an integer >= 0"),

@@ -80,3 +80,34 @@ def test_a_goal_paths_length_is_known_before_it_is_sampled(x, y, theta):
     for slider in (SLIDER, FEET):
         ref = make_reference("goal:0.10,0.10,90", slider, start, 0.05)
         assert goal_length("goal:0.10,0.10,90", slider, start) == pytest.approx(ref.length, abs=1e-12)
+
+
+def _outline_extent(ref, shape: Polygon) -> tuple[float, float, float, float]:
+    """The x min, x max, y min, y max (m) the object's outline reaches along `ref`, pose by pose, vertex by vertex."""
+    xs, ys = [], []
+    for time in ref.sigma / ref.speed:
+        pose = ref.pose_at(float(time))
+        for vertex in pose.to_world(shape.vertices):
+            xs.append(vertex[0]), ys.append(vertex[1])
+    return min(xs), max(xs), min(ys), max(ys)
+
+
+@pytest.mark.parametrize("path", ["line:0.20", "goal:0.10,0.10,90"])
+def test_a_path_is_within_a_table_exactly_when_the_outline_is_at_every_pose(path):
+    ref = make_reference(path, SLIDER, Pose(0.01, -0.02, 0.0), 0.05)
+    extent = np.array(_outline_extent(ref, BOX))
+    assert ref.within(BOX, None)
+    assert ref.within(BOX, tuple(extent + [-1e-6, 1e-6, -1e-6, 1e-6]))
+    for side in range(4):  # each side of the table moved 1 mm inwards past the outline's reach
+        table = extent + [-1e-6, 1e-6, -1e-6, 1e-6]
+        table[side] += 1e-3 if side in (0, 2) else -1e-3
+        assert not ref.within(BOX, tuple(table))
+
+
+def test_a_new_plan_that_would_take_the_object_over_the_tables_edge_is_not_taken():
+    ref = make_reference("goal:0.10,0.10,90", SLIDER, Pose(0, 0, 0), 0.05)
+    on_path = ref.pose_at(1.0)
+    wider = _new_path(FEET, ref, on_path, 1.0)
+    x0, x1, y0, y1 = _outline_extent(wider, BOX)
+    assert _new_path(FEET, ref, on_path, 1.0, shape=BOX, table=(x0 - 0.01, x1 + 0.01, y0 - 0.01, y1 + 0.01))
+    assert _new_path(FEET, ref, on_path, 1.0, shape=BOX, table=(x0 - 0.01, x1 + 0.01, y0 + 0.005, y1 + 0.01)) is None

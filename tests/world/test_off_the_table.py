@@ -1,8 +1,15 @@
 """A box pushed continuously over the table's edge: the world says it has left the table and the loop stops there,
 where pushing on would push nothing."""
 
+import pytest
+
+from pushlab.control.continuous import OpenLoop, run_tracking, summary
+from pushlab.control.pusher_slider import PusherSlider
+from pushlab.control.references import make_reference
+from pushlab.errors import PushlabError
 from pushlab.experiments.tracking import track
 from pushlab.geometry import Pose
+from pushlab.params import ParamPrior
 from pushlab.perception.stream_sensors import PerfectSensor
 from pushlab.shapes import parse_shape
 from pushlab.world import World
@@ -27,10 +34,19 @@ def test_a_box_resting_on_the_table_is_on_it_and_one_dropped_past_its_edge_is_no
 
 def test_a_line_pushed_over_the_edge_stops_when_the_box_drops_and_says_when():
     shape = parse_shape("box:0.10x0.15")
-    start = Pose(EDGE_X - 0.08, 0.0, 0.0)  # the line's 0.25 m run past the edge by 0.17 m
+    start = Pose(EDGE_X - 0.08, 0.0, 0.0)
     world = _world(start)
-    record, summary, reference, _ = track(world, PerfectSensor(), shape, start, "line:0.25", 0.05)
-    assert summary["left_table_s"] is not None and summary["left_table_s"] == record.left_table
+    centre = Pose(TABLE_CENTRE[0], TABLE_CENTRE[1], 0.0)
+    middle = _world(centre)
+    settled = middle.time
+    with pytest.raises(PushlabError, match="on the table"):  # no edge's path keeps it on: refused before a step
+        track(middle, PerfectSensor(), shape, centre, "line:1.0", 0.05)
+    assert middle.time == settled
+    # Played open loop all the same (as an object shoved towards the edge might be), the loop stops at the drop.
+    slider = PusherSlider.for_edge(shape, 3, ParamPrior.for_shape(shape).mean())  # normal +x
+    reference = make_reference("line:0.25", slider, start, 0.05)  # 0.17 m past the edge
+    record = run_tracking(world, PerfectSensor(), slider, reference, OpenLoop(slider, reference), 0.02)
+    assert record.left_table is not None and summary(record, reference)["left_table_s"] == record.left_table
     assert record.time[-1] == record.left_table < reference.duration - 1.0  # stopped, not run to the end
     assert not world.on_table()
     # The box (it cannot tip) drops once its footprint's back is past the edge: the run ends within 2 cm of that.

@@ -13,7 +13,8 @@ looks. The loop starts with the tip put down `START_GAP` behind the perceived ed
 place, and records every step (`TrackRecord`). A shove (`Shove`) is applied by the world at its time.
 A goal path ends when the reference has ended and the perceived pose is within `GOAL_REACHED` (pose distance
 of 4.3.2) of the goal, or `GOAL_EXTRA_S` after the reference's end. Any run stops when the world says the object
-has left the table (`record.left_table`: pushing on would push nothing). The MPC's goal path is planned again from
+has left the table (`record.left_table`: pushing on would push nothing), and no new plan is taken that would
+take it over the table's edge (the world's `table`; `Reference.within`). The MPC's goal path is planned again from
 the perceived pose (the same goal, the same edge) when the estimated torque ratio makes it turn tighter than the
 edge can follow (an object that resists turning needs a wider path), or when the object is off it by more than
 `REPLAN_OFF` and the new plan is not a long detour (`_new_path`). When the object is that far off, the new plan is
@@ -158,8 +159,8 @@ def back_to_edge(slider: PusherSlider, pose: Pose, s: float, gap: float) -> np.n
     return GAP_GAIN * ((target - s) * (rot @ slider.tangent(s)) + (gap - REAPPROACH_GAP) * (rot @ slider.normal(s)))
 
 
-def _new_path(slider: PusherSlider, reference: Reference, pose: Pose, at: float,
-              held_c: float | None = None) -> Reference | None:
+def _new_path(slider: PusherSlider, reference: Reference, pose: Pose, at: float, held_c: float | None = None,
+              shape: Polygon | None = None, table: tuple[float, float, float, float] | None = None) -> Reference | None:
     """A new plan of a goal path from `pose` (world) at the current path's time `at` (s), or None to keep the
     current one. A path that turns more than `REPLAN_TIGHTER` times tighter than this edge can follow with the
     torque ratio is always planned again, the ratio the smaller of the one now estimated and `held_c` (m; the
@@ -167,16 +168,17 @@ def _new_path(slider: PusherSlider, reference: Reference, pose: Pose, at: float,
     it may overshoot, and a wider plan can send the object round a loop); one the object is more than
     `REPLAN_OFF` off only when the new plan is at most `REPLAN_DETOUR` longer than what is left of it (near the
     goal, a wide-turning object's new plan would loop round: the controller brings it back onto the current one
-    instead)."""
+    instead). With a `table` (the world's, x min, x max, y min, y max in m), a new plan that would take the object
+    (`shape`) over its edge is not taken either (`Reference.within`)."""
     held = slider if held_c is None else replace(slider, c=min(slider.c, held_c))
-    if float(np.max(np.abs(reference.kappa))) * min_radius(held) > REPLAN_TIGHTER:
-        return make_reference(reference.text, slider, pose, reference.speed)
-    if _off_path(reference, pose, at) <= REPLAN_OFF:
-        return None
-    left = max(reference.length - reference.speed * at, 0.0)
-    if goal_length(reference.text, slider, pose) > left + REPLAN_DETOUR:  # measured before it is sampled
-        return None
-    return make_reference(reference.text, slider, pose, reference.speed)
+    if float(np.max(np.abs(reference.kappa))) * min_radius(held) <= REPLAN_TIGHTER:
+        if _off_path(reference, pose, at) <= REPLAN_OFF:
+            return None
+        left = max(reference.length - reference.speed * at, 0.0)
+        if goal_length(reference.text, slider, pose) > left + REPLAN_DETOUR:  # measured before it is sampled
+            return None
+    new = make_reference(reference.text, slider, pose, reference.speed)
+    return new if table is None or new.within(shape, table) else None
 
 
 def _off_path(reference: Reference, pose: Pose, at: float) -> float:
@@ -198,13 +200,14 @@ def _start_tip(slider: PusherSlider, reference: Reference) -> np.ndarray:
 
 
 def _other_edge(edges: Sequence[PusherSlider], shape: Polygon, slider: PusherSlider, reference: Reference, pose: Pose,
-                tip, at: float) -> tuple[Transfer, Reference, float] | None:
+                tip, at: float, table: tuple[float, float, float, float] | None = None,
+                ) -> tuple[Transfer, Reference, float] | None:
     """A switch of a goal path to another edge, or None to stay (asked when `_new_path` keeps the current path):
     when the object at `pose` (world) is more than `REPLAN_OFF` off the current path at its time `at` (s), the
     transfer (`pushlab.control.transfer`) to the edge
     of `edges` (`PusherSlider`s of `shape`, the torque ratio c now used carried over) whose new plan from `pose`
-    plus the transfer's time is quickest, when that is `SWITCH_GAIN` s quicker than this edge's new plan; with that
-    plan and the time (s) the transfer and the plan take."""
+    plus the transfer's time is quickest, when that is `SWITCH_GAIN` s quicker than this edge's new plan and keeps
+    the object on `table` (as `_new_path`); with that plan and the time (s) the transfer and the plan take."""
     if _off_path(reference, pose, at) <= REPLAN_OFF:
         return None
     speed = reference.speed
@@ -224,6 +227,8 @@ def _other_edge(edges: Sequence[PusherSlider], shape: Polygon, slider: PusherSli
         if length > MAX_LENGTH or length / speed >= stay - SWITCH_GAIN:  # no transfer makes it quick enough
             continue
         plan = make_reference(reference.text, other, pose, speed)
+        if not plan.within(shape, table):
+            continue
         way = transfer_path(shape, pose, tip, slider, other, _start_tip(other, plan))
         if way is None:
             continue
@@ -283,8 +288,8 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
             # 0.5-3.4 mm).
             held_c = (record.ratio[max(0, len(record.ratio) - 1 - int(round(REPLAN_EVERY / period)))]
                       if slider.curve is not None else None)
-            new = _new_path(slider, reference, pose, now - path_start, held_c)
-            switch = (_other_edge(edges, world.shape, slider, reference, pose, tip, now - path_start)
+            new = _new_path(slider, reference, pose, now - path_start, held_c, world.shape, world.table)
+            switch = (_other_edge(edges, world.shape, slider, reference, pose, tip, now - path_start, world.table)
                       if edges and new is None else None)
             if switch is not None:
                 transfer, reference, took = switch

@@ -36,7 +36,7 @@ import numpy as np
 
 from pushlab.control.pusher_slider import PusherSlider
 from pushlab.errors import PushlabError
-from pushlab.geometry import Pose, angle_difference
+from pushlab.geometry import Polygon, Pose, angle_difference
 
 STEP = 0.0005  # m of arc length between reference samples
 RAMP = 0.15  # m of arc length over which a curvature jump is smoothed
@@ -111,6 +111,18 @@ class Reference:
         if slider.curve is not None:
             phi = self.phi - self.slider.heading_at(self.s) - self.beta + slider.heading_at(s) + beta
         return replace(self, slider=slider, phi=phi, s=s, s_slope=s_slope, beta=beta)
+
+    def within(self, shape: Polygon, table: tuple[float, float, float, float] | None) -> bool:
+        """Whether the object (`shape`, object frame, m) stays wholly on `table` (x min, x max, y min, y max; world
+        m) all along the path: its outline at every sample; True without a table."""
+        if table is None:
+            return True
+        z, _ = self.states(self.sigma / self.speed)
+        cos, sin = np.cos(z[:, 2])[:, None], np.sin(z[:, 2])[:, None]
+        vx, vy = shape.vertices[:, 0][None], shape.vertices[:, 1][None]
+        x, y = z[:, :1] + cos * vx - sin * vy, z[:, 1:2] + sin * vx + cos * vy
+        x0, x1, y0, y1 = table
+        return bool(x.min() >= x0 and x.max() <= x1 and y.min() >= y0 and y.max() <= y1)
 
     def pose_at(self, time: float) -> Pose:
         z, _ = self.states([time])

@@ -7,8 +7,9 @@ mean (`ParamPrior.for_shape`): the centre of friction at the area centroid, mu_p
 the MPC runs with the online torque-ratio estimator (`pushlab.control.ratio_estimator`) unless `estimate` is
 off. The start pose is the origin, or for a goal path the thesis's start distribution (4.1.1) from the seed.
 The edge pushed first is the one whose reference is shortest among the edges facing the centre of friction that can
-follow the path (for line, circle and eight: the edge whose inward normal is the object's +x when there is one); the
-MPC's goal path may later switch to another of those edges (`switch`, `pushlab.control.continuous`).
+follow the path (for line, circle and eight: the edge whose inward normal is the object's +x when there is one) and
+keep the object on the world's table all along it; the MPC's goal path may later switch to another of those edges
+(`switch`, `pushlab.control.continuous`).
 
 Perception: `perfect` (the truth, no latency), `mocap` (the truth plus the camera's measured noise, 30 Hz, one
 frame late), `camera` (the overhead camera rendered and its tag detected, 30 Hz, one frame late) or `laser`
@@ -79,22 +80,38 @@ class TrackConfig:
         from pushlab.shapes import parse_shape
 
         shape = parse_shape(self.shape)
-        choose_edge(shape, ParamPrior.for_shape(shape).mean(), self.path, _start(self), self.speed)
+        choose_edge(shape, ParamPrior.for_shape(shape).mean(), self.path, _start(self), self.speed, self._table())
+
+    def _table(self) -> tuple[float, float, float, float] | None:
+        """The table top the paths must keep the object on (the MuJoCo world's; the model world has no edge)."""
+        if self.world != "mujoco":
+            return None
+        from pushlab.world.scene import TABLE_TOP
+
+        return TABLE_TOP
 
 
-def choose_edge(shape: Polygon, mean: PhysicalParams, path: str, start: Pose,
-                speed: float) -> tuple[PusherSlider, Reference]:
-    """The pushed edge and its reference (module docstring)."""
+def choose_edge(shape: Polygon, mean: PhysicalParams, path: str, start: Pose, speed: float,
+                table: tuple[float, float, float, float] | None = None) -> tuple[PusherSlider, Reference]:
+    """The pushed edge and its reference (module docstring), among those whose path keeps the object on `table`
+    (x min, x max, y min, y max; world m; `Reference.within`) when one is given."""
     kind, values = parse_path(path)
-    options = []
+    options, off_table = [], False
     for slider in PusherSlider.facing_edges(shape, mean):
         try:
             ref = make_reference(path, slider, start, speed)
         except PushlabError:
             continue
+        if not ref.within(shape, table):
+            off_table = True
+            continue
         along_x = float(slider.n @ [1.0, 0.0])
         options.append(((ref.length if kind == "goal" else -along_x, -slider.s_range[1] + slider.s_range[0]),
                         slider, ref))
+    if not options and off_table:
+        x0, x1, y0, y1 = table
+        raise PushlabError(f"no edge of this outline can follow {path!r} on the table (x {x0:.2f} to {x1:.2f} m, "
+                           f"y {y0:.2f} to {y1:.2f} m): its path takes the object over the edge")
     if not options:
         raise PushlabError(f"no edge of this outline can follow {path!r}")
     _, slider, ref = min(options, key=lambda o: o[0])
@@ -183,7 +200,7 @@ def track(world, sensor, shape: Polygon, start: Pose, path: str, speed: float, c
     centre of friction (`pushlab.control.continuous.run_tracking`). Returns the record, its summary, the reference
     and the first edge's slider."""
     mean = ParamPrior.for_shape(shape).mean()
-    slider, reference = choose_edge(shape, mean, path, start, speed)
+    slider, reference = choose_edge(shape, mean, path, start, speed, world.table)
     mpc_config = mpc_config or MPCConfig()
     if controller == "mpc":
         control, estimator = MPC(slider, reference, mpc_config), (RatioEstimator(slider) if estimate else None)

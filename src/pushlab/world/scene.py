@@ -73,6 +73,8 @@ PUSH_BITS = 2
 TIMESTEP = 0.002  # s
 TABLE_HALF = (0.6, 0.6, 0.02)  # m, half sizes of the table slab
 TABLE_CENTRE = (0.1, 0.0)  # m, the table's centre in the world (x, y)
+TABLE_TOP = (TABLE_CENTRE[0] - TABLE_HALF[0], TABLE_CENTRE[0] + TABLE_HALF[0],
+             TABLE_CENTRE[1] - TABLE_HALF[1], TABLE_CENTRE[1] + TABLE_HALF[1])  # m: the top's x min, max, y min, max
 SUPPORT_RADIUS = 0.003  # m, radius of each support sphere
 FOOT_RADIUS = 0.005  # m, radius of each corner foot
 # Soft support contacts (see the module docstring), per support pattern: solref = (time

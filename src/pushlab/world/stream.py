@@ -6,8 +6,9 @@ y; the tip stays at `PUSH_HEIGHT`) held for one control period, and the tip foll
 offer the same interface to the continuous loop (`pushlab.control.continuous`):
 
 - ``time`` (s of simulated time), ``place_tip(xy)`` (the approach: the tip put down at rest at xy, world m),
-  ``command(velocity, duration)``, ``tip_position()`` (world m), ``true_pose()``, ``on_table()`` (False once the
-  object has been pushed off the table's edge and dropped `FALLEN` m; the model world has no edge), and
+  ``command(velocity, duration)``, ``tip_position()`` (world m), ``true_pose()``, ``table`` (the table top's
+  x min, x max, y min, y max, world m, that plans keep the object within; None for the model world, which has no
+  edge), ``on_table()`` (False once the object has been pushed off the edge and dropped `FALLEN` m), and
 - ``shove(dx, dy, dtheta)``: the world moves the object by (dx, dy) m and turns it by dtheta rad about its
   frame's origin, as a disturbance; if the tip would then be inside the object, the object is moved on along
   the tip-to-contact normal until the tip only touches it.
@@ -31,6 +32,7 @@ from pushlab.models.limit_surface import LimitSurfaceModel
 from pushlab.params import PhysicalParams
 from pushlab.push import DEFAULT_TIP_RADIUS
 from pushlab.world.pusher import PUSH_HEIGHT, TipPusher
+from pushlab.world.scene import TABLE_TOP
 from pushlab.world.sim import Sim
 
 V_MAX = 0.2  # m/s
@@ -114,6 +116,7 @@ class ContinuousWorld:
         if not isinstance(world.pusher, StreamPusher):
             raise TypeError("ContinuousWorld needs a World built with pusher=StreamTip() or StreamPanda()")
         self.world, self.sim, self.shape, self.tip = world, world.sim, world.shape, world.pusher
+        self.table = TABLE_TOP
 
     @property
     def time(self) -> float:
@@ -152,6 +155,7 @@ class ContinuousModelWorld:
         self.model = LimitSurfaceModel()
         self._pose, self._tip, self.velocity = start, np.array([-10.0, -10.0]), np.zeros(2)
         self.time = 0.0
+        self.table = None  # the model's table has no edge
 
     def place_tip(self, xy) -> None:
         self._tip, self.velocity = np.array(xy, float), np.zeros(2)
@@ -163,7 +167,7 @@ class ContinuousModelWorld:
         return self._pose
 
     def on_table(self) -> bool:
-        return True  # the model's table has no edge
+        return True
 
     def command(self, velocity, duration: float) -> None:
         for _ in range(max(1, int(round(duration / self.step)))):
