@@ -13,6 +13,7 @@ The runs themselves are the benchmarks' (their JSON lines kept in benchmarks/con
     python benchmarks/edge_switching.py --out benchmarks/control-runs/edge_switching.jsonl
     python benchmarks/panda_stream.py --out benchmarks/control-runs/panda_stream.jsonl
     python benchmarks/curved_faces.py --out benchmarks/control-runs/curved_faces.jsonl
+    python benchmarks/every_outline.py --out benchmarks/control-runs/every_outline.jsonl
 
 `render` writes only what those files hold (a missing file leaves its table out and says so), so a number on
 the page is one a stored run printed; tests/test_docs.py checks the committed page is the rendering.
@@ -104,6 +105,10 @@ def figures() -> str:
                   "over those starts. Simulated seconds.", "", _benchmark("goal_tasks").table(rows)]
     else:
         parts.append("\n(no stored goal tasks)")
+    parts += _section("every_outline", "Goals on every outline",
+                      "Chapter 4's task and the turn task on the box and the dataset's 11 outlines, paper, mocap, "
+                      "Chapter 4's starts of seeds 0-2; the first edge's goal path length (a Dubins path: a goal the "
+                      "pushed edge cannot turn to directly is reached round a loop). Simulated seconds.")
     parts += _section("edge_switching", "Edge switching after a shove",
                       "the box pushed to (0.10 m, 0, 0), shoved 10 cm on at 1.5 s, mocap, with and without switching; "
                       "final true pose, simulated seconds.")
