@@ -1,5 +1,6 @@
 """`pushlab track`: bad input is one line, exit code 2, nothing written; a run writes into a new folder."""
 
+import numpy as np
 import pytest
 
 from pushlab.cli import main
@@ -39,3 +40,13 @@ def test_a_short_line_writes_track_json_and_png_into_a_new_folder(tmp_path, caps
     assert main(["track", "--path", "line:0.02", "--speed", "0.05", "--out", str(out), "--json"]) == 0
     assert (out / "track.json").is_file() and (out / "track.png").is_file()
     assert "pos_err_mean_mm" in capsys.readouterr().out
+
+
+def test_a_round_outline_no_contact_can_steer_is_refused_in_one_line(tmp_path, capsys):
+    angles = np.linspace(0.0, 2 * np.pi, 96, endpoint=False)  # a disc: every normal passes through its centre
+    disc = "polygon:" + ",".join(f"{0.05 * np.cos(a):.5f},{0.05 * np.sin(a):.5f}" for a in angles)
+    out = tmp_path / "out"
+    assert main(["track", "--path", "goal:0.10,0.10,90", "--shape", disc, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "no face one contact can steer it by" in err and len(err.strip().splitlines()) == 1, err
+    assert not out.exists()

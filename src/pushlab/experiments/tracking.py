@@ -23,6 +23,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from pushlab.control.contact_curves import MIN_EDGE
 from pushlab.control.continuous import OpenLoop, Shove, TrackRecord, run_tracking, summary
 from pushlab.control.mpc import MPC, MPCConfig
 from pushlab.control.pusher_slider import PusherSlider
@@ -96,8 +97,13 @@ def choose_edge(shape: Polygon, mean: PhysicalParams, path: str, start: Pose, sp
     """The pushed edge and its reference (module docstring), among those whose path keeps the object on `table`
     (x min, x max, y min, y max; world m; `Reference.within`) when one is given."""
     kind, values = parse_path(path)
+    faces = PusherSlider.facing_edges(shape, mean)
+    if not faces:
+        raise PushlabError("this outline has no face one contact can steer it by: no straight edge of at least "
+                           f"{MIN_EDGE * 100:g} cm facing its centre of friction, and no curved face whose normal "
+                           "turns past it (a near-round outline: every normal passes close to the centre)")
     options, off_table = [], False
-    for slider in PusherSlider.facing_edges(shape, mean):
+    for slider in faces:
         try:
             ref = make_reference(path, slider, start, speed)
         except PushlabError:
