@@ -111,3 +111,11 @@ def test_a_new_plan_that_would_take_the_object_over_the_tables_edge_is_not_taken
     x0, x1, y0, y1 = _outline_extent(wider, BOX)
     assert _new_path(FEET, ref, on_path, 1.0, shape=BOX, table=(x0 - 0.01, x1 + 0.01, y0 - 0.01, y1 + 0.01))
     assert _new_path(FEET, ref, on_path, 1.0, shape=BOX, table=(x0 - 0.01, x1 + 0.01, y0 + 0.005, y1 + 0.01)) is None
+
+
+def test_a_new_plan_longer_than_allowed_keeps_the_current_path_instead_of_stopping_the_run():
+    ref = make_reference("goal:0.10,0.10,90", SLIDER, Pose(0, 0, 0), 0.05)
+    stiff = replace(SLIDER, c=0.3)  # an object that hardly turns: a plan of about 14 m
+    with pytest.raises(PushlabError, match="at most"):
+        make_reference("goal:0.10,0.10,90", stiff, ref.pose_at(1.0), 0.05)
+    assert _new_path(stiff, ref, ref.pose_at(1.0), 1.0) is None

@@ -169,15 +169,19 @@ def _new_path(slider: PusherSlider, reference: Reference, pose: Pose, at: float,
     `REPLAN_OFF` off only when the new plan is at most `REPLAN_DETOUR` longer than what is left of it (near the
     goal, a wide-turning object's new plan would loop round: the controller brings it back onto the current one
     instead). With a `table` (the world's, x min, x max, y min, y max in m), a new plan that would take the object
-    (`shape`) over its edge is not taken either (`Reference.within`)."""
-    held = slider if held_c is None else replace(slider, c=min(slider.c, held_c))
-    if float(np.max(np.abs(reference.kappa))) * min_radius(held) <= REPLAN_TIGHTER:
-        if _off_path(reference, pose, at) <= REPLAN_OFF:
-            return None
-        left = max(reference.length - reference.speed * at, 0.0)
-        if goal_length(reference.text, slider, pose) > left + REPLAN_DETOUR:  # measured before it is sampled
-            return None
-    new = make_reference(reference.text, slider, pose, reference.speed)
+    (`shape`) over its edge is not taken either (`Reference.within`), nor one longer than `MAX_LENGTH` (a learnt
+    torque ratio so large that the object hardly turns)."""
+    try:
+        held = slider if held_c is None else replace(slider, c=min(slider.c, held_c))
+        if float(np.max(np.abs(reference.kappa))) * min_radius(held) <= REPLAN_TIGHTER:
+            if _off_path(reference, pose, at) <= REPLAN_OFF:
+                return None
+            left = max(reference.length - reference.speed * at, 0.0)
+            if goal_length(reference.text, slider, pose) > left + REPLAN_DETOUR:  # measured before it is sampled
+                return None
+        new = make_reference(reference.text, slider, pose, reference.speed)
+    except PushlabError:  # the run goes on along the current path (it stopped with a one-line error before)
+        return None
     return new if table is None or new.within(shape, table) else None
 
 
@@ -307,7 +311,10 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
                 record.replans.append(now)
                 total = total if duration is not None else _run_until(total, now + reference.duration)
         if transfer is not None and (velocity := transfer.velocity(tip, period)) is None:  # at the new edge
-            reference = make_reference(reference.text, slider, pose, reference.speed)
+            try:
+                reference = make_reference(reference.text, slider, pose, reference.speed)
+            except PushlabError:  # no plan from the pose seen on arrival: the one made at the switch
+                pass
             controller.push_edge(slider, reference)
             path_start, transfer = now, None
             record.edge_switches[-1][1] = now
