@@ -81,3 +81,19 @@ def test_a_shove_of_2_cm_and_10_degrees_is_corrected_within_1_4_s():
     back = shove_recovery(record, shove)
     assert back is not None and back <= 1.4, back
     assert max(np.hypot(*(np.array(record.true)[:, :2] - np.array(record.reference)[:, :2]).T)) > 0.015
+
+
+def test_a_goal_path_longer_than_the_time_limit_is_given_its_time_even_when_planned_again():
+    """A first plan of 32 s (1.6 m at 0.05 m/s, accepted: under MAX_LENGTH) and a shove 3 cm aside at 5 s, so the
+    path is planned again: the run still lasts past GOAL_TIME_LIMIT to the first plan's end and reaches the goal
+    (it was cut at GOAL_TIME_LIMIT, short of it, once a new plan had come)."""
+    from pushlab.control.continuous import GOAL_TIME_LIMIT, Shove
+
+    ref = make_reference("goal:1.6,0,0", SLIDER, Pose(0, 0, 0), 0.05)
+    assert ref.duration > GOAL_TIME_LIMIT
+    world = ContinuousModelWorld(BOX, Pose(0.0, 0.0, 0.0), TRUTH, step=0.01)
+    record = run_tracking(world, PerfectSensor(), SLIDER, ref, MPC(SLIDER, ref, MPCConfig(horizon=10)), 0.02,
+                          shove=Shove(5.0, 0.0, 0.03, 0.0), replan=True)
+    assert record.replans and record.replans[0] >= 5.0
+    assert record.time[-1] > GOAL_TIME_LIMIT
+    assert summary(record, ref)["reached"]

@@ -52,7 +52,7 @@ REPLAN_OFF = 0.02  # m: a goal path is planned again when the object is further 
 REPLAN_TIGHTER = 1.1  # a goal path is planned again when it turns this much tighter than the edge can follow
 REPLAN_DETOUR = 0.05  # m: a goal path's new plan may be this much longer than what is left of the current one
 REPLAN_EVERY = 0.5  # s, the least time between two plans of a goal path
-GOAL_TIME_LIMIT = 30.0  # s, the longest a goal run lasts, its new plans included
+GOAL_TIME_LIMIT = 30.0  # s, the longest a goal run lasts, its new plans included (or its first plan's own time)
 RETARGET = 0.01  # the controller takes a new torque ratio when it differs by more than this fraction
 # s: another edge is pushed only when its plan and the tip's transfer there are this much quicker than the current
 # edge's new plan. The transfer's estimate leaves out the new contact's settling (the estimator's first window and
@@ -190,10 +190,10 @@ def _off_path(reference: Reference, pose: Pose, at: float) -> float:
     return float(np.hypot(*(reference.pose_at(at).as_array()[:2] - [pose.x, pose.y])))
 
 
-def _run_until(total: float, path_end: float) -> float:
+def _run_until(total: float, path_end: float, limit: float) -> float:
     """The run's length (s) once a new path ends at loop time `path_end` (s): to GOAL_EXTRA_S past it, never shorter
-    than `total`, at most GOAL_TIME_LIMIT."""
-    return min(max(total, path_end + GOAL_EXTRA_S), GOAL_TIME_LIMIT)
+    than `total`, at most `limit` (s)."""
+    return min(max(total, path_end + GOAL_EXTRA_S), limit)
 
 
 def _start_tip(slider: PusherSlider, reference: Reference) -> np.ndarray:
@@ -251,7 +251,8 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
     (`RatioEstimator`, for the MPC) every new frame updates the torque ratio c, and the controller and the
     loop's model follow it (`record.ratio`). With `replan` (the MPC's), a goal path is planned again from the
     perceived pose when `_new_path` gives a new plan, at most every `REPLAN_EVERY` s; the run then lasts to the new
-    path's end plus GOAL_EXTRA_S, at most `GOAL_TIME_LIMIT` s (`record.replans` the loop times it did). With
+    path's end plus GOAL_EXTRA_S, at most `GOAL_TIME_LIMIT` s or the first path's own run, when that is longer (a
+    path accepted up to `MAX_LENGTH` is given its time; `record.replans` the loop times it did). With
     `edges` too (the `PusherSlider`s of the outline's other edges that face the centre of friction), a check that
     keeps the current path may instead switch to another edge (`_other_edge`): the tip goes round to it
     (`pushlab.control.transfer`; no control step, the estimator's c kept), and the new edge's plan from the perceived
@@ -260,6 +261,7 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
     world.place_tip(_start_tip(slider, reference))
     t0 = world.time
     total = duration if duration is not None else reference.duration + (GOAL_EXTRA_S if reference.goal else 0.0)
+    limit = max(GOAL_TIME_LIMIT, total)
     history: list = []
     shoved = False
     path_start = 0.0  # loop time (s) of the current reference's time 0
@@ -303,13 +305,13 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
                     estimator.switch_edge(slider)
                 history.clear()  # the inputs sent were the last edge's
                 path_start = now
-                total = total if duration is not None else _run_until(total, now + took)
+                total = total if duration is not None else _run_until(total, now + took, limit)
             elif new is not None:
                 reference = new
                 controller.follow(reference)
                 path_start = now
                 record.replans.append(now)
-                total = total if duration is not None else _run_until(total, now + reference.duration)
+                total = total if duration is not None else _run_until(total, now + reference.duration, limit)
         if transfer is not None and (velocity := transfer.velocity(tip, period)) is None:  # at the new edge
             try:
                 reference = make_reference(reference.text, slider, pose, reference.speed)
@@ -318,7 +320,7 @@ def run_tracking(world, sensor, slider: PusherSlider, reference: Reference, cont
             controller.push_edge(slider, reference)
             path_start, transfer = now, None
             record.edge_switches[-1][1] = now
-            total = total if duration is not None else _run_until(total, now + reference.duration)
+            total = total if duration is not None else _run_until(total, now + reference.duration, limit)
         at = 0.0 if transfer is not None else now - path_start
         s, gap = slider.place_of(pose, tip)
         if transfer is not None:  # the tip goes round: the object is left alone, its plan waits at its start
