@@ -87,7 +87,7 @@ def run(args) -> int:
         f"{config.controller}" + (", panda" if config.pusher == "panda" else "")
     if summary["pos_err_mean_mm"] is not None:  # None: a run shorter than the first second errors skip
         title += f": mean {summary['pos_err_mean_mm']:.1f} mm, max {summary['pos_err_max_mm']:.1f} mm"
-    plot_track(record, shape, out / "track.png.tmp.png", title)
+    plot_track(record, shape, out / "track.png.tmp.png", title, goal=reference.goal)
     Path(out / "track.png.tmp.png").replace(out / "track.png")
     if args.json:
         print(json.dumps(summary))

@@ -1,6 +1,6 @@
 """The figure of one continuous run (`pushlab track`'s track.png): the reference against the true path with the
-object's outline every second (and where it was shoved, where it left the table); position and heading error over
-time; the mode timeline; the solve times."""
+object's outline every second (and the goal's, where it was shoved, where it left the table); position and
+heading error over time; the mode timeline; the solve times."""
 
 from __future__ import annotations
 
@@ -18,8 +18,10 @@ MODE_COLOURS = {"stick": "tab:green", "slide_left": "tab:blue", "slide_right": "
                 None: "tab:red", "transfer": "tab:purple"}
 
 
-def plot_track(record: TrackRecord, shape: Polygon, path, title: str, others: dict[str, TrackRecord] | None = None):
-    """Draw the run to `path` (PNG); `others` adds more runs' true paths (label -> record) to the first panel."""
+def plot_track(record: TrackRecord, shape: Polygon, path, title: str, others: dict[str, TrackRecord] | None = None,
+               goal: Pose | None = None):
+    """Draw the run to `path` (PNG); `others` adds more runs' true paths (label -> record) to the first panel, and
+    `goal` (world) the outline at a goal path's goal."""
     a = record.arrays()
     t = a["time"]
     fig = plt.figure(figsize=(12, 7.5))
@@ -31,7 +33,7 @@ def plot_track(record: TrackRecord, shape: Polygon, path, title: str, others: di
         o = other.arrays()
         top.plot(o["true"][:, 0], o["true"][:, 1], lw=1, alpha=0.8, label=f"true ({label})")
     every = max(1, int(round(1.0 / (t[1] - t[0])))) if len(t) > 1 else 1
-    for k in range(0, len(t), every):
+    for k in sorted({*range(0, len(t), every), len(t) - 1}):  # every second, and where the run ended
         ref = Pose(*a["reference"][k]).to_world(shape.vertices)
         true = Pose(*a["true"][k]).to_world(shape.vertices)
         top.fill(*np.vstack([ref, ref[:1]]).T, fill=False, ec="0.6", lw=0.6, ls=":")
@@ -40,11 +42,14 @@ def plot_track(record: TrackRecord, shape: Polygon, path, title: str, others: di
     if record.shove_time is not None:
         k = int(np.searchsorted(t, record.shove_time))
         top.plot(*a["true"][min(k, len(t) - 1), :2], "m*", ms=12, label="shove")
+    if goal is not None:
+        outline = goal.to_world(shape.vertices)
+        top.fill(*np.vstack([outline, outline[:1]]).T, fill=False, ec="tab:green", lw=1.5, ls="--", label="goal")
     if record.left_table is not None:
         top.plot(*a["true"][-1, :2], "rX", ms=12, label=f"off the table ({record.left_table:.1f} s)")
     top.set_aspect("equal")
     top.set_xlabel("x (m)"), top.set_ylabel("y (m)")
-    top.set_title("path (outline every second; red dots: tip)")
+    top.set_title("path (outline every second and at the end; red dots: tip)")
     top.legend(loc="best", fontsize=8)
 
     err = fig.add_subplot(grid[0, 1])
