@@ -168,9 +168,9 @@ def _new_path(slider: PusherSlider, reference: Reference, pose: Pose, at: float,
     it may overshoot, and a wider plan can send the object round a loop); one the object is more than
     `REPLAN_OFF` off only when the new plan is at most `REPLAN_DETOUR` longer than what is left of it (near the
     goal, a wide-turning object's new plan would loop round: the controller brings it back onto the current one
-    instead). With a `table` (the world's, x min, x max, y min, y max in m), a new plan that would take the object
-    (`shape`) over its edge is not taken either (`Reference.within`), nor one longer than `MAX_LENGTH` (a learnt
-    torque ratio so large that the object hardly turns)."""
+    instead). A new plan longer than `MAX_LENGTH` (a learnt torque ratio so large that the object hardly turns) is
+    not taken, nor, with a `table` (the world's, x min, x max, y min, y max in m), one that would take the object
+    (`shape`) over its edge (`Reference.within`)."""
     try:
         held = slider if held_c is None else replace(slider, c=min(slider.c, held_c))
         if float(np.max(np.abs(reference.kappa))) * min_radius(held) <= REPLAN_TIGHTER:
