@@ -2,6 +2,7 @@
 that compares them."""
 
 import json
+import math
 
 import pytest
 
@@ -23,7 +24,13 @@ def test_the_mpc_cells_are_one_a_material_with_the_other_cells_world_codes():
     assert len({c.hash for c in both}) == len(both)
 
 
-@pytest.mark.parametrize("extra, word", [(["--pusher", "panda"], "panda"), (["--task", "around"], "--scene")])
+# A disc of 48 sides: every normal passes through its centre, so no face of it can steer it.
+DISC = "polygon:" + ",".join(f"{0.05 * math.cos(k * math.pi / 24):.5f},{0.05 * math.sin(k * math.pi / 24):.5f}"
+                             for k in range(48))
+
+
+@pytest.mark.parametrize("extra, word", [(["--pusher", "panda"], "panda"), (["--task", "around"], "--scene"),
+                                         (["--shape", DISC], "no face one contact can steer")])
 def test_the_continuous_controller_refuses_what_it_cannot_push_with_one_line(tmp_path, capsys, extra, word):
     code = run_cli("campaign", "--out", str(tmp_path / "r.sqlite"), "--controller", "mpc", *FAST, *extra)
     err = capsys.readouterr().err.strip()

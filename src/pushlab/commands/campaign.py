@@ -32,6 +32,7 @@ from pushlab.experiments.config import (
     planning_model,
     resolve_shape,
 )
+from pushlab.experiments.continuous_trial import check_continuous_cells
 from pushlab.experiments.obstacle_tasks import OBSTACLE_TASKS
 from pushlab.experiments.runner import check_dask_scheduler, run_campaign
 from pushlab.experiments.store import ResultStore, StoreFault
@@ -173,6 +174,7 @@ def run(args) -> int:
     threads = parse_threads(args.threads)
     argv = getattr(args, "argv", sys.argv[1:])
     check_cells_buildable(config.cells())  # a world that cannot be built is refused before the store
+    check_continuous_cells(config.cells())  # so is a goal the continuous loop cannot plan for
     if args.dask is not None:
         check_dask_scheduler(args.dask)  # so is an address where no Dask scheduler answers
     out = check_output_file(args.out)  # a name too long, a folder, a device: refused before anything is made

@@ -20,8 +20,9 @@ import numpy as np
 from pushlab.control.continuous import GOAL_REACHED
 from pushlab.control.stop_and_look import ExperimentRecord, pose_list
 from pushlab.experiments.config import Cell
-from pushlab.experiments.tracking import track
+from pushlab.experiments.tracking import choose_edge, track
 from pushlab.geometry import Pose, pose_distance
+from pushlab.params import ParamPrior
 
 SPEED = 0.05  # m/s along the path
 
@@ -29,6 +30,26 @@ SPEED = 0.05  # m/s along the path
 def goal_path(goal) -> str:
     """The `goal:X,Y,DEG` path text of a goal pose (m, m, rad)."""
     return f"goal:{goal[0]:.6g},{goal[1]:.6g},{math.degrees(goal[2]):.6g}"
+
+
+def check_continuous_cells(cells) -> None:
+    """Refuse (PushlabError, one line) before any trial runs a continuous cell (method "mpc") whose goal no face of
+    its outline can reach from the nominal start (the origin) keeping the object on the table: the first plan
+    `run_continuous` would make (`pushlab.experiments.tracking.choose_edge`)."""
+    seen = set()
+    for cell in cells:
+        key = (cell.shape, tuple(cell.outline), tuple(cell.goal), cell.world)
+        if cell.method != "mpc" or key in seen:
+            continue
+        seen.add(key)
+        shape = cell.polygon()
+        table = None
+        if cell.world == "mujoco":
+            from pushlab.world.scene import TABLE_TOP  # imported late: MuJoCo is only needed here
+
+            table = TABLE_TOP
+        choose_edge(shape, ParamPrior.for_shape(shape).mean(), goal_path(cell.goal), Pose(0.0, 0.0, 0.0), SPEED,
+                    table)
 
 
 def run_continuous(cell: Cell, start: Pose, world_seed: int, sensor_rng: np.random.Generator) -> ExperimentRecord:
