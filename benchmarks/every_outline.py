@@ -13,11 +13,10 @@ from __future__ import annotations
 
 import numpy as np
 import stored_runs
-from goal_tasks import TASKS, continuous
+from goal_tasks import TASKS, continuous_run
 
-from pushlab.experiments.tracking import TrackConfig, _start, choose_edge
-from pushlab.params import ParamPrior
-from pushlab.shapes import default_shapes_file, parse_shape, read_shapes
+from pushlab.experiments.tracking import TrackConfig
+from pushlab.shapes import default_shapes_file, read_shapes
 
 OUTLINES = ("box:0.10x0.15", *read_shapes(default_shapes_file()))  # the box, then the dataset's in its order
 SEEDS = range(3)
@@ -27,11 +26,9 @@ MATERIAL = "paper"
 def one(task: str, outline: str, seed: int) -> dict:
     """One trial's row: `goal_tasks.continuous`'s fields, and the first path's length (m) when it was not refused."""
     config = TrackConfig(path=TASKS[task][0], shape=outline, material=MATERIAL, perception="mocap", seed=seed)
-    row = {"task": task, "shape": outline, "material": MATERIAL, "seed": seed, **continuous(config)}
-    if "refused" not in row:
-        shape = parse_shape(outline)
-        _, reference = choose_edge(shape, ParamPrior.for_shape(shape).mean(), config.path, _start(config),
-                                   config.speed, config._table())
+    fields, reference = continuous_run(config)
+    row = {"task": task, "shape": outline, "material": MATERIAL, "seed": seed, **fields}
+    if reference is not None:
         row["path_m"] = reference.length
     print(row, flush=True)
     return row

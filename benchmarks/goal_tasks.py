@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pushlab.control.references import parse_path
+from pushlab.control.references import Reference, parse_path
 from pushlab.errors import PushlabError
 from pushlab.experiments.tracking import TrackConfig, _start, run
 from pushlab.world.materials import MATERIALS
@@ -93,15 +93,22 @@ def table(rows: list[dict]) -> str:
                      f"{sal_text} | {ratio} |")
     return "\n".join(lines)
 
+
 def continuous(config: TrackConfig) -> dict:
-    """The continuous run's fields of a trial: reached, final position error (m), simulated time (s); or why the
-    outline was refused."""
+    """The continuous run's fields of a trial (`continuous_run`'s)."""
+    return continuous_run(config)[0]
+
+
+def continuous_run(config: TrackConfig) -> tuple[dict, Reference | None]:
+    """The continuous run's fields of a trial: reached, final position error (m), simulated time (s), or why the
+    outline was refused; and its first reference (None when refused)."""
     try:
-        _, summary, _ = run(config)
+        _, summary, reference = run(config)
     except PushlabError as exc:  # an outline without an edge the pusher-slider can steer
-        return {"refused": str(exc), "reached": False, "final_position_error": float("inf"), "sim_s": float("nan")}
+        return {"refused": str(exc), "reached": False, "final_position_error": float("inf"),
+                "sim_s": float("nan")}, None
     return {"reached": summary["reached"], "final_position_error": summary["final_position_error"],
-            "sim_s": summary["time_to_goal_s"] or summary["duration_s"]}
+            "sim_s": summary["time_to_goal_s"] or summary["duration_s"]}, reference
 
 
 def _rewrite(path: Path, rows: list[dict]) -> None:

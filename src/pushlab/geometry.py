@@ -113,8 +113,17 @@ def pose_distance(a, b, order: int = 1):
     return np.sqrt(d[..., 0] ** 2 + d[..., 1] ** 2 + dtheta**2)
 
 
-def _cross(a, b):
+def cross(a, b):
+    """The z component of the cross product of 2-D vectors a and b (..., 2), broadcast: a_x b_y - a_y b_x."""
     return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+
+def perpendicular(v) -> np.ndarray:
+    """2-D vectors v (..., 2) turned by +90 deg: (-y, x)."""
+    v = np.asarray(v)
+    out = np.empty_like(v)
+    out[..., 0], out[..., 1] = -v[..., 1], v[..., 0]
+    return out
 
 
 def convex_hull(points: np.ndarray) -> np.ndarray:
@@ -204,13 +213,13 @@ class Polygon:
     @cached_property
     def area(self) -> float:
         v, w = self.edge_starts, self.edge_ends
-        return 0.5 * float(np.sum(_cross(v, w)))
+        return 0.5 * float(np.sum(cross(v, w)))
 
     @cached_property
     def centroid(self) -> np.ndarray:
         """Area centroid (m, object frame): where the prior and the world put the centre of friction."""
         v, w = self.edge_starts, self.edge_ends
-        c = _cross(v, w)
+        c = cross(v, w)
         return np.sum((v + w) * c[:, None], axis=0) / (3.0 * np.sum(c))
 
     @cached_property
@@ -218,7 +227,7 @@ class Polygon:
         """Area moments about the centroid (m^4): [integral y^2 dA, integral x^2 dA, integral x y dA]."""
         v = self.vertices - self.centroid
         w = np.roll(v, -1, axis=0)
-        c = _cross(v, w)
+        c = cross(v, w)
         ixx = np.sum(c * (v[:, 1] ** 2 + v[:, 1] * w[:, 1] + w[:, 1] ** 2)) / 12.0
         iyy = np.sum(c * (v[:, 0] ** 2 + v[:, 0] * w[:, 0] + w[:, 0] ** 2)) / 12.0
         ixy = np.sum(c * (v[:, 0] * w[:, 1] + 2 * v[:, 0] * v[:, 1] + 2 * w[:, 0] * w[:, 1] + w[:, 0] * v[:, 1])) / 24
@@ -336,11 +345,11 @@ class Polygon:
 def _ray_segment(o, d, a, b):
     """Ray parameter t >= 0 where o + t d crosses segment a-b, or None."""
     e = b - a
-    denom = _cross(d, e)
+    denom = cross(d, e)
     if abs(denom) < 1e-15:
         return None
-    t = _cross(a - o, e) / denom
-    u = _cross(a - o, d) / denom
+    t = cross(a - o, e) / denom
+    u = cross(a - o, d) / denom
     if t >= 0.0 and -1e-12 <= u <= 1.0 + 1e-12:
         return float(t)
     return None

@@ -37,7 +37,7 @@ import numpy as np
 import shapely
 
 from pushlab.errors import PushlabError
-from pushlab.geometry import Polygon
+from pushlab.geometry import Polygon, cross
 
 DEFAULT_HEIGHT = 0.05  # m: below the object's 7 cm, so the scanner sees the object over an obstacle
 WALL_THICKNESS = 0.02  # m
@@ -267,10 +267,6 @@ def outlines_at(shape: Polygon, poses) -> np.ndarray:
     return np.stack([poses[:, :1] + c * x - s * y, poses[:, 1:2] + s * x + c * y], axis=-1)
 
 
-def _cross(u, v):
-    return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
-
-
 def _point_segment_distance(p, a, b):
     """Distance from points p to segments a-b (broadcast, ..., 2)."""
     ab, ap = b - a, p - a
@@ -280,8 +276,8 @@ def _point_segment_distance(p, a, b):
 
 def _segments_cross(a, b, c, d):
     """Whether segments a-b and c-d (broadcast, ..., 2) cross or touch (not counting collinear ones)."""
-    d1, d2 = _cross(b - a, c - a), _cross(b - a, d - a)
-    d3, d4 = _cross(d - c, a - c), _cross(d - c, b - c)
+    d1, d2 = cross(b - a, c - a), cross(b - a, d - a)
+    d3, d4 = cross(d - c, a - c), cross(d - c, b - c)
     return (d1 * d2 <= 0) & (d3 * d4 <= 0) & ~((d1 == 0) & (d2 == 0) & (d3 == 0) & (d4 == 0))
 
 

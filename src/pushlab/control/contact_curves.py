@@ -35,7 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pushlab.geometry import Polygon
+from pushlab.geometry import Polygon, perpendicular
 from pushlab.push import DEFAULT_TIP_RADIUS
 
 STEP = 0.001  # m of arc length between samples
@@ -49,11 +49,6 @@ ARM_TOL = 0.001  # m: a face ends where its moment arm falls back by more than t
 MIN_ARM = 0.005  # m: the least moment arm a face must reach both ways
 START_RATIO = 1.15  # a curved face's first torque ratio, times uniform pressure's (module docstring)
 MIN_EDGE = 0.02  # m: a straight edge shorter than this is no pushed face (the steps of a curved outline)
-
-
-def perpendiculars(v: np.ndarray) -> np.ndarray:
-    """Each row (x, y) of v (K, 2) turned by +90 deg: (-y, x)."""
-    return np.column_stack([-v[:, 1], v[:, 0]])
 
 
 def _circular_mean(values: np.ndarray, width: int) -> np.ndarray:
@@ -132,7 +127,7 @@ class ContactCurve:
         psi = self.psi[segment] - k * (s - self.s[segment])
         p = self.p[segment] + arc_displacement(self.psi[segment], psi, s - self.s[segment])
         n = np.column_stack([np.cos(psi), np.sin(psi)])
-        return p, n, perpendiculars(n), k
+        return p, n, perpendicular(n), k
 
 
 def arc_displacement(psi0, psi1, length) -> np.ndarray:

@@ -32,9 +32,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pushlab.control.contact_curves import MIN_EDGE, START_RATIO, ContactCurve, curved_faces, perpendiculars
+from pushlab.control.contact_curves import MIN_EDGE, START_RATIO, ContactCurve, curved_faces
 from pushlab.errors import PushlabError
-from pushlab.geometry import Polygon, Pose
+from pushlab.geometry import Polygon, Pose, cross, perpendicular
 from pushlab.models.limit_surface import torque_ratio
 from pushlab.params import PhysicalParams
 from pushlab.push import DEFAULT_TIP_RADIUS
@@ -42,14 +42,6 @@ from pushlab.push import DEFAULT_TIP_RADIUS
 STICK, SLIDE_LEFT, SLIDE_RIGHT = "stick", "slide_left", "slide_right"
 MODES = (STICK, SLIDE_LEFT, SLIDE_RIGHT)
 STATE_SIZE, INPUT_SIZE = 4, 3
-
-
-def _perp(v: np.ndarray) -> np.ndarray:
-    return np.array([-v[1], v[0]])
-
-
-def _cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
 
 
 def _rotation(theta: float) -> np.ndarray:
@@ -89,7 +81,7 @@ class PusherSlider:
         edge = int(edge)
         cof = np.array([float(params.cof_x), float(params.cof_y)])
         n = -shape.normals[edge]
-        t = _perp(n)
+        t = perpendicular(n)
         a, b = shape.edge_starts[edge], shape.edge_ends[edge]
         d = float((cof - a) @ n)
         if d <= 0:
@@ -121,8 +113,8 @@ class PusherSlider:
         cof = np.array([float(params.cof_x), float(params.cof_y)])
         faces = curved_faces(shape, cof, tip_radius)
         c = START_RATIO * float(torque_ratio(shape.vertices, cof[None])[0]) if faces else 0.0
-        return [cls(face.n, _perp(face.n), face.foot, cof, float((cof - face.foot) @ face.n), c, float(params.mu_p),
-                    face.s_range, float(tip_radius), face.vertex, face.curve) for face in faces]
+        return [cls(face.n, perpendicular(face.n), face.foot, cof, float((cof - face.foot) @ face.n), c,
+                    float(params.mu_p), face.s_range, float(tip_radius), face.vertex, face.curve) for face in faces]
 
     @property
     def heading_offset(self) -> float:
@@ -151,7 +143,7 @@ class PusherSlider:
         / c^2 (on a straight edge -s and -d)."""
         p, n, t, _ = self.frame(s)
         r = p - self.cof
-        return _cross_rows(r, n), _cross_rows(r, t)
+        return cross(r, n), cross(r, t)
 
     def contact_point(self, s: float) -> np.ndarray:
         """The contact point on the face (object frame, m) at place s."""
@@ -204,7 +196,7 @@ class PusherSlider:
         force = u[0] * n + u[1] * t
         r = p - self.cof
         w = float(r[0] * force[1] - r[1] * force[0]) / self.c**2
-        v_o = force - w * _perp(self.cof)
+        v_o = force - w * perpendicular(self.cof)
         xy = _rotation(z[2]) @ v_o
         return np.array([xy[0], xy[1], w, (u[2] + self.tip_radius * w) / (1.0 + self.tip_radius * k)])
 
@@ -221,15 +213,15 @@ class PusherSlider:
         cos, sin = np.cos(z[:, 2]), np.sin(z[:, 2])
         rot = np.stack([np.stack([cos, -sin], -1), np.stack([sin, cos], -1)], -2)
         drot = np.stack([np.stack([-sin, -cos], -1), np.stack([cos, -sin], -1)], -2)
-        pc = _perp(self.cof)
+        pc = perpendicular(self.cof)
         p, n, t, k = self.frame(z[:, 3])
         r = p - self.cof
         fn, ft, slip = u[:, :1], u[:, 1:2], u[:, 2]
         force = fn * n + ft * t
         dforce_ds = k[:, None] * (ft * n - fn * t)  # dn/ds = -k t, dt/ds = k n
-        arm_n, arm_t = _cross_rows(r, n), _cross_rows(r, t)
-        w = _cross_rows(r, force) / c2
-        dw_ds = (_cross_rows(t, force) + _cross_rows(r, dforce_ds)) / c2
+        arm_n, arm_t = cross(r, n), cross(r, t)
+        w = cross(r, force) / c2
+        dw_ds = (cross(t, force) + cross(r, dforce_ds)) / c2
         dw_dfn, dw_dft = arm_n / c2, arm_t / c2
         v_o = force - w[:, None] * pc
         roll = 1.0 + r_tip * k  # the tip centre's path is this much longer than the face's
@@ -249,16 +241,16 @@ class PusherSlider:
         # the slip along t.
         dw = np.column_stack([arm_n, arm_t, np.zeros(count)]) / c2
         g = np.stack([n, t, t], axis=-1)
-        return f, a, b, g + perpendiculars(r)[:, :, None] * dw[:, None, :]
+        return f, a, b, g + perpendicular(r)[:, :, None] * dw[:, None, :]
 
     def tip_velocity_map(self, z) -> np.ndarray:
         """G (2, 3) with the tip's velocity in the object frame = G u at state z (m/s): the velocity of the object's
         contact point plus the slip along t (the disc translates, so its centre moves as its contact point)."""
         p, n, t, _ = (v[0] for v in self.frame(float(z[3])))
         r = p - self.cof
-        dw = np.array([r[0] * n[1] - r[1] * n[0], r[0] * t[1] - r[1] * t[0], 0.0]) / self.c**2  # omega = dw . u
+        dw = np.array([cross(r, n), cross(r, t), 0.0]) / self.c**2  # omega = dw . u (the moment arms over c^2)
         g = np.column_stack([n, t, t])
-        return g + np.outer(_perp(r), dw)
+        return g + np.outer(perpendicular(r), dw)
 
     def tip_velocity(self, z, u) -> np.ndarray:
         """The tip's world velocity (m/s) that realises input u at state z."""

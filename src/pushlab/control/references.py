@@ -36,7 +36,7 @@ import numpy as np
 
 from pushlab.control.pusher_slider import PusherSlider
 from pushlab.errors import PushlabError
-from pushlab.geometry import Polygon, Pose, angle_difference
+from pushlab.geometry import Polygon, Pose, angle_difference, to_world_frames
 
 STEP = 0.0005  # m of arc length between reference samples
 RAMP = 0.15  # m of arc length over which a curvature jump is smoothed
@@ -118,11 +118,11 @@ class Reference:
         if table is None:
             return True
         z, _ = self.states(self.sigma / self.speed)
-        cos, sin = np.cos(z[:, 2])[:, None], np.sin(z[:, 2])[:, None]
-        vx, vy = shape.vertices[:, 0][None], shape.vertices[:, 1][None]
-        x, y = z[:, :1] + cos * vx - sin * vy, z[:, 1:2] + sin * vx + cos * vy
+        count = len(shape.vertices)
+        outline = to_world_frames(np.repeat(z[:, :3], count, axis=0), np.tile(shape.vertices, (len(z), 1)))
         x0, x1, y0, y1 = table
-        return bool(x.min() >= x0 and x.max() <= x1 and y.min() >= y0 and y.max() <= y1)
+        (xmin, ymin), (xmax, ymax) = outline.min(axis=0), outline.max(axis=0)
+        return bool(xmin >= x0 and xmax <= x1 and ymin >= y0 and ymax <= y1)
 
     def pose_at(self, time: float) -> Pose:
         z, _ = self.states([time])
@@ -276,16 +276,17 @@ def _curved_goal(text: str, values, slider: PusherSlider, start: Pose, speed: fl
     ahead, shrink = goal[4]
     kappa_point = _smooth(raw, CURVED_RAMP)
     along = np.linspace(0.0, goal[3], len(kappa_point))
+    share = along / max(along[-1], STEP)  # of the path run, over which the smoothing's end errors are spread
     theta = start.theta + np.concatenate([[0.0], np.cumsum(0.5 * (kappa_point[1:] + kappa_point[:-1]) *
                                                             np.diff(along))])
     # The smoothing's end error in heading, spread along the path as the position's is below.
-    theta = theta + (along / max(along[-1], STEP)) * float(angle_difference(goal[0].theta - theta[-1]))
+    theta = theta + share * float(angle_difference(goal[0].theta - theta[-1]))
     heading = np.stack([np.cos(theta + slider.heading_offset), np.sin(theta + slider.heading_offset)], axis=1)
     first = start.to_world(slider.cof) + ahead * heading[0]
     point = first + np.concatenate([[[0.0, 0.0]], np.cumsum(0.5 * (heading[1:] + heading[:-1]) *
                                                             np.diff(along)[:, None], axis=0)])
     cof = point - ahead * heading
-    cof = cof + (along / max(along[-1], STEP))[:, None] * (goal[1] - cof[-1])
+    cof = cof + share[:, None] * (goal[1] - cof[-1])
     sigma = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(cof, axis=0).T))])
     keep = np.concatenate([[True], np.diff(sigma) > 1e-12])
     sigma, cof, theta, kappa_point = sigma[keep], cof[keep], theta[keep], kappa_point[keep]

@@ -20,7 +20,7 @@ import numpy as np
 from pushlab.control.continuous import GOAL_REACHED
 from pushlab.control.stop_and_look import ExperimentRecord, pose_list
 from pushlab.experiments.config import Cell
-from pushlab.experiments.tracking import choose_edge, track
+from pushlab.experiments.tracking import choose_edge, table_of, track
 from pushlab.geometry import Pose, pose_distance
 from pushlab.params import ParamPrior
 
@@ -43,13 +43,8 @@ def check_continuous_cells(cells) -> None:
             continue
         seen.add(key)
         shape = cell.polygon()
-        table = None
-        if cell.world == "mujoco":
-            from pushlab.world.scene import TABLE_TOP  # imported late: MuJoCo is only needed here
-
-            table = TABLE_TOP
         choose_edge(shape, ParamPrior.for_shape(shape).mean(), goal_path(cell.goal), Pose(0.0, 0.0, 0.0), SPEED,
-                    table)
+                    table_of(cell.world))
 
 
 def run_continuous(cell: Cell, start: Pose, world_seed: int, sensor_rng: np.random.Generator) -> ExperimentRecord:

@@ -81,15 +81,18 @@ class TrackConfig:
         from pushlab.shapes import parse_shape
 
         shape = parse_shape(self.shape)
-        choose_edge(shape, ParamPrior.for_shape(shape).mean(), self.path, _start(self), self.speed, self._table())
+        choose_edge(shape, ParamPrior.for_shape(shape).mean(), self.path, _start(self), self.speed,
+                    table_of(self.world))
 
-    def _table(self) -> tuple[float, float, float, float] | None:
-        """The table top the paths must keep the object on (the MuJoCo world's; the model world has no edge)."""
-        if self.world != "mujoco":
-            return None
-        from pushlab.world.scene import TABLE_TOP
 
-        return TABLE_TOP
+def table_of(world: str) -> tuple[float, float, float, float] | None:
+    """The table top (x min, x max, y min, y max; world m) that paths in `world` ("mujoco" or "model") must keep
+    the object on: the MuJoCo world's, as its `table`; None for the model world, which has no edge."""
+    if world != "mujoco":
+        return None
+    from pushlab.world.scene import TABLE_TOP  # imported late: MuJoCo is only needed here
+
+    return TABLE_TOP
 
 
 def choose_edge(shape: Polygon, mean: PhysicalParams, path: str, start: Pose, speed: float,

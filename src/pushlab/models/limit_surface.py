@@ -35,7 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pushlab.errors import PushlabError
-from pushlab.geometry import Polygon
+from pushlab.geometry import Polygon, perpendicular
 from pushlab.models.base import (
     NO_CONTACT,
     SLIDING_LEFT,
@@ -105,11 +105,6 @@ def torque_ratio(support: np.ndarray, cof: np.ndarray, pressure=None) -> np.ndar
     return num / den
 
 
-def _perp(v):
-    """Rotate vectors (..., 2) by +90 degrees."""
-    return np.stack([-v[..., 1], v[..., 0]], axis=-1)
-
-
 def contact_twist(p, n_in, u, mu, c):
     """Quasi-static response of the object to one small pusher motion at a point contact.
 
@@ -123,8 +118,8 @@ def contact_twist(p, n_in, u, mu, c):
     """
     p, n_in, u = (np.asarray(x, float) for x in (p, n_in, u))
     mu, c2 = np.asarray(mu, float), np.asarray(c, float) ** 2
-    q = _perp(p)  # contact-point velocity per unit rotation
-    tang = _perp(n_in)
+    q = perpendicular(p)  # contact-point velocity per unit rotation
+    tang = perpendicular(n_in)
     f_left = n_in + mu[:, None] * tang
     f_right = n_in - mu[:, None] * tang
 
