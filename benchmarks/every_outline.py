@@ -45,15 +45,18 @@ def table(rows: list[dict]) -> str:
     groups: dict[tuple, list] = {}
     for r in rows:
         groups.setdefault((r["task"], r["shape"]), []).append(r)
+    refused: dict[str, str] = {}  # outline -> why, said once under the table
     for (task, outline), rs in groups.items():
         if all("refused" in r for r in rs):
-            lines.append(f"| {task} | {outline} | {len(rs)} | refused: {rs[0]['refused']} ||||")
+            refused[outline] = rs[0]["refused"]
+            lines.append(f"| {task} | {outline} | {len(rs)} | refused | refused | - | - |")
             continue
         ran = [r for r in rs if "refused" not in r]
         lines.append(f"| {task} | {outline} | {len(rs)} | {sum(r['reached'] for r in rs)}/{len(rs)} | "
                      f"{sum(r['final_position_error'] < 0.01 for r in rs)}/{len(rs)} | "
                      f"{np.mean([r['sim_s'] for r in ran]):.1f} | {np.mean([r['path_m'] for r in ran]):.2f} |")
-    return "\n".join(lines)
+    lines += [""] + [f"Refused before any push, {outline}: {why}." for outline, why in refused.items()]
+    return "\n".join(lines).rstrip()
 
 
 if __name__ == "__main__":
